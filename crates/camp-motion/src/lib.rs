@@ -4,7 +4,7 @@
 //!
 //! - [`stopping`]: channel-triggered optimal stopping under a hard tracking bound (chapter 3).
 //! - [`timed`]: time-triggered stopping with a tracking feedback loop (chapter 4).
-//! - [`hybrid`]: state-triggered stopping by relaxed dynamic programming (chapter 5; begun).
+//! - [`hybrid`]: state-triggered stopping by relaxed dynamic programming (chapter 5).
 //!
 //! The channel is seen only through [`camp_radio`]: SNR distributions, fields and utilities.
 

@@ -1,13 +1,34 @@
-//! State-triggered stopping by hybrid optimal control (thesis chapter 5; being built).
+//! State-triggered stopping by hybrid optimal control (thesis chapter 5).
 //!
 //! A robot with a data buffer chooses from its state whether to stand and transmit or drive
-//! and catch up. So far: the switched linear model in the augmented state
-//! `(Delta, v, Delta_I, z, 1)` with its exact discretization ([`BufferRobot`]), and the
-//! discounted Riccati step (5.3)-(5.4) ([`riccati_step`]). Relaxed dynamic programming over both
-//! modes, the controller and its simulator are to come.
+//! and catch up.
+//!
+//! - [`BufferRobot`]: the switched affine model in the augmented state
+//!   `(Delta, v, Delta_I, z, 1)`, discretized exactly; [`Problem`]: the discounted cost (5.1).
+//! - [`RelaxedDp`]: Algorithm 5.1, value iteration over both modes that keeps only the
+//!   switching sequences the value function needs, within the factors of [`Relaxation`]; the
+//!   pruning test is an LMI decided by [`Pruning`].
+//! - [`Controller`]: the lookup table the iteration leaves (matrices, first modes, gains).
+//! - [`Simulation`]: the continuous plant with the buffer floor, throughput noise and buffer
+//!   impulses; [`Trajectory::limit_cycle`] measures what it settles into.
 
+mod controller;
+mod game;
 mod model;
+mod path;
+mod problem;
+mod prune;
+mod relaxed;
 mod riccati;
+mod simulate;
 
+pub use controller::{Controller, Decision, Rule};
 pub use model::{BufferRobot, Matrix, Mode, STATE, State};
+pub use path::SinePath;
+pub use problem::{Gain, Problem};
+pub use prune::{PruneMethod, Pruning, Verdict};
+pub use relaxed::{
+    Candidate, PruneCounts, RELAXATION_SLACK, Relaxation, RelaxationCheck, RelaxedDp, Solution,
+};
 pub use riccati::riccati_step;
+pub use simulate::{Impulse, LimitCycle, Plant, Sample, Simulation, Trajectory};

@@ -1,5 +1,5 @@
 use nalgebra::{SMatrix, SVector};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::MotionError;
 
@@ -13,7 +13,8 @@ pub type Matrix = SMatrix<f64, STATE, STATE>;
 /// The robot's two modes (L1305-1318): standing (`sigma = 0`, braking with `-k_v v`, the buffer
 /// draining at the stop throughput) or driving (`sigma = 1`, acceleration `u`, draining at the
 /// mean throughput).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Mode {
     /// `sigma = 0`.
     Stand,
@@ -32,7 +33,8 @@ impl Mode {
 /// The printed `A_0`, `A_1` lack the `-v_ref` of `d Delta / dt = v - v_ref` although the text
 /// says `v` is the absolute speed (it decays to 0 when standing); camp puts `-v_ref` in column 5
 /// of row 1 (DESIGN.md).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct BufferRobot {
     /// Braking rate `k_v`, 1/s.
     pub braking: f64,

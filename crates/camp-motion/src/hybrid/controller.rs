@@ -1,0 +1,205 @@
+use serde::{Deserialize, Serialize};
+
+use super::{Candidate, Matrix, Mode, Problem, Relaxation, State};
+use crate::MotionError;
+
+/// The state-triggered controller of Section 5.2: `P* = argmin_{P in Pi_k} x' P x` picks the
+/// switching sequence; its first mode is `sigma`, its gain gives `u = -K x`.
+///
+/// It is a lookup table a small robot can store (matrices, first modes, gains) and is
+/// exchanged as JSON; loading checks every entry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "Table", into = "Table")]
+pub struct Controller {
+    table: Table,
+}
+
+/// The serialized form of a [`Controller`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Table {
+    problem: Problem,
+    relaxation: Relaxation,
+    iterations: usize,
+    candidates: Vec<Candidate>,
+}
+
+/// How the controller reads its table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Rule {
+    /// The thesis' rule: the first mode and gain of `P* = argmin x' P x`.
+    FirstMode,
+    /// One step of value iteration (5.2) through the table.
+    #[default]
+    Lookahead,
+}
+
+/// What the controller decides at a state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Decision {
+    /// `sigma`.
+    pub mode: Mode,
+    /// The acceleration `u`, m/s^2 (0 when standing).
+    pub u: f64,
+    /// The index of `P*` in the table.
+    pub index: usize,
+}
+
+impl Controller {
+    /// The controller of `Pi_k` after `iterations` steps of relaxed DP.
+    pub fn new(
+        problem: Problem,
+        relaxation: Relaxation,
+        iterations: usize,
+        candidates: Vec<Candidate>,
+    ) -> Result<Self, MotionError> {
+        Self::try_from(Table {
+            problem,
+            relaxation,
+            iterations,
+            candidates,
+        })
+    }
+
+    /// The problem it was computed for.
+    pub fn problem(&self) -> &Problem {
+        &self.table.problem
+    }
+
+    /// The relaxation it was computed with.
+    pub fn relaxation(&self) -> Relaxation {
+        self.table.relaxation
+    }
+
+    /// The iterations of relaxed DP behind it.
+    pub fn iterations(&self) -> usize {
+        self.table.iterations
+    }
+
+    /// The table.
+    pub fn candidates(&self) -> &[Candidate] {
+        &self.table.candidates
+    }
+
+    /// The approximate cost-to-go `V_k(x) = min_P x' P x`.
+    pub fn value(&self, x: &State) -> f64 {
+        self.candidates()[self.best(x)].cost(x)
+    }
+
+    /// The mode and input at `x` by `rule`.
+    pub fn decide_by(&self, rule: Rule, x: &State) -> Decision {
+        match rule {
+            Rule::FirstMode => self.decide(x),
+            Rule::Lookahead => self.look_ahead(x),
+        }
+    }
+
+    /// `argmin_{sigma, u} { eta V_k(f(x, u, sigma)) + alpha_lo l(x, u) }` (5.2) over the table,
+    /// with the stage cost on the scale of the table's matrices (see [`Candidate`]).
+    fn look_ahead(&self, x: &State) -> Decision {
+        let problem = self.problem();
+        let alpha = self.relaxation().lower();
+        let mut best = (f64::INFINITY, Mode::Stand, 0.0, 0);
+        for (index, c) in self.candidates().iter().enumerate() {
+            for mode in Mode::BOTH.into_iter().filter(|&m| self.admissible(m, x)) {
+                let cost = problem.lookahead(&c.p, mode, alpha, x);
+                if cost < best.0 {
+                    let u = match mode {
+                        Mode::Stand => 0.0,
+                        Mode::Drive => -(problem.backup(&c.p, mode, alpha).1 * x)[(0, 0)],
+                    };
+                    best = (cost, mode, u, index);
+                }
+            }
+        }
+        Decision {
+            mode: best.1,
+            u: best.2,
+            index: best.3,
+        }
+    }
+
+    /// The mode and input at `x`.
+    pub fn decide(&self, x: &State) -> Decision {
+        let index = self.best(x);
+        let c = &self.candidates()[index];
+        let u = match c.mode {
+            Mode::Stand => 0.0,
+            Mode::Drive => -(c.gain * x)[(0, 0)],
+        };
+        Decision {
+            mode: c.mode,
+            u,
+            index,
+        }
+    }
+
+    /// The buffer constraint of (5.1), `z >= 0` at the next sample: standing with a nearly empty
+    /// buffer would drain it below zero, so only driving is allowed there. (The value function
+    /// is computed without the constraint; without this guard its minimizer can choose to stand
+    /// forever at `z = 0` while the robot falls behind.)
+    pub fn admissible(&self, mode: Mode, x: &State) -> bool {
+        let (phi, _) = self.problem().sampled(mode);
+        (phi.row(3) * x)[(0, 0)] >= 0.0
+    }
+
+    fn best(&self, x: &State) -> usize {
+        self.candidates()
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| self.admissible(c.mode, x))
+            .min_by(|a, b| a.1.cost(x).total_cmp(&b.1.cost(x)))
+            .map(|(i, _)| i)
+            .unwrap_or_else(|| self.fallback())
+    }
+}
+
+impl Controller {
+    /// A driving candidate, for a state where every candidate's first mode is inadmissible.
+    fn fallback(&self) -> usize {
+        self.candidates()
+            .iter()
+            .position(|c| c.mode == Mode::Drive)
+            .unwrap_or(0)
+    }
+}
+
+impl TryFrom<Table> for Controller {
+    type Error = MotionError;
+
+    fn try_from(table: Table) -> Result<Self, MotionError> {
+        MotionError::check(
+            !table.candidates.is_empty(),
+            "candidates",
+            0.0,
+            "at least one candidate matrix",
+        )?;
+        for c in &table.candidates {
+            check_matrix(&c.p)?;
+            for &g in c.gain.iter() {
+                MotionError::check(g.is_finite(), "gain", g, "finite gains")?;
+            }
+        }
+        Ok(Controller { table })
+    }
+}
+
+impl From<Controller> for Table {
+    fn from(c: Controller) -> Self {
+        c.table
+    }
+}
+
+/// A cost matrix must be finite and symmetric (to rounding).
+fn check_matrix(p: &Matrix) -> Result<(), MotionError> {
+    for &v in p.iter() {
+        MotionError::check(v.is_finite(), "p", v, "finite entries")?;
+    }
+    let asymmetry = (p - p.transpose()).amax();
+    MotionError::check(
+        asymmetry <= 1e-9 * p.amax().max(f64::MIN_POSITIVE),
+        "p",
+        asymmetry,
+        "a symmetric matrix (this is the largest |p_ij - p_ji|)",
+    )
+}

@@ -1,0 +1,251 @@
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use serde::Serialize;
+
+use super::{BufferRobot, Controller, Mode, Rule, State};
+use crate::MotionError;
+
+/// The simulated robot: its true parameters, which may differ from the controller's model,
+/// and the disturbances of Section 5.3.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plant {
+    /// The true dynamics.
+    pub robot: BufferRobot,
+    /// Standard deviation of white Gaussian noise on the stand throughput `U_hat`, drawn
+    /// afresh every controller sample (Fig 5.6: 2).
+    pub stand_noise_std: f64,
+    /// Data added to the buffer at given times (Fig 5.5: at 40 s).
+    pub impulses: Vec<Impulse>,
+}
+
+/// Data dropped into the buffer at once.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Impulse {
+    /// When, s.
+    pub time_s: f64,
+    /// How much, in the buffer's unit.
+    pub data: f64,
+}
+
+/// How long and how finely to simulate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Simulation {
+    /// Duration, s.
+    pub duration_s: f64,
+    /// Integration steps per controller sample: the output resolution, and when impulses and
+    /// the buffer's floor act.
+    pub substeps: usize,
+    /// Seed of the throughput noise.
+    pub seed: u64,
+    /// How the controller reads its table.
+    pub rule: Rule,
+}
+
+impl Default for Simulation {
+    fn default() -> Self {
+        Simulation {
+            duration_s: 60.0,
+            substeps: 20,
+            seed: 1,
+            rule: Rule::default(),
+        }
+    }
+}
+
+/// One instant of a simulated run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Sample {
+    /// Time, s.
+    pub time_s: f64,
+    /// Tracking error `Delta`, m.
+    pub delta_m: f64,
+    /// Speed `v`, m/s.
+    pub speed_m_s: f64,
+    /// Integral state `Delta_I`, m s.
+    pub delta_integral: f64,
+    /// Buffer `z`.
+    pub buffer: f64,
+    /// The mode in force.
+    pub mode: Mode,
+    /// The acceleration in force, m/s^2.
+    pub u: f64,
+}
+
+/// A simulated run, sampled `substeps` times per controller sample.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Trajectory {
+    /// The samples, the first at `t = 0`.
+    pub samples: Vec<Sample>,
+}
+
+impl Simulation {
+    /// Runs `controller` on `plant` from `x0 = (Delta, v, Delta_I, z)`.
+    ///
+    /// The controller acts every `tau` with zero-order hold. Between its samples the dynamics
+    /// are integrated exactly over each substep: the motion by the matrix exponential, the buffer
+    /// as `z <- max(0, z + (R_in - U) h)`, which is exact for a constant rate.
+    pub fn run(
+        &self,
+        controller: &Controller,
+        plant: &Plant,
+        x0: [f64; 4],
+    ) -> Result<Trajectory, MotionError> {
+        MotionError::check(
+            self.duration_s > 0.0 && self.duration_s.is_finite(),
+            "duration",
+            self.duration_s,
+            "a finite duration > 0 s",
+        )?;
+        MotionError::check(
+            self.substeps > 0,
+            "substeps",
+            self.substeps as f64,
+            "at least one step per sample",
+        )?;
+        MotionError::check(
+            plant.stand_noise_std >= 0.0 && plant.stand_noise_std.is_finite(),
+            "stand_noise_std",
+            plant.stand_noise_std,
+            "a finite standard deviation >= 0",
+        )?;
+        for i in &plant.impulses {
+            MotionError::check(i.time_s >= 0.0, "impulse time", i.time_s, "a time >= 0 s")?;
+            MotionError::check(
+                i.data.is_finite(),
+                "impulse data",
+                i.data,
+                "a finite amount",
+            )?;
+        }
+        let noise =
+            Normal::new(0.0, plant.stand_noise_std).map_err(|_| MotionError::InvalidParameter {
+                name: "stand_noise_std",
+                value: plant.stand_noise_std,
+                expected: "a finite standard deviation >= 0".into(),
+            })?;
+        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
+        let tau = controller.problem().tau();
+        let h = tau / self.substeps as f64;
+        let steps = Mode::BOTH.map(|m| plant.robot.discretize(m, h));
+        let samples_n = (self.duration_s / tau).ceil() as usize;
+        let mut x = State::from([x0[0], x0[1], x0[2], x0[3].max(0.0), 1.0]);
+        let mut pending: Vec<Impulse> = plant.impulses.clone();
+        pending.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+        let mut pending = pending.into_iter().peekable();
+        let mut out = Vec::with_capacity(samples_n * self.substeps + 1);
+        let record = |t: f64, x: &State, mode: Mode, u: f64| Sample {
+            time_s: t,
+            delta_m: x[0],
+            speed_m_s: x[1],
+            delta_integral: x[2],
+            buffer: x[3],
+            mode,
+            u,
+        };
+        for n in 0..samples_n {
+            let decision = controller.decide_by(self.rule, &x);
+            let throughput = match decision.mode {
+                Mode::Stand => plant.robot.stand_throughput + noise.sample(&mut rng),
+                Mode::Drive => plant.robot.drive_throughput,
+            };
+            let rate = plant.robot.inflow - throughput;
+            let (phi, gamma) = &steps[decision.mode as usize];
+            for s in 0..self.substeps {
+                let t = (n * self.substeps + s) as f64 * h;
+                while let Some(i) = pending.next_if(|i| i.time_s <= t + 0.5 * h) {
+                    x[3] = (x[3] + i.data).max(0.0);
+                }
+                out.push(record(t, &x, decision.mode, decision.u));
+                let z = (x[3] + rate * h).max(0.0);
+                x = phi * x + gamma * decision.u;
+                x[3] = z;
+            }
+        }
+        let last = out.last().map_or((Mode::Drive, 0.0), |s| (s.mode, s.u));
+        out.push(record(samples_n as f64 * tau, &x, last.0, last.1));
+        Ok(Trajectory { samples: out })
+    }
+}
+
+/// The periodic motion a run settles into.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LimitCycle {
+    /// Mean time between the starts of consecutive stops, s.
+    pub period_s: f64,
+    /// Smallest and largest of those times, s.
+    pub period_range_s: (f64, f64),
+    /// Fraction of the time standing, over whole cycles.
+    pub stop_fraction: f64,
+    /// Whole cycles measured.
+    pub cycles: usize,
+}
+
+impl Trajectory {
+    /// The limit cycle over the stops that start in `[from_s, to_s]`, if two or more do.
+    pub fn limit_cycle(&self, from_s: f64, to_s: f64) -> Option<LimitCycle> {
+        let onsets: Vec<usize> = (1..self.samples.len())
+            .filter(|&i| {
+                self.samples[i].mode == Mode::Stand
+                    && self.samples[i - 1].mode == Mode::Drive
+                    && (from_s..=to_s).contains(&self.samples[i].time_s)
+            })
+            .collect();
+        let (&first, &last) = (onsets.first()?, onsets.last()?);
+        if first == last {
+            return None;
+        }
+        let periods: Vec<f64> = onsets
+            .windows(2)
+            .map(|w| self.samples[w[1]].time_s - self.samples[w[0]].time_s)
+            .collect();
+        let span = self.samples[last].time_s - self.samples[first].time_s;
+        let standing: f64 = self.samples[first..last]
+            .windows(2)
+            .filter(|w| w[0].mode == Mode::Stand)
+            .map(|w| w[1].time_s - w[0].time_s)
+            .sum();
+        Some(LimitCycle {
+            period_s: span / periods.len() as f64,
+            period_range_s: (
+                periods.iter().copied().fold(f64::INFINITY, f64::min),
+                periods.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            ),
+            stop_fraction: standing / span,
+            cycles: periods.len(),
+        })
+    }
+
+    /// `max |Delta|` over the run, m.
+    pub fn max_abs_delta(&self) -> f64 {
+        self.samples
+            .iter()
+            .map(|s| s.delta_m.abs())
+            .fold(0.0, f64::max)
+    }
+
+    /// `max z` over the run.
+    pub fn max_buffer(&self) -> f64 {
+        self.samples.iter().map(|s| s.buffer).fold(0.0, f64::max)
+    }
+
+    /// The longest uninterrupted stop, s: a controller that stalls stands until the end.
+    pub fn longest_stop_s(&self) -> f64 {
+        let mut longest: f64 = 0.0;
+        let mut since = None;
+        for s in &self.samples {
+            match (s.mode, since) {
+                (Mode::Stand, None) => since = Some(s.time_s),
+                (Mode::Drive, Some(t0)) => {
+                    longest = longest.max(s.time_s - t0);
+                    since = None;
+                }
+                _ => {}
+            }
+        }
+        if let (Some(t0), Some(end)) = (since, self.samples.last()) {
+            longest = longest.max(end.time_s - t0);
+        }
+        longest
+    }
+}
