@@ -6,6 +6,7 @@
 
 mod channel;
 mod demo;
+mod hybrid;
 mod length;
 mod plot;
 mod radio;
@@ -34,9 +35,12 @@ enum Command {
     /// Channel-triggered stopping under a hard tracking bound (chapter 3).
     #[command(subcommand)]
     Stopping(stopping::StoppingCommand),
-    /// Time-triggered stopping with a tracking loop (chapter 4; being built).
+    /// Time-triggered stopping with a tracking loop (chapter 4).
     #[command(subcommand)]
     Timed(timed::TimedCommand),
+    /// State-triggered stopping by hybrid optimal control and relaxed DP (chapter 5).
+    #[command(subcommand)]
+    Hybrid(hybrid::HybridCommand),
     /// A short tour of what camp can do today, written to a folder.
     Demo(demo::DemoArgs),
 }
@@ -68,6 +72,7 @@ fn main() -> ExitCode {
         Command::Radio(command) => radio::run(command),
         Command::Stopping(command) => stopping::run(command),
         Command::Timed(command) => timed::run(command),
+        Command::Hybrid(command) => hybrid::run(command),
         Command::Demo(args) => demo::run(args),
     };
     match outcome {

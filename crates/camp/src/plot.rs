@@ -171,3 +171,130 @@ fn range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     let pad = if hi > lo { 0.05 * (hi - lo) } else { 0.5 };
     lo - pad..hi + pad
 }
+
+/// A grid of cells coloured by value, for a function of two variables (a control law).
+pub struct Heatmap {
+    /// The x-axis label.
+    pub x_label: String,
+    /// The y-axis label.
+    pub y_label: String,
+    /// What the colour means, with its unit.
+    pub value_label: String,
+    /// Cells `(x0, x1, y0, y1, value)`.
+    pub cells: Vec<(f64, f64, f64, f64, f64)>,
+}
+
+/// Writes a heat map: blue for the lowest value through white at zero to red for the highest.
+pub fn heatmap(path: &Path, title: &str, map: &Heatmap) -> Result<()> {
+    register_font();
+    let root = SVGBackend::new(path, (900, 700)).into_drawing_area();
+    let err = |e: DrawingAreaErrorKind<std::io::Error>| anyhow!("{e:?}");
+    root.fill(&WHITE).map_err(err)?;
+    let title = format!("{title} (colour: {})", map.value_label);
+    let root = root.titled(&title, (FONT, 20)).map_err(err)?;
+    let xs = range(map.cells.iter().flat_map(|c| [c.0, c.1]));
+    let ys = range(map.cells.iter().flat_map(|c| [c.2, c.3]));
+    let extreme = map
+        .cells
+        .iter()
+        .map(|c| c.4.abs())
+        .fold(0.0, f64::max)
+        .max(1e-12);
+    let mut chart = ChartBuilder::on(&root)
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(xs, ys)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(map.x_label.as_str())
+        .y_desc(map.y_label.as_str())
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 16))
+        .x_label_formatter(&|v| tidy(*v).to_string())
+        .y_label_formatter(&|v| tidy(*v).to_string())
+        .draw()
+        .map_err(err)?;
+    let shade = |v: f64| {
+        let f = (v / extreme).clamp(-1.0, 1.0);
+        let fade = |c: u8| (255.0 - f.abs() * (255.0 - f64::from(c))) as u8;
+        if f >= 0.0 {
+            RGBColor(fade(214), fade(39), fade(40))
+        } else {
+            RGBColor(fade(31), fade(119), fade(180))
+        }
+    };
+    chart
+        .draw_series(
+            map.cells
+                .iter()
+                .map(|c| Rectangle::new([(c.0, c.2), (c.1, c.3)], shade(c.4).filled())),
+        )
+        .map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// Writes a map of the plane: lines (a path) and markers with a vertical stem
+/// of the given height above each (the robot with its buffer, Fig 5.4).
+pub fn plane(
+    path: &Path,
+    title: &str,
+    lines: &[Series],
+    stems: &[((f64, f64), f64)],
+) -> Result<()> {
+    register_font();
+    let root = SVGBackend::new(path, (1000, 500)).into_drawing_area();
+    let err = |e: DrawingAreaErrorKind<std::io::Error>| anyhow!("{e:?}");
+    root.fill(&WHITE).map_err(err)?;
+    let root = root.titled(title, (FONT, 20)).map_err(err)?;
+    let xs = range(lines.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
+    let ys = range(
+        lines
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .chain(stems.iter().flat_map(|((_, y), h)| [*y, y + h])),
+    );
+    let mut chart = ChartBuilder::on(&root)
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(xs, ys)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("x (m)")
+        .y_desc("y (m); stems: buffer z")
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 16))
+        .x_label_formatter(&|v| tidy(*v).to_string())
+        .y_label_formatter(&|v| tidy(*v).to_string())
+        .draw()
+        .map_err(err)?;
+    for s in lines {
+        chart
+            .draw_series(LineSeries::new(
+                s.points.iter().copied(),
+                ShapeStyle::from(&s.color).stroke_width(3),
+            ))
+            .map_err(err)?;
+    }
+    let robot = PALETTE[0];
+    for &((x, y), h) in stems {
+        chart
+            .draw_series([PathElement::new(
+                [(x, y), (x, y + h)],
+                robot.stroke_width(2),
+            )])
+            .map_err(err)?;
+        chart
+            .draw_series([
+                Circle::new((x, y), 4, robot.filled()),
+                Circle::new((x, y + h), 5, robot.stroke_width(2)),
+            ])
+            .map_err(err)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}

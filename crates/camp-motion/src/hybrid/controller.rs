@@ -21,11 +21,14 @@ struct Table {
     problem: Problem,
     relaxation: Relaxation,
     iterations: usize,
+    #[serde(default)]
+    rule: Rule,
     candidates: Vec<Candidate>,
 }
 
 /// How the controller reads its table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Rule {
     /// The thesis' rule: the first mode and gain of `P* = argmin x' P x`.
     FirstMode,
@@ -57,6 +60,7 @@ impl Controller {
             problem,
             relaxation,
             iterations,
+            rule: Rule::default(),
             candidates,
         })
     }
@@ -83,13 +87,27 @@ impl Controller {
 
     /// The approximate cost-to-go `V_k(x) = min_P x' P x`.
     pub fn value(&self, x: &State) -> f64 {
-        self.candidates()[self.best(x)].cost(x)
+        self.candidates()
+            .iter()
+            .map(|c| c.cost(x))
+            .fold(f64::INFINITY, f64::min)
     }
 
-    /// The mode and input at `x` by `rule`.
-    pub fn decide_by(&self, rule: Rule, x: &State) -> Decision {
-        match rule {
-            Rule::FirstMode => self.decide(x),
+    /// The same table read by `rule`.
+    pub fn with_rule(mut self, rule: Rule) -> Self {
+        self.table.rule = rule;
+        self
+    }
+
+    /// How it reads its table.
+    pub fn rule(&self) -> Rule {
+        self.table.rule
+    }
+
+    /// The mode and input at `x`.
+    pub fn decide(&self, x: &State) -> Decision {
+        match self.rule() {
+            Rule::FirstMode => self.first_mode(x),
             Rule::Lookahead => self.look_ahead(x),
         }
     }
@@ -119,8 +137,8 @@ impl Controller {
         }
     }
 
-    /// The mode and input at `x`.
-    pub fn decide(&self, x: &State) -> Decision {
+    /// The first mode and gain of the cheapest admissible sequence.
+    fn first_mode(&self, x: &State) -> Decision {
         let index = self.best(x);
         let c = &self.candidates()[index];
         let u = match c.mode {

@@ -31,4 +31,7 @@ pub use relaxed::{
     Candidate, PruneCounts, RELAXATION_SLACK, Relaxation, RelaxationCheck, RelaxedDp, Solution,
 };
 pub use riccati::riccati_step;
-pub use simulate::{Impulse, LimitCycle, Plant, Sample, Simulation, Trajectory};
+pub use simulate::{
+    Health, Impulse, LimitCycle, MIN_PERIOD_SAMPLES, Plant, STOP_FRACTION_SLACK, Sample,
+    Simulation, Trajectory,
+};

@@ -236,16 +236,29 @@ impl RelaxedDp {
     }
 
     /// Checks the relaxation inequality (5.5) at `states`:
-    /// `min_{u,sigma} {eta V(f) + alpha_lo l} <= V <= min_{u,sigma} {eta V(f) + alpha_hi l}`.
+    /// `min_{u,sigma} {eta V(f) + alpha_lo l} <= V <= min_{u,sigma} {eta V(f) + alpha_hi l}`,
+    /// with `V` the value function of `candidates` on both sides: the fixed-point condition that
+    /// ends Algorithm 5.1.
     pub fn check(&self, candidates: &[Candidate], states: &[State]) -> RelaxationCheck {
+        self.check_step(candidates, candidates, states)
+    }
+
+    /// The same inequality with `V_k` of `current` in the middle and `V_{k-1}` of `previous`
+    /// in the lookahead: what every iteration guarantees by construction.
+    pub fn check_step(
+        &self,
+        previous: &[Candidate],
+        current: &[Candidate],
+        states: &[State],
+    ) -> RelaxationCheck {
         let value = |x: &State| {
-            candidates
+            current
                 .iter()
                 .map(|c| c.cost(x))
                 .fold(f64::INFINITY, f64::min)
         };
         let lookahead = |x: &State, alpha: f64| {
-            candidates
+            previous
                 .iter()
                 .flat_map(|c| Mode::BOTH.map(|m| self.problem.lookahead(&c.p, m, alpha, x)))
                 .fold(f64::INFINITY, f64::min)

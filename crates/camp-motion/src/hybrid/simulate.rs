@@ -3,7 +3,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use serde::Serialize;
 
-use super::{BufferRobot, Controller, Mode, Rule, State};
+use super::{BufferRobot, Candidate, Controller, Mode, Problem, Relaxation, Rule, State};
 use crate::MotionError;
 
 /// The simulated robot: its true parameters, which may differ from the controller's model,
@@ -38,8 +38,6 @@ pub struct Simulation {
     pub substeps: usize,
     /// Seed of the throughput noise.
     pub seed: u64,
-    /// How the controller reads its table.
-    pub rule: Rule,
 }
 
 impl Default for Simulation {
@@ -48,7 +46,6 @@ impl Default for Simulation {
             duration_s: 60.0,
             substeps: 20,
             seed: 1,
-            rule: Rule::default(),
         }
     }
 }
@@ -144,7 +141,7 @@ impl Simulation {
             u,
         };
         for n in 0..samples_n {
-            let decision = controller.decide_by(self.rule, &x);
+            let decision = controller.decide(&x);
             let throughput = match decision.mode {
                 Mode::Stand => plant.robot.stand_throughput + noise.sample(&mut rng),
                 Mode::Drive => plant.robot.drive_throughput,
@@ -247,5 +244,93 @@ impl Trajectory {
             longest = longest.max(end.time_s - t0);
         }
         longest
+    }
+}
+
+/// Whether a controller regulates its own nominal plant: the check `camp hybrid solve` runs
+/// before it ships a table.
+///
+/// Relaxed DP bounds the value function, not the closed loop: some iterations' tables make the
+/// robot stand for ever, crawl in one-sample stop-and-go bursts at the buffer's floor, or never
+/// stop. A healthy controller, started at rest with an empty buffer, settles within `duration`
+/// into stops no shorter than `MIN_PERIOD_SAMPLES` samples per cycle that keep the buffer level
+/// (the stop fraction balances the rates, `(R_in - U_bar) / (U_hat - U_bar)`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Health {
+    /// The cycle over the second half of the run, if any.
+    pub cycle: Option<LimitCycle>,
+    /// The stop fraction that keeps the buffer level.
+    pub balanced_stop_fraction: f64,
+    /// The longest stop, s.
+    pub longest_stop_s: f64,
+    /// `max |Delta|` over the second half, m.
+    pub max_abs_delta_m: f64,
+    /// Whether all of the above are sound.
+    pub healthy: bool,
+}
+
+/// The shortest healthy cycle, in controller samples.
+pub const MIN_PERIOD_SAMPLES: f64 = 10.0;
+/// How far the stop fraction may stray from the balanced one in a healthy cycle.
+pub const STOP_FRACTION_SLACK: f64 = 0.05;
+
+impl Health {
+    /// The controller of the latest of `tables` (the tables of iterations `1..`) that is
+    /// healthy under `rule`, with its health: the table that ships.
+    pub fn latest_healthy(
+        problem: &Problem,
+        relaxation: Relaxation,
+        rule: Rule,
+        tables: &[Vec<Candidate>],
+        duration_s: f64,
+    ) -> Result<Option<(Controller, Health)>, MotionError> {
+        for (i, table) in tables.iter().enumerate().rev() {
+            let controller =
+                Controller::new(problem.clone(), relaxation, i + 1, table.clone())?.with_rule(rule);
+            let health = Health::assess(&controller, duration_s)?;
+            if health.healthy {
+                return Ok(Some((controller, health)));
+            }
+        }
+        Ok(None)
+    }
+
+    /// Simulates `controller` on its own model for `duration_s` from rest with an empty buffer.
+    pub fn assess(controller: &Controller, duration_s: f64) -> Result<Self, MotionError> {
+        let robot = *controller.problem().robot();
+        let plant = Plant {
+            robot,
+            stand_noise_std: 0.0,
+            impulses: Vec::new(),
+        };
+        let run = Simulation {
+            duration_s,
+            substeps: 1,
+            ..Simulation::default()
+        }
+        .run(controller, &plant, [0.0; 4])?;
+        let half = duration_s / 2.0;
+        let cycle = run.limit_cycle(half, duration_s);
+        let balanced = (robot.inflow - robot.drive_throughput)
+            / (robot.stand_throughput - robot.drive_throughput);
+        let tau = controller.problem().tau();
+        let longest_stop_s = run.longest_stop_s();
+        let healthy = cycle.is_some_and(|c| {
+            c.period_range_s.0 >= MIN_PERIOD_SAMPLES * tau - 1e-9
+                && (c.stop_fraction - balanced).abs() <= STOP_FRACTION_SLACK
+        }) && longest_stop_s < half;
+        let max_abs_delta_m = run
+            .samples
+            .iter()
+            .filter(|s| s.time_s >= half)
+            .map(|s| s.delta_m.abs())
+            .fold(0.0, f64::max);
+        Ok(Health {
+            cycle,
+            balanced_stop_fraction: balanced,
+            longest_stop_s,
+            max_abs_delta_m,
+            healthy,
+        })
     }
 }

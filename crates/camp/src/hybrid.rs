@@ -1,0 +1,993 @@
+//! `camp hybrid`: state-triggered stopping by hybrid optimal control (thesis chapter 5).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::Result;
+use camp_motion::hybrid::{
+    BufferRobot, Candidate, Controller, Health, Impulse, Mode, Plant, Problem, PruneCounts,
+    PruneMethod, Pruning, Relaxation, RelaxationCheck, RelaxedDp, Rule, Simulation, SinePath,
+    State, Trajectory,
+};
+use clap::{Args, Subcommand, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use crate::plot::{Heatmap, PALETTE, Panel, Series, Style, heatmap, plane, stacked};
+use crate::{BadInput, csv_of, emit, print_json, write_output};
+
+/// Commands of chapter 5.
+#[derive(Debug, Subcommand)]
+pub enum HybridCommand {
+    /// Relaxed dynamic programming (Algorithm 5.1): the controller's lookup table, N_k per
+    /// iteration beside 2^k (Fig 5.2), a check of the relaxation (5.5) at sampled states, and a
+    /// closed-loop health check of the table shipped.
+    Solve(SolveArgs),
+    /// Simulate a controller: the limit cycle and an impulse of data (Fig 5.5), noisy stand
+    /// throughput (Fig 5.6), and the robot on a sinusoidal path in the plane (Fig 5.4).
+    Simulate(SimulateArgs),
+    /// The control law over (Delta, z) at v = 0, Delta_I = 0, with u = 0 where the robot
+    /// stands (Fig 5.3).
+    Law(LawArgs),
+    /// How the closed loop varies with the iteration and the pruning tolerance: the controller
+    /// of every iteration in a range, simulated and checked.
+    Spread(SpreadArgs),
+}
+
+/// The model and cost (L1483: k_v = 100, R = 1, Q = diag(1, 0, 1, 5, 0), tau = 0.1 s).
+#[derive(Debug, Clone, Args)]
+pub struct ModelArgs {
+    /// Braking rate k_v, 1/s.
+    #[arg(long, default_value_t = 100.0)]
+    pub k_v: f64,
+    /// Reference speed v_ref, m/s.
+    #[arg(long, default_value_t = 1.0)]
+    pub v_ref: f64,
+    /// Data inflow R_in.
+    #[arg(long, default_value_t = 2.0)]
+    pub inflow: f64,
+    /// Throughput when standing at a good spot, U_hat.
+    #[arg(long, default_value_t = 3.0)]
+    pub stand_throughput: f64,
+    /// Mean throughput while driving, U_bar.
+    #[arg(long, default_value_t = 1.0)]
+    pub drive_throughput: f64,
+    /// Controller sample time tau, s.
+    #[arg(long, default_value_t = 0.1)]
+    pub tau: f64,
+    /// Diagonal of Q over (Delta, v, Delta_I, z, 1), comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,0,1,5,0")]
+    pub q: Vec<f64>,
+    /// Input weight R.
+    #[arg(long, default_value_t = 1.0)]
+    pub r: f64,
+    /// Discount eta per sample, in (0, 1).
+    #[arg(long, default_value_t = 0.9)]
+    pub eta: f64,
+}
+
+impl ModelArgs {
+    fn problem(&self) -> Result<Problem> {
+        let robot = BufferRobot::new(
+            self.k_v,
+            self.v_ref,
+            self.inflow,
+            self.stand_throughput,
+            self.drive_throughput,
+        )?;
+        let q: [f64; 5] = self.q.as_slice().try_into().map_err(|_| {
+            BadInput(format!(
+                "--q needs 5 weights (Delta, v, Delta_I, z, 1), got {}",
+                self.q.len()
+            ))
+        })?;
+        Ok(Problem::new(robot, self.tau, q, self.r, self.eta)?)
+    }
+}
+
+/// How the pruning test is decided.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Method {
+    /// Kelley's cutting planes (pure Rust).
+    CuttingPlanes,
+    /// Clarabel's PSD cone (only in a build with `--features sdp`).
+    Sdp,
+}
+
+/// How the controller reads its table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RuleArg {
+    /// One step of value iteration through the table (robust; the default).
+    Lookahead,
+    /// The thesis' rule: first mode and gain of the cheapest kept sequence.
+    FirstMode,
+}
+
+impl From<RuleArg> for Rule {
+    fn from(r: RuleArg) -> Self {
+        match r {
+            RuleArg::Lookahead => Rule::Lookahead,
+            RuleArg::FirstMode => Rule::FirstMode,
+        }
+    }
+}
+
+/// The relaxed DP settings.
+#[derive(Debug, Clone, Args)]
+pub struct SolverArgs {
+    /// Relaxation alpha_hi (> 1).
+    #[arg(long, default_value_t = 2.0)]
+    pub alpha: f64,
+    /// Relaxation alpha_lo (in (0, 1); default 1 / alpha).
+    #[arg(long)]
+    pub alpha_lo: Option<f64>,
+    /// Iterations of relaxed DP.
+    #[arg(long, default_value_t = 100)]
+    pub iterations: usize,
+    /// Relative tolerance of the pruning test.
+    #[arg(long, default_value_t = 1e-9)]
+    pub tolerance: f64,
+    /// How the pruning test is decided.
+    #[arg(long, value_enum, default_value_t = Method::CuttingPlanes)]
+    pub method: Method,
+    /// How the controller reads its table.
+    #[arg(long, value_enum, default_value_t = RuleArg::Lookahead)]
+    pub rule: RuleArg,
+}
+
+impl SolverArgs {
+    fn relaxed_dp(&self, problem: Problem) -> Result<RelaxedDp> {
+        if self.iterations == 0 || self.iterations > 10_000 {
+            return Err(BadInput(format!(
+                "--iterations must be in 1..=10000, got {}",
+                self.iterations
+            ))
+            .into());
+        }
+        let relaxation = Relaxation::new(self.alpha_lo.unwrap_or(1.0 / self.alpha), self.alpha)?;
+        let method = match self.method {
+            Method::CuttingPlanes => PruneMethod::CuttingPlanes,
+            #[cfg(feature = "sdp")]
+            Method::Sdp => PruneMethod::Sdp,
+            #[cfg(not(feature = "sdp"))]
+            Method::Sdp => {
+                return Err(BadInput(
+                    "--method sdp needs a build with `--features sdp` (and libopenblas-dev)".into(),
+                )
+                .into());
+            }
+        };
+        let pruning = Pruning {
+            method,
+            tolerance: self.tolerance,
+            ..Pruning::default()
+        };
+        Ok(RelaxedDp::new(problem, relaxation, pruning)?)
+    }
+}
+
+/// Arguments of `camp hybrid solve`.
+#[derive(Debug, Args)]
+pub struct SolveArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub solver: SolverArgs,
+    /// States sampled to check the relaxation inequality (5.5).
+    #[arg(long, default_value_t = 2000)]
+    pub check_states: usize,
+    /// Seed of the sampled states.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Write the controller (JSON lookup table) here.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Write N_k per iteration as CSV here.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Draw N_k beside 2^k (Fig 5.2) to this SVG/PNG.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Print JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// One row of Fig 5.2.
+#[derive(Debug, Serialize)]
+struct SizeRow {
+    iteration: usize,
+    candidates: usize,
+    log10_full_enumeration: f64,
+    needed: usize,
+    dominated: usize,
+    undecided: usize,
+}
+
+#[derive(Debug, Serialize)]
+struct SolveOut {
+    iterations: usize,
+    shipped_iteration: usize,
+    candidates: usize,
+    sizes: Vec<usize>,
+    stopped_growing_at: Option<usize>,
+    undecided_tests: usize,
+    relaxation_check: RelaxationCheck,
+    health: Health,
+    elapsed_s: f64,
+}
+
+/// A closed-loop check this long decides whether a table ships.
+const HEALTH_RUN_S: f64 = 120.0;
+
+/// Relaxed DP with a progress bar, keeping every iteration's table.
+fn iterate(dp: &RelaxedDp, iterations: usize) -> (Vec<Vec<Candidate>>, Vec<PruneCounts>) {
+    let bar = ProgressBar::new(iterations as u64).with_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed}]")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let mut tables = Vec::with_capacity(iterations);
+    let solution = dp.solve(iterations, |k, candidates| {
+        bar.set_position(k as u64);
+        bar.set_message(format!("N_k = {}", candidates.len()));
+        tables.push(candidates.to_vec());
+    });
+    bar.finish_and_clear();
+    (tables, solution.counts)
+}
+
+/// The latest iteration whose controller is healthy, searching back from the last.
+fn ship(dp: &RelaxedDp, rule: Rule, tables: &[Vec<Candidate>]) -> Result<(Controller, Health)> {
+    Health::latest_healthy(dp.problem(), dp.relaxation(), rule, tables, HEALTH_RUN_S)?.ok_or_else(
+        || {
+            anyhow::anyhow!(
+                "no iteration gave a controller that settles into a regular stop-and-go cycle; \
+                 try another --tolerance, --rule or more --iterations"
+            )
+        },
+    )
+}
+
+/// The first iteration after which N_k never again exceeds its running maximum by more than
+/// 10 %: where the growth stops.
+fn stopped_growing(sizes: &[usize]) -> Option<usize> {
+    let last_max = *sizes.iter().max()?;
+    sizes
+        .iter()
+        .position(|&n| n as f64 >= 0.9 * last_max as f64)
+        .map(|i| i + 1)
+}
+
+/// States in the region the closed loop visits, with the constant 1.
+fn sample_states(n: usize, seed: u64) -> Vec<State> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..n)
+        .map(|_| {
+            State::from([
+                rng.random_range(-3.0..3.0),
+                rng.random_range(0.0..3.0),
+                rng.random_range(-3.0..3.0),
+                rng.random_range(0.0..4.0),
+                1.0,
+            ])
+        })
+        .collect()
+}
+
+fn solve(args: &SolveArgs) -> Result<()> {
+    let dp = args.solver.relaxed_dp(args.model.problem()?)?;
+    let started = Instant::now();
+    let (tables, counts) = iterate(&dp, args.solver.iterations);
+    let elapsed_s = started.elapsed().as_secs_f64();
+    let (controller, health) = ship(&dp, args.solver.rule.into(), &tables)?;
+    let relaxation_check = dp.check(
+        controller.candidates(),
+        &sample_states(args.check_states, args.seed),
+    );
+    let sizes: Vec<usize> = tables.iter().map(Vec::len).collect();
+    if let Some(path) = &args.output {
+        let text = serde_json::to_string_pretty(&controller)?;
+        write_output(Some(path), text.as_bytes())?;
+    }
+    let rows: Vec<SizeRow> = sizes
+        .iter()
+        .zip(&counts)
+        .enumerate()
+        .map(|(i, (&n, c))| SizeRow {
+            iteration: i + 1,
+            candidates: n,
+            log10_full_enumeration: (i + 1) as f64 * 2f64.log10(),
+            needed: c.needed,
+            dominated: c.dominated,
+            undecided: c.undecided,
+        })
+        .collect();
+    if let Some(path) = &args.csv {
+        write_output(Some(path), &csv_of(&rows)?)?;
+    }
+    if let Some(path) = &args.plot {
+        plot_sizes(path, &rows)?;
+    }
+    let out = SolveOut {
+        iterations: args.solver.iterations,
+        shipped_iteration: controller.iterations(),
+        candidates: controller.candidates().len(),
+        stopped_growing_at: stopped_growing(&sizes),
+        undecided_tests: counts.iter().map(|c| c.undecided).sum(),
+        sizes,
+        relaxation_check,
+        health,
+        elapsed_s,
+    };
+    if args.json {
+        return print_json(&out);
+    }
+    let cycle = out.health.cycle.map_or("none".to_string(), |c| {
+        format!(
+            "period {:.1} s, stop fraction {:.2}",
+            c.period_s, c.stop_fraction
+        )
+    });
+    emit(&format!(
+        "relaxed DP: {} iterations in {:.2} s; N_k = {} at the end, stopped growing near k = {}\n\
+         shipped: iteration {} ({} matrices, rule {:?}); closed loop: {cycle}\n\
+         relaxation (5.5) at {} states: lower ratio <= {:.4}, upper ratio >= {:.4} ({})\n",
+        out.iterations,
+        out.elapsed_s,
+        out.sizes.last().copied().unwrap_or(0),
+        out.stopped_growing_at.unwrap_or(0),
+        out.shipped_iteration,
+        out.candidates,
+        controller.rule(),
+        out.relaxation_check.states,
+        out.relaxation_check.lower_worst,
+        out.relaxation_check.upper_worst,
+        if out.relaxation_check.holds() {
+            "holds"
+        } else {
+            "violated"
+        },
+    ))
+}
+
+fn plot_sizes(path: &Path, rows: &[SizeRow]) -> Result<()> {
+    let n: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r.iteration as f64, (r.candidates as f64).log10()))
+        .collect();
+    let m: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r.iteration as f64, r.log10_full_enumeration))
+        .collect();
+    stacked(
+        path,
+        "Fig 5.2: matrices kept by relaxed DP (alpha = 2, eta = 0.9)",
+        "iteration k",
+        &[Panel {
+            y_label: "log10 of the count".into(),
+            series: vec![
+                Series {
+                    label: "N_k (kept)".into(),
+                    points: n,
+                    color: PALETTE[0],
+                    style: Style::Line,
+                },
+                Series {
+                    label: "M_k = 2^k (all switching sequences)".into(),
+                    points: m,
+                    color: PALETTE[2],
+                    style: Style::Dashed,
+                },
+            ],
+        }],
+    )
+}
+
+/// Where a controller comes from.
+#[derive(Debug, Clone, Args)]
+pub struct ControllerArgs {
+    /// A controller written by `camp hybrid solve -o` (default: solve with its defaults first,
+    /// about ten seconds).
+    #[arg(long)]
+    pub controller: Option<PathBuf>,
+    /// Read the table by this rule instead of the file's.
+    #[arg(long, value_enum)]
+    pub rule: Option<RuleArg>,
+}
+
+impl ControllerArgs {
+    fn load(&self) -> Result<Controller> {
+        let controller = match &self.controller {
+            Some(path) => load_controller(path)?,
+            None => {
+                let solver = SolverArgs {
+                    alpha: 2.0,
+                    alpha_lo: None,
+                    iterations: 100,
+                    tolerance: Pruning::default().tolerance,
+                    method: Method::CuttingPlanes,
+                    rule: RuleArg::Lookahead,
+                };
+                let model = ModelArgs {
+                    k_v: 100.0,
+                    v_ref: 1.0,
+                    inflow: 2.0,
+                    stand_throughput: 3.0,
+                    drive_throughput: 1.0,
+                    tau: 0.1,
+                    q: vec![1.0, 0.0, 1.0, 5.0, 0.0],
+                    r: 1.0,
+                    eta: 0.9,
+                };
+                let dp = solver.relaxed_dp(model.problem()?)?;
+                let (tables, _) = iterate(&dp, solver.iterations);
+                ship(&dp, solver.rule.into(), &tables)?.0
+            }
+        };
+        Ok(match self.rule {
+            Some(rule) => controller.with_rule(rule.into()),
+            None => controller,
+        })
+    }
+}
+
+/// Reads and checks a controller file.
+pub fn load_controller(path: &Path) -> Result<Controller> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| BadInput(format!("{}: cannot read: {e}", path.display())))?;
+    serde_json::from_str(&text)
+        .map_err(|e| BadInput(format!("{}: not a camp controller: {e}", path.display())).into())
+}
+
+/// Arguments of `camp hybrid simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub source: ControllerArgs,
+    /// Duration, s.
+    #[arg(long, default_value_t = 60.0)]
+    pub duration: f64,
+    /// Integration steps per controller sample.
+    #[arg(long, default_value_t = 20)]
+    pub substeps: usize,
+    /// Data added to the buffer at a time, as TIME:DATA (repeatable; Fig 5.5: 40:5).
+    #[arg(long, value_parser = parse_impulse)]
+    pub impulse: Vec<Impulse>,
+    /// Std of white Gaussian noise on U_hat, drawn every sample (Fig 5.6: 2).
+    #[arg(long, default_value_t = 0.0)]
+    pub stand_noise_std: f64,
+    /// Seed of the noise.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Initial (Delta, v, Delta_I, z).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_negative_numbers = true,
+        default_value = "0,0,0,0"
+    )]
+    pub x0: Vec<f64>,
+    /// Measure the limit cycle from this time, s (until the first impulse or the end).
+    #[arg(long, default_value_t = 20.0)]
+    pub settle: f64,
+    /// Sinusoidal reference path in the plane for Fig 5.4, as AMPLITUDE,WAVELENGTH in m.
+    #[arg(long, value_delimiter = ',', num_args = 2)]
+    pub sine: Option<Vec<f64>>,
+    /// Write the samples as CSV here.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Draw Delta(t) and z(t) (Figs 5.5, 5.6) to this SVG/PNG.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Draw the robot and its buffer on the sinusoidal path (Fig 5.4) to this SVG.
+    #[arg(long)]
+    pub path_plot: Option<PathBuf>,
+    /// Print JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn parse_impulse(text: &str) -> Result<Impulse, String> {
+    let (t, d) = text
+        .split_once(':')
+        .ok_or_else(|| format!("expected TIME:DATA, got '{text}'"))?;
+    let number = |s: &str| {
+        s.trim()
+            .parse::<f64>()
+            .map_err(|_| format!("'{s}' in '{text}' is not a number"))
+    };
+    Ok(Impulse {
+        time_s: number(t)?,
+        data: number(d)?,
+    })
+}
+
+#[derive(Debug, Serialize)]
+struct SimulateOut {
+    period_s: Option<f64>,
+    stop_fraction: Option<f64>,
+    cycles: usize,
+    period_range_s: Option<(f64, f64)>,
+    max_abs_delta_m: f64,
+    max_buffer: f64,
+    longest_stop_s: f64,
+    controller_iterations: usize,
+    rule: Rule,
+}
+
+#[derive(Debug, Serialize)]
+struct SampleRow {
+    time_s: f64,
+    delta_m: f64,
+    speed_m_s: f64,
+    delta_integral: f64,
+    buffer: f64,
+    mode: Mode,
+    u: f64,
+    x_m: Option<f64>,
+    y_m: Option<f64>,
+}
+
+fn simulate(args: &SimulateArgs) -> Result<()> {
+    let x0: [f64; 4] = args.x0.as_slice().try_into().map_err(|_| {
+        BadInput(format!(
+            "--x0 needs 4 values (Delta, v, Delta_I, z), got {}",
+            args.x0.len()
+        ))
+    })?;
+    let path = match &args.sine {
+        Some(s) if !(s[0].is_finite() && s[1] > 0.0 && s[1].is_finite()) => {
+            return Err(BadInput(format!(
+                "--sine needs a finite amplitude and a wavelength > 0 m, got {s:?}"
+            ))
+            .into());
+        }
+        Some(s) => Some((s[0], s[1])),
+        None => args.path_plot.as_ref().map(|_| (2.0, 20.0)),
+    };
+    let controller = args.source.load()?;
+    let plant = Plant {
+        robot: *controller.problem().robot(),
+        stand_noise_std: args.stand_noise_std,
+        impulses: args.impulse.clone(),
+    };
+    let run = Simulation {
+        duration_s: args.duration,
+        substeps: args.substeps,
+        seed: args.seed,
+    }
+    .run(&controller, &plant, x0)?;
+    let until = args
+        .impulse
+        .iter()
+        .map(|i| i.time_s)
+        .fold(args.duration, f64::min);
+    let cycle = run.limit_cycle(args.settle, until);
+    let v_ref = controller.problem().robot().v_ref;
+    let sine = path.map(|(a, w)| {
+        let extent = (v_ref * args.duration + run.max_abs_delta() + w).max(w);
+        SinePath::new(a, w, extent)
+    });
+    let rows: Vec<SampleRow> = run
+        .samples
+        .iter()
+        .map(|s| {
+            let xy = sine.as_ref().map(|p| p.at(v_ref * s.time_s + s.delta_m));
+            SampleRow {
+                time_s: s.time_s,
+                delta_m: s.delta_m,
+                speed_m_s: s.speed_m_s,
+                delta_integral: s.delta_integral,
+                buffer: s.buffer,
+                mode: s.mode,
+                u: s.u,
+                x_m: xy.map(|p| p[0]),
+                y_m: xy.map(|p| p[1]),
+            }
+        })
+        .collect();
+    write_output_if(args.output.as_deref(), &csv_of(&rows)?)?;
+    if let Some(p) = &args.plot {
+        plot_run(p, &run, &args.impulse, args.stand_noise_std)?;
+    }
+    if let (Some(p), Some(sine)) = (&args.path_plot, &sine) {
+        plot_plane(p, &rows, sine, controller.problem().tau())?;
+    }
+    let out = SimulateOut {
+        period_s: cycle.map(|c| c.period_s),
+        stop_fraction: cycle.map(|c| c.stop_fraction),
+        cycles: cycle.map_or(0, |c| c.cycles),
+        period_range_s: cycle.map(|c| c.period_range_s),
+        max_abs_delta_m: run.max_abs_delta(),
+        max_buffer: run.max_buffer(),
+        longest_stop_s: run.longest_stop_s(),
+        controller_iterations: controller.iterations(),
+        rule: controller.rule(),
+    };
+    if args.json {
+        return print_json(&out);
+    }
+    {
+        emit(&format!(
+            "limit cycle: {}; max |Delta| {:.2} m, max buffer {:.2}, longest stop {:.1} s\n",
+            cycle.map_or("none".into(), |c| format!(
+                "period {:.2} s ({} cycles), stop fraction {:.3}",
+                c.period_s, c.cycles, c.stop_fraction
+            )),
+            out.max_abs_delta_m,
+            out.max_buffer,
+            out.longest_stop_s
+        ))?;
+    }
+    Ok(())
+}
+
+/// Writes to a file when one is given.
+fn write_output_if(path: Option<&Path>, bytes: &[u8]) -> Result<()> {
+    match path {
+        Some(p) => write_output(Some(p), bytes),
+        None => Ok(()),
+    }
+}
+
+fn plot_run(path: &Path, run: &Trajectory, impulses: &[Impulse], noise: f64) -> Result<()> {
+    let delta: Vec<(f64, f64)> = run.samples.iter().map(|s| (s.time_s, s.delta_m)).collect();
+    let buffer: Vec<(f64, f64)> = run.samples.iter().map(|s| (s.time_s, s.buffer)).collect();
+    let title = if noise > 0.0 {
+        format!("Fig 5.6: noise of std {noise} on U_hat")
+    } else if impulses.is_empty() {
+        "Fig 5.5: the limit cycle".to_string()
+    } else {
+        "Fig 5.5: the limit cycle and an impulse of data".to_string()
+    };
+    stacked(
+        path,
+        &title,
+        "time (s)",
+        &[
+            Panel {
+                y_label: "Delta (m)".into(),
+                series: vec![Series {
+                    label: "Delta(t)".into(),
+                    points: delta,
+                    color: PALETTE[0],
+                    style: Style::Line,
+                }],
+            },
+            Panel {
+                y_label: "buffer z".into(),
+                series: vec![Series {
+                    label: "z(t)".into(),
+                    points: buffer,
+                    color: PALETTE[2],
+                    style: Style::Dashed,
+                }],
+            },
+        ],
+    )
+}
+
+fn plot_plane(path: &Path, rows: &[SampleRow], sine: &SinePath, tau: f64) -> Result<()> {
+    let end = rows.iter().filter_map(|r| r.x_m).fold(0.0, f64::max);
+    let reference: Vec<(f64, f64)> = (0..=2000)
+        .map(|i| {
+            let p = sine.at(sine.length() * f64::from(i) / 2000.0);
+            (p[0], p[1])
+        })
+        .filter(|p| p.0 <= end + 1.0)
+        .collect();
+    // One marker a second.
+    let stems: Vec<((f64, f64), f64)> = rows
+        .iter()
+        .filter(|r| (r.time_s - r.time_s.round()).abs() < 0.25 * tau)
+        .filter_map(|r| Some(((r.x_m?, r.y_m?), r.buffer)))
+        .collect();
+    plane(
+        path,
+        "Fig 5.4: the robot on its path, sampled every second; stems show the buffer",
+        &[Series {
+            label: "reference path".into(),
+            points: reference,
+            color: RGB_GREY,
+            style: Style::Line,
+        }],
+        &dedup_times(stems),
+    )
+}
+
+const RGB_GREY: plotters::style::RGBColor = plotters::style::RGBColor(120, 120, 120);
+
+/// The samples between controller steps repeat the same point: keep one per position.
+fn dedup_times(mut stems: Vec<((f64, f64), f64)>) -> Vec<((f64, f64), f64)> {
+    stems.dedup_by(|a, b| a.0 == b.0);
+    stems
+}
+
+/// Arguments of `camp hybrid law`.
+#[derive(Debug, Args)]
+pub struct LawArgs {
+    #[command(flatten)]
+    pub source: ControllerArgs,
+    /// Range of Delta, m, as LOW,HIGH.
+    #[arg(long, value_delimiter = ',', num_args = 2, allow_negative_numbers = true, default_values_t = [-3.0, 3.0])]
+    pub delta: Vec<f64>,
+    /// Range of the buffer z, as LOW,HIGH.
+    #[arg(long, value_delimiter = ',', num_args = 2, allow_negative_numbers = true, default_values_t = [0.0, 4.0])]
+    pub buffer: Vec<f64>,
+    /// Grid points per axis.
+    #[arg(long, default_value_t = 121)]
+    pub resolution: usize,
+    /// Write the grid as CSV here (default: stdout, unless --plot or --json).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Draw the law (Fig 5.3) to this SVG.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Print a summary as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct LawRow {
+    delta_m: f64,
+    buffer: f64,
+    mode: Mode,
+    u_m_s2: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct LawOut {
+    points: usize,
+    stand_fraction: f64,
+    u_min: f64,
+    u_max: f64,
+}
+
+fn law(args: &LawArgs) -> Result<()> {
+    let (d, z) = (
+        (args.delta[0], args.delta[1]),
+        (args.buffer[0], args.buffer[1]),
+    );
+    if !(d.0 < d.1 && z.0 < z.1 && d.0.is_finite() && d.1.is_finite() && z.1.is_finite()) {
+        return Err(BadInput(format!(
+            "--delta and --buffer need finite LOW < HIGH, got {:?} and {:?}",
+            args.delta, args.buffer
+        ))
+        .into());
+    }
+    if !(2..=2000).contains(&args.resolution) {
+        return Err(BadInput(format!(
+            "--resolution must be in 2..=2000, got {}",
+            args.resolution
+        ))
+        .into());
+    }
+    let controller = args.source.load()?;
+    let n = args.resolution;
+    let at = |(lo, hi): (f64, f64), i: usize| lo + (hi - lo) * i as f64 / (n - 1) as f64;
+    let mut rows = Vec::with_capacity(n * n);
+    for i in 0..n {
+        for j in 0..n {
+            let (delta, buffer) = (at(d, i), at(z, j));
+            let decision = controller.decide(&State::from([delta, 0.0, 0.0, buffer, 1.0]));
+            rows.push(LawRow {
+                delta_m: delta,
+                buffer,
+                mode: decision.mode,
+                u_m_s2: decision.u,
+            });
+        }
+    }
+    if let Some(path) = &args.plot {
+        let (hx, hz) = (
+            (d.1 - d.0) / (2 * (n - 1)) as f64,
+            (z.1 - z.0) / (2 * (n - 1)) as f64,
+        );
+        let cells = rows
+            .iter()
+            .map(|r| {
+                (
+                    r.delta_m - hx,
+                    r.delta_m + hx,
+                    r.buffer - hz,
+                    r.buffer + hz,
+                    r.u_m_s2,
+                )
+            })
+            .collect();
+        heatmap(
+            path,
+            "Fig 5.3: the control law at v = 0, Delta_I = 0 (white: stand)",
+            &Heatmap {
+                x_label: "Delta (m)".into(),
+                y_label: "buffer z".into(),
+                value_label: "u, m/s^2; red accelerates".into(),
+                cells,
+            },
+        )?;
+    }
+    if args.output.is_some() || (args.plot.is_none() && !args.json) {
+        write_output(args.output.as_deref(), &csv_of(&rows)?)?;
+    }
+    if args.json {
+        let us = rows.iter().map(|r| r.u_m_s2);
+        print_json(&LawOut {
+            points: rows.len(),
+            stand_fraction: rows.iter().filter(|r| r.mode == Mode::Stand).count() as f64
+                / rows.len() as f64,
+            u_min: us.clone().fold(f64::INFINITY, f64::min),
+            u_max: us.fold(f64::NEG_INFINITY, f64::max),
+        })?;
+    }
+    Ok(())
+}
+
+/// Arguments of `camp hybrid spread`.
+#[derive(Debug, Args)]
+pub struct SpreadArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Relaxation alpha_hi (alpha_lo = 1 / alpha).
+    #[arg(long, default_value_t = 2.0)]
+    pub alpha: f64,
+    /// First iteration whose controller is simulated.
+    #[arg(long, default_value_t = 60)]
+    pub from: usize,
+    /// Last iteration.
+    #[arg(long, default_value_t = 100)]
+    pub to: usize,
+    /// Pruning tolerances, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "1e-6,1e-9,1e-12")]
+    pub tolerances: Vec<f64>,
+    /// Write every (tolerance, iteration, rule) as CSV here.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Print JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct SpreadRow {
+    tolerance: f64,
+    iteration: usize,
+    candidates: usize,
+    rule: Rule,
+    healthy: bool,
+    period_s: Option<f64>,
+    stop_fraction: Option<f64>,
+    longest_stop_s: f64,
+    max_abs_delta_m: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct SpreadSummary {
+    tolerance: f64,
+    rule: Rule,
+    controllers: usize,
+    healthy: usize,
+    healthy_period_range_s: Option<(f64, f64)>,
+}
+
+fn spread(args: &SpreadArgs) -> Result<()> {
+    if args.from == 0 || args.from > args.to || args.to > 10_000 {
+        return Err(BadInput(format!(
+            "--from and --to need 1 <= from <= to <= 10000, got {} and {}",
+            args.from, args.to
+        ))
+        .into());
+    }
+    let problem = args.model.problem()?;
+    let mut rows = Vec::new();
+    for &tolerance in &args.tolerances {
+        let solver = SolverArgs {
+            alpha: args.alpha,
+            alpha_lo: None,
+            iterations: args.to,
+            tolerance,
+            method: Method::CuttingPlanes,
+            rule: RuleArg::Lookahead,
+        };
+        let dp = solver.relaxed_dp(problem.clone())?;
+        let (tables, _) = iterate(&dp, args.to);
+        for (i, table) in tables.iter().enumerate().skip(args.from - 1) {
+            for rule in [Rule::Lookahead, Rule::FirstMode] {
+                let c = Controller::new(problem.clone(), dp.relaxation(), i + 1, table.clone())?
+                    .with_rule(rule);
+                let h = Health::assess(&c, HEALTH_RUN_S)?;
+                rows.push(SpreadRow {
+                    tolerance,
+                    iteration: i + 1,
+                    candidates: table.len(),
+                    rule,
+                    healthy: h.healthy,
+                    period_s: h.cycle.map(|c| c.period_s),
+                    stop_fraction: h.cycle.map(|c| c.stop_fraction),
+                    longest_stop_s: h.longest_stop_s,
+                    max_abs_delta_m: h.max_abs_delta_m,
+                });
+            }
+        }
+    }
+    if let Some(path) = &args.output {
+        write_output(Some(path), &csv_of(&rows)?)?;
+    }
+    let mut summary = Vec::new();
+    for &tolerance in &args.tolerances {
+        for rule in [Rule::Lookahead, Rule::FirstMode] {
+            let mine: Vec<&SpreadRow> = rows
+                .iter()
+                .filter(|r| r.tolerance == tolerance && r.rule == rule)
+                .collect();
+            let periods: Vec<f64> = mine
+                .iter()
+                .filter(|r| r.healthy)
+                .filter_map(|r| r.period_s)
+                .collect();
+            summary.push(SpreadSummary {
+                tolerance,
+                rule,
+                controllers: mine.len(),
+                healthy: mine.iter().filter(|r| r.healthy).count(),
+                healthy_period_range_s: (!periods.is_empty()).then(|| {
+                    (
+                        periods.iter().copied().fold(f64::INFINITY, f64::min),
+                        periods.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                    )
+                }),
+            });
+        }
+    }
+    if args.json {
+        return print_json(&summary);
+    }
+    let mut text = String::from("tolerance  rule        healthy  period of the healthy (s)\n");
+    for s in &summary {
+        text += &format!(
+            "{:<10} {:<11} {:>3}/{:<3}  {}\n",
+            s.tolerance,
+            format!("{:?}", s.rule),
+            s.healthy,
+            s.controllers,
+            s.healthy_period_range_s
+                .map_or("-".into(), |(a, b)| format!("{a:.1} - {b:.1}"))
+        );
+    }
+    emit(&text)
+}
+
+/// Runs a `camp hybrid` command.
+pub fn run(command: &HybridCommand) -> Result<()> {
+    match command {
+        HybridCommand::Solve(args) => solve(args),
+        HybridCommand::Simulate(args) => simulate(args),
+        HybridCommand::Law(args) => law(args),
+        HybridCommand::Spread(args) => spread(args),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn impulses_parse_and_bad_ones_are_explained() {
+        assert_eq!(
+            parse_impulse("40:5").unwrap(),
+            Impulse {
+                time_s: 40.0,
+                data: 5.0
+            }
+        );
+        assert!(parse_impulse("40").unwrap_err().contains("TIME:DATA"));
+        assert!(parse_impulse("x:5").unwrap_err().contains("not a number"));
+    }
+
+    #[test]
+    fn growth_stops_where_the_sizes_reach_their_plateau() {
+        assert_eq!(stopped_growing(&[1, 2, 4, 8, 95, 100, 97, 99]), Some(5));
+    }
+}
