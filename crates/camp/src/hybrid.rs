@@ -473,7 +473,7 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 20.0)]
     pub settle: f64,
     /// Sinusoidal reference path in the plane for Fig 5.4, as AMPLITUDE,WAVELENGTH in m.
-    #[arg(long, value_delimiter = ',', num_args = 2)]
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub sine: Option<Vec<f64>>,
     /// Write the samples as CSV here.
     #[arg(short, long)]
@@ -538,7 +538,7 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
         ))
     })?;
     let path = match &args.sine {
-        Some(s) if !(s[0].is_finite() && s[1] > 0.0 && s[1].is_finite()) => {
+        Some(s) if !(s.len() == 2 && s[0].is_finite() && s[1] > 0.0 && s[1].is_finite()) => {
             return Err(BadInput(format!(
                 "--sine needs a finite amplitude and a wavelength > 0 m, got {s:?}"
             ))
@@ -593,7 +593,7 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
         plot_run(p, &run, &args.impulse, args.stand_noise_std)?;
     }
     if let (Some(p), Some(sine)) = (&args.path_plot, &sine) {
-        plot_plane(p, &rows, sine, controller.problem().tau())?;
+        plot_plane(p, &rows, sine)?;
     }
     let out = SimulateOut {
         period_s: cycle.map(|c| c.period_s),
@@ -669,7 +669,7 @@ fn plot_run(path: &Path, run: &Trajectory, impulses: &[Impulse], noise: f64) -> 
     )
 }
 
-fn plot_plane(path: &Path, rows: &[SampleRow], sine: &SinePath, tau: f64) -> Result<()> {
+fn plot_plane(path: &Path, rows: &[SampleRow], sine: &SinePath) -> Result<()> {
     let end = rows.iter().filter_map(|r| r.x_m).fold(0.0, f64::max);
     let reference: Vec<(f64, f64)> = (0..=2000)
         .map(|i| {
@@ -678,10 +678,17 @@ fn plot_plane(path: &Path, rows: &[SampleRow], sine: &SinePath, tau: f64) -> Res
         })
         .filter(|p| p.0 <= end + 1.0)
         .collect();
-    // One marker a second.
+    // One marker a second: the first sample at or after each whole second.
+    let mut next = 0.0;
     let stems: Vec<((f64, f64), f64)> = rows
         .iter()
-        .filter(|r| (r.time_s - r.time_s.round()).abs() < 0.25 * tau)
+        .filter(|r| {
+            let due = r.time_s >= next - 1e-9;
+            if due {
+                next = r.time_s.floor() + 1.0;
+            }
+            due
+        })
         .filter_map(|r| Some(((r.x_m?, r.y_m?), r.buffer)))
         .collect();
     plane(
@@ -693,17 +700,11 @@ fn plot_plane(path: &Path, rows: &[SampleRow], sine: &SinePath, tau: f64) -> Res
             color: RGB_GREY,
             style: Style::Line,
         }],
-        &dedup_times(stems),
+        &stems,
     )
 }
 
 const RGB_GREY: plotters::style::RGBColor = plotters::style::RGBColor(120, 120, 120);
-
-/// The samples between controller steps repeat the same point: keep one per position.
-fn dedup_times(mut stems: Vec<((f64, f64), f64)>) -> Vec<((f64, f64), f64)> {
-    stems.dedup_by(|a, b| a.0 == b.0);
-    stems
-}
 
 /// Arguments of `camp hybrid law`.
 #[derive(Debug, Args)]
@@ -711,10 +712,10 @@ pub struct LawArgs {
     #[command(flatten)]
     pub source: ControllerArgs,
     /// Range of Delta, m, as LOW,HIGH.
-    #[arg(long, value_delimiter = ',', num_args = 2, allow_negative_numbers = true, default_values_t = [-3.0, 3.0])]
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, default_values_t = [-10.0, 10.0])]
     pub delta: Vec<f64>,
     /// Range of the buffer z, as LOW,HIGH.
-    #[arg(long, value_delimiter = ',', num_args = 2, allow_negative_numbers = true, default_values_t = [0.0, 4.0])]
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, default_values_t = [0.0, 10.0])]
     pub buffer: Vec<f64>,
     /// Grid points per axis.
     #[arg(long, default_value_t = 121)]
@@ -794,13 +795,13 @@ fn law(args: &LawArgs) -> Result<()> {
                     r.delta_m + hx,
                     r.buffer - hz,
                     r.buffer + hz,
-                    r.u_m_s2,
+                    (r.mode == Mode::Drive).then_some(r.u_m_s2),
                 )
             })
             .collect();
         heatmap(
             path,
-            "Fig 5.3: the control law at v = 0, Delta_I = 0 (white: stand)",
+            "Fig 5.3: the control law at v = 0, Delta_I = 0 (grey: stand)",
             &Heatmap {
                 x_label: "Delta (m)".into(),
                 y_label: "buffer z".into(),
@@ -947,7 +948,7 @@ fn spread(args: &SpreadArgs) -> Result<()> {
     let mut text = String::from("tolerance  rule        healthy  period of the healthy (s)\n");
     for s in &summary {
         text += &format!(
-            "{:<10} {:<11} {:>3}/{:<3}  {}\n",
+            "{:<10e} {:<11} {:>3}/{:<3}  {}\n",
             s.tolerance,
             format!("{:?}", s.rule),
             s.healthy,

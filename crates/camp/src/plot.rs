@@ -180,11 +180,12 @@ pub struct Heatmap {
     pub y_label: String,
     /// What the colour means, with its unit.
     pub value_label: String,
-    /// Cells `(x0, x1, y0, y1, value)`.
-    pub cells: Vec<(f64, f64, f64, f64, f64)>,
+    /// Cells `(x0, x1, y0, y1, value)`; `None` is drawn grey (no value: the robot stands).
+    pub cells: Vec<(f64, f64, f64, f64, Option<f64>)>,
 }
 
-/// Writes a heat map: blue for the lowest value through white at zero to red for the highest.
+/// Writes a heat map: blue for the lowest value through white at zero to red for the highest,
+/// grey where there is no value.
 pub fn heatmap(path: &Path, title: &str, map: &Heatmap) -> Result<()> {
     register_font();
     let root = SVGBackend::new(path, (900, 700)).into_drawing_area();
@@ -197,7 +198,7 @@ pub fn heatmap(path: &Path, title: &str, map: &Heatmap) -> Result<()> {
     let extreme = map
         .cells
         .iter()
-        .map(|c| c.4.abs())
+        .filter_map(|c| c.4.map(f64::abs))
         .fold(0.0, f64::max)
         .max(1e-12);
     let mut chart = ChartBuilder::on(&root)
@@ -216,7 +217,10 @@ pub fn heatmap(path: &Path, title: &str, map: &Heatmap) -> Result<()> {
         .y_label_formatter(&|v| tidy(*v).to_string())
         .draw()
         .map_err(err)?;
-    let shade = |v: f64| {
+    let shade = |v: Option<f64>| {
+        let Some(v) = v else {
+            return RGBColor(200, 200, 200);
+        };
         let f = (v / extreme).clamp(-1.0, 1.0);
         let fade = |c: u8| (255.0 - f.abs() * (255.0 - f64::from(c))) as u8;
         if f >= 0.0 {

@@ -1,0 +1,111 @@
+//! `camp hybrid`: the documented JSON, the files it writes, and clear refusals.
+
+mod common;
+
+use common::{assert_bad_input, camp, json};
+
+#[test]
+fn solve_writes_a_controller_that_simulate_and_law_read() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let solved = json(&camp(
+        &[
+            "hybrid",
+            "solve",
+            "--iterations",
+            "30",
+            "-o",
+            "c.json",
+            "--csv",
+            "n.csv",
+            "--plot",
+            "n.svg",
+            "--json",
+        ],
+        dir.path(),
+    ));
+    let sizes = solved["sizes"].as_array().expect("sizes");
+    assert_eq!(sizes.len(), 30);
+    assert_eq!(sizes[0], 1);
+    assert!(solved["health"]["healthy"].as_bool().expect("health"));
+    for file in ["c.json", "n.csv", "n.svg"] {
+        assert!(dir.path().join(file).exists(), "{file}");
+    }
+    let run = json(&camp(
+        &[
+            "hybrid",
+            "simulate",
+            "--controller",
+            "c.json",
+            "--impulse",
+            "40:5",
+            "-o",
+            "run.csv",
+            "--plot",
+            "run.svg",
+            "--path-plot",
+            "plane.svg",
+            "--json",
+        ],
+        dir.path(),
+    ));
+    for field in ["period_s", "stop_fraction", "max_abs_delta_m", "max_buffer"] {
+        assert!(run[field].is_number(), "{field}: {run}");
+    }
+    assert!(
+        run["max_buffer"].as_f64().expect("a buffer") >= 5.0,
+        "the impulse arrived"
+    );
+    let csv = std::fs::read_to_string(dir.path().join("run.csv")).expect("the samples");
+    assert!(csv.starts_with("time_s,delta_m,speed_m_s,delta_integral,buffer,mode,u,x_m,y_m"));
+    let law = json(&camp(
+        &[
+            "hybrid",
+            "law",
+            "--controller",
+            "c.json",
+            "--resolution",
+            "21",
+            "--plot",
+            "law.svg",
+            "--json",
+        ],
+        dir.path(),
+    ));
+    assert_eq!(law["points"], 441);
+    let stand = law["stand_fraction"].as_f64().expect("a fraction");
+    assert!(
+        stand > 0.0 && stand < 1.0,
+        "the law both stands and drives: {law}"
+    );
+}
+
+#[test]
+fn bad_settings_and_files_exit_2_with_a_reason() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    std::fs::write(dir.path().join("broken.json"), "{\"problem\": 1}").expect("a file");
+    std::fs::write(dir.path().join("text.json"), "not json").expect("a file");
+    assert_bad_input(
+        dir.path(),
+        &[
+            (&["hybrid", "solve", "--alpha", "1"], "alpha_hi = 1"),
+            (&["hybrid", "solve", "--eta", "1.5"], "eta = 1.5"),
+            (&["hybrid", "solve", "--tau", "0"], "tau = 0"),
+            (&["hybrid", "solve", "--q", "1,2"], "--q needs 5 weights"),
+            (&["hybrid", "solve", "--iterations", "0"], "--iterations"),
+            (
+                &["hybrid", "simulate", "--controller", "broken.json"],
+                "broken.json: not a camp controller",
+            ),
+            (
+                &["hybrid", "simulate", "--controller", "text.json"],
+                "text.json: not a camp controller",
+            ),
+            (
+                &["hybrid", "simulate", "--controller", "missing.json"],
+                "missing.json: cannot read",
+            ),
+            (&["hybrid", "simulate", "--impulse", "40"], "TIME:DATA"),
+            (&["hybrid", "law", "--delta", "3,-3"], "LOW < HIGH"),
+        ],
+    );
+}
