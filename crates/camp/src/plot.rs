@@ -6,6 +6,7 @@ use std::sync::Once;
 
 use anyhow::{Context, Result, anyhow};
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 const FONT: &str = "sans-serif";
@@ -107,22 +108,7 @@ where
                 .iter()
                 .flat_map(|s| s.points.iter().map(|p| p.1)),
         );
-        let mut chart = ChartBuilder::on(&area)
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(x_range.clone(), y_range)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc(x_label)
-            .y_desc(panel.y_label.as_str())
-            .label_style((FONT, 14))
-            .x_label_formatter(&|v| tidy(*v).to_string())
-            .y_label_formatter(&|v| tidy(*v).to_string())
-            .axis_desc_style((FONT, 16))
-            .draw()
-            .map_err(err)?;
+        let mut chart = axes(&area, x_range.clone(), y_range, x_label, &panel.y_label)?;
         for s in &panel.series {
             let style = ShapeStyle::from(&s.color).stroke_width(2);
             let points = s.points.iter().copied();
@@ -149,6 +135,37 @@ where
     }
     root.present().map_err(err)?;
     Ok(())
+}
+
+/// A chart on `area` with the house style: labelled axes with tidy ticks.
+fn axes<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    xs: std::ops::Range<f64>,
+    ys: std::ops::Range<f64>,
+    x_label: &str,
+    y_label: &str,
+) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
+    let mut chart = ChartBuilder::on(area)
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(xs, ys)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style((FONT, 14))
+        .x_label_formatter(&|v| tidy(*v).to_string())
+        .y_label_formatter(&|v| tidy(*v).to_string())
+        .axis_desc_style((FONT, 16))
+        .draw()
+        .map_err(err)?;
+    Ok(chart)
 }
 
 /// A tick value rounded to 6 significant digits, with negative zero made positive (`+ 0.0`).
@@ -201,22 +218,7 @@ pub fn heatmap(path: &Path, title: &str, map: &Heatmap) -> Result<()> {
         .filter_map(|c| c.4.map(f64::abs))
         .fold(0.0, f64::max)
         .max(1e-12);
-    let mut chart = ChartBuilder::on(&root)
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(xs, ys)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(map.x_label.as_str())
-        .y_desc(map.y_label.as_str())
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 16))
-        .x_label_formatter(&|v| tidy(*v).to_string())
-        .y_label_formatter(&|v| tidy(*v).to_string())
-        .draw()
-        .map_err(err)?;
+    let mut chart = axes(&root, xs, ys, &map.x_label, &map.y_label)?;
     let shade = |v: Option<f64>| {
         let Some(v) = v else {
             return RGBColor(200, 200, 200);
@@ -260,22 +262,7 @@ pub fn plane(
             .flat_map(|s| s.points.iter().map(|p| p.1))
             .chain(stems.iter().flat_map(|((_, y), h)| [*y, y + h])),
     );
-    let mut chart = ChartBuilder::on(&root)
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(xs, ys)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("x (m)")
-        .y_desc("y (m); stems: buffer z")
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 16))
-        .x_label_formatter(&|v| tidy(*v).to_string())
-        .y_label_formatter(&|v| tidy(*v).to_string())
-        .draw()
-        .map_err(err)?;
+    let mut chart = axes(&root, xs, ys, "x (m)", "y (m); stems: buffer z")?;
     for s in lines {
         chart
             .draw_series(LineSeries::new(
