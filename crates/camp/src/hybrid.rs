@@ -566,10 +566,12 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
         .fold(args.duration, f64::min);
     let cycle = run.limit_cycle(args.settle, until);
     let v_ref = controller.problem().robot().v_ref;
-    let sine = path.map(|(a, w)| {
-        let extent = (v_ref * args.duration + run.max_abs_delta() + w).max(w);
-        SinePath::new(a, w, extent)
-    });
+    let sine = path
+        .map(|(a, w)| {
+            let extent = (v_ref.abs() * args.duration + run.max_abs_delta() + w).max(w);
+            SinePath::new(a, w, extent)
+        })
+        .transpose()?;
     let rows: Vec<SampleRow> = run
         .samples
         .iter()

@@ -72,6 +72,45 @@ fn solve_writes_a_controller_that_simulate_and_law_read() {
         dir.path(),
     ));
     assert_eq!(law["points"], 441);
+    assert_bad_input(
+        dir.path(),
+        &[
+            (
+                &[
+                    "hybrid",
+                    "simulate",
+                    "--controller",
+                    "c.json",
+                    "--duration",
+                    "1e9",
+                ],
+                "duration = 1000000000",
+            ),
+            (
+                &[
+                    "hybrid",
+                    "simulate",
+                    "--controller",
+                    "c.json",
+                    "--sine",
+                    "1,0",
+                    "--path-plot",
+                    "p.svg",
+                ],
+                "--sine needs",
+            ),
+            (
+                &[
+                    "hybrid",
+                    "simulate",
+                    "--controller",
+                    "c.json",
+                    "--stand-noise-std=-1",
+                ],
+                "stand_noise_std = -1",
+            ),
+        ],
+    );
     let stand = law["stand_fraction"].as_f64().expect("a fraction");
     assert!(
         stand > 0.0 && stand < 1.0,

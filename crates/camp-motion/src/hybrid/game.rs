@@ -21,13 +21,14 @@ pub(super) struct Game {
 /// Pivots below this are treated as zero.
 const PIVOT: f64 = 1e-12;
 
-/// Solves `max_{x in simplex} min_r (G x)_r` for `g` given by rows (every row as long).
+/// Solves `max_{x in simplex} min_r (G x)_r` for `g` given by rows (every row as long), or
+/// `None` if rounding leaves no pivot (the LP is bounded in exact arithmetic).
 ///
 /// With the payoffs shifted to be positive (by `k`), the game is the LP
 /// `max 1'p s.t. (G + k)' p <= 1, p >= 0` over row weights `p`, feasible at 0, solved by the
 /// primal simplex with Bland's rule (which cannot cycle); the column strategy is its dual,
 /// read off the slack columns of the final tableau.
-pub(super) fn solve(g: &[Vec<f64>]) -> Game {
+pub(super) fn solve(g: &[Vec<f64>]) -> Option<Game> {
     let rows = g.len();
     let cols = g[0].len();
     let least = g.iter().flatten().copied().fold(f64::INFINITY, f64::min);
@@ -54,8 +55,7 @@ pub(super) fn solve(g: &[Vec<f64>]) -> Game {
             .min_by(|&a, &b| {
                 let (ra, rb) = (t[a][width - 1] / t[a][enter], t[b][width - 1] / t[b][enter]);
                 ra.total_cmp(&rb).then(basis[a].cmp(&basis[b]))
-            })
-            .expect("the LP is bounded: every column of G + k is positive");
+            })?;
         let pivot = t[leave][enter];
         t[leave].iter_mut().for_each(|v| *v /= pivot);
         let pivot_row = t[leave].clone();
@@ -86,11 +86,11 @@ pub(super) fn solve(g: &[Vec<f64>]) -> Game {
         let sum: f64 = clipped.iter().sum();
         clipped.into_iter().map(|x| x / sum).collect()
     };
-    Game {
+    Some(Game {
         columns: normalize(objective[rows..rows + cols].to_vec()),
         rows: normalize(p),
         value: 1.0 / total - shift,
-    }
+    })
 }
 
 #[cfg(test)]
@@ -123,11 +123,11 @@ mod tests {
     #[test]
     fn matching_pennies_and_a_saddle_point() {
         let pennies = vec![vec![1.0, -1.0], vec![-1.0, 1.0]];
-        let game = solve(&pennies);
+        let game = solve(&pennies).unwrap();
         assert!(game.value.abs() < 1e-12);
         assert!((game.columns[0] - 0.5).abs() < 1e-12 && (game.rows[0] - 0.5).abs() < 1e-12);
         // Rows 1 and 2 bind: 2p + 3(1 - p) = 3p + (1 - p) at p = 2/3, value 7/3.
-        let game = solve(&[vec![4.0, 5.0], vec![2.0, 3.0], vec![3.0, 1.0]]);
+        let game = solve(&[vec![4.0, 5.0], vec![2.0, 3.0], vec![3.0, 1.0]]).unwrap();
         assert!((game.value - 7.0 / 3.0).abs() < 1e-12, "{game:?}");
         assert!((game.columns[0] - 2.0 / 3.0).abs() < 1e-12, "{game:?}");
         assert!(game.rows[0].abs() < 1e-12, "row 0 never binds: {game:?}");
@@ -141,7 +141,7 @@ mod tests {
             let g: Vec<Vec<f64>> = (0..r)
                 .map(|_| (0..c).map(|_| rng.random_range(-3.0..2.0)).collect())
                 .collect();
-            let game = solve(&g);
+            let game = solve(&g).unwrap();
             let (low, high) = guarantees(&g, &game);
             assert!(
                 (low - game.value).abs() < 1e-9 && (high - game.value).abs() < 1e-9,

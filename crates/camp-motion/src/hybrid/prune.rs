@@ -172,7 +172,9 @@ impl Pruning {
             if upper < -tol {
                 return Verdict::Needed { bound: upper };
             }
-            let lp = best_on_cuts(&cuts, &columns);
+            let Some(lp) = best_on_cuts(&cuts, &columns) else {
+                break;
+            };
             // Weak duality over all columns: any prices mu of the cuts bound the margin by
             // sum_c mu_c a_c - min_j sum_c mu_c s_cj; the minimizing column enters the LP.
             let price = |j: usize| -> f64 {
@@ -258,7 +260,7 @@ const INITIAL_COLUMNS: usize = 6;
 
 /// The LP `max t` s.t. `t <= a_c - sum_{j in columns} lambda_j s_cj` for every cut `c`,
 /// `lambda` in the simplex: the matrix game with payoffs `a_c - s_cj`.
-fn best_on_cuts(cuts: &[Cut], columns: &[usize]) -> Game {
+fn best_on_cuts(cuts: &[Cut], columns: &[usize]) -> Option<Game> {
     let payoffs: Vec<Vec<f64>> = cuts
         .iter()
         .map(|c| columns.iter().map(|&j| c.constant - c.slopes[j]).collect())

@@ -50,6 +50,9 @@ impl Default for Simulation {
     }
 }
 
+/// The most integration steps (and samples kept) in one run: 8 bytes x 7 fields each.
+pub const MAX_STEPS: f64 = 2e7;
+
 /// One instant of a simulated run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Sample {
@@ -123,6 +126,13 @@ impl Simulation {
             })?;
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         let tau = controller.problem().tau();
+        let steps_total = self.duration_s / tau * self.substeps as f64;
+        MotionError::check(
+            steps_total <= MAX_STEPS,
+            "duration",
+            self.duration_s,
+            format!("at most {MAX_STEPS:e} integration steps (duration / tau x substeps)"),
+        )?;
         let h = tau / self.substeps as f64;
         let steps = Mode::BOTH.map(|m| plant.robot.discretize(m, h));
         let samples_n = (self.duration_s / tau).ceil() as usize;
