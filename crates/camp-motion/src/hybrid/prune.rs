@@ -183,17 +183,19 @@ impl Pruning {
                     .map(|(c, p)| p * c.slopes[j])
                     .sum()
             };
-            let (entering, lowest) = (0..n)
-                .map(|j| (j, price(j)))
-                .min_by(|a, b| a.1.total_cmp(&b.1))
-                .expect("at least one kept matrix");
+            let prices: Vec<f64> = (0..n).map(price).collect();
+            let lowest = prices.iter().copied().fold(f64::INFINITY, f64::min);
             let offset: f64 = cuts.iter().zip(&lp.rows).map(|(c, p)| p * c.constant).sum();
             upper = upper.min(offset - lowest);
             if upper < -tol {
                 return Verdict::Needed { bound: upper };
             }
-            if !columns.contains(&entering) && offset - lowest > lp.value + tol {
-                columns.push(entering);
+            let mut entering: Vec<usize> = (0..n)
+                .filter(|j| !columns.contains(j) && offset - prices[*j] > lp.value + tol)
+                .collect();
+            if !entering.is_empty() {
+                entering.sort_by(|&a, &b| prices[a].total_cmp(&prices[b]));
+                columns.extend(entering.into_iter().take(ENTERING_COLUMNS));
                 continue;
             }
             let mut weights = vec![0.0; n];
@@ -255,8 +257,10 @@ impl Cut {
     }
 }
 
-/// Columns the cutting-plane LP starts with.
-const INITIAL_COLUMNS: usize = 6;
+/// Columns the cutting-plane LP starts with (measured: 1-3 are alike, 6 and 12 slower).
+const INITIAL_COLUMNS: usize = 2;
+/// Columns that may enter the LP per round, the lowest priced first.
+const ENTERING_COLUMNS: usize = 2;
 
 /// The LP `max t` s.t. `t <= a_c - sum_{j in columns} lambda_j s_cj` for every cut `c`,
 /// `lambda` in the simplex: the matrix game with payoffs `a_c - s_cj`.
