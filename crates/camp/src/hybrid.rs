@@ -9,7 +9,7 @@ use camp_motion::hybrid::{
     PruneMethod, Pruning, Relaxation, RelaxationCheck, RelaxedDp, Rule, Simulation, SinePath,
     State, Trajectory,
 };
-use clap::{Args, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -402,25 +402,7 @@ impl ControllerArgs {
         let controller = match &self.controller {
             Some(path) => load_controller(path)?,
             None => {
-                let solver = SolverArgs {
-                    alpha: 2.0,
-                    alpha_lo: None,
-                    iterations: 100,
-                    tolerance: Pruning::default().tolerance,
-                    method: Method::CuttingPlanes,
-                    rule: RuleArg::Lookahead,
-                };
-                let model = ModelArgs {
-                    k_v: 100.0,
-                    v_ref: 1.0,
-                    inflow: 2.0,
-                    stand_throughput: 3.0,
-                    drive_throughput: 1.0,
-                    tau: 0.1,
-                    q: vec![1.0, 0.0, 1.0, 5.0, 0.0],
-                    r: 1.0,
-                    eta: 0.9,
-                };
+                let Defaults { model, solver } = Defaults::parse_from(["camp"]);
                 let dp = solver.relaxed_dp(model.problem()?)?;
                 let (tables, _) = iterate(&dp, solver.iterations);
                 ship(&dp, solver.rule.into(), &tables)?.0
@@ -431,6 +413,15 @@ impl ControllerArgs {
             None => controller,
         })
     }
+}
+
+/// The model and solver as `camp hybrid solve` has them by default: its own flags, unset.
+#[derive(Debug, Parser)]
+struct Defaults {
+    #[command(flatten)]
+    model: ModelArgs,
+    #[command(flatten)]
+    solver: SolverArgs,
 }
 
 /// Reads and checks a controller file.
@@ -888,11 +879,9 @@ fn spread(args: &SpreadArgs) -> Result<()> {
     for &tolerance in &args.tolerances {
         let solver = SolverArgs {
             alpha: args.alpha,
-            alpha_lo: None,
             iterations: args.to,
             tolerance,
-            method: Method::CuttingPlanes,
-            rule: RuleArg::Lookahead,
+            ..Defaults::parse_from(["camp"]).solver
         };
         let dp = solver.relaxed_dp(problem.clone())?;
         let (tables, _) = iterate(&dp, args.to);
