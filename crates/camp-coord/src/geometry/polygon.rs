@@ -1,0 +1,296 @@
+use super::{Point, orient, strictly_between};
+
+/// A simple polygon (an obstacle), stored counter-clockwise.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Polygon {
+    vertices: Vec<Point>,
+}
+
+/// Why a list of points is not a simple polygon.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PolygonError {
+    /// Fewer than three vertices.
+    #[error("a polygon needs at least three vertices, got {0}")]
+    TooFew(usize),
+    /// A coordinate is infinite or NaN.
+    #[error("vertex {index} has a non-finite coordinate {point:?}")]
+    NotFinite {
+        /// Which vertex.
+        index: usize,
+        /// Its coordinates.
+        point: Point,
+    },
+    /// All vertices on one line.
+    #[error("the polygon has no area (its vertices are collinear)")]
+    Flat,
+    /// Two edges touch or cross other than at the vertex two neighbours share.
+    #[error("edges {first} and {second} intersect: the polygon is not simple")]
+    NotSimple {
+        /// An edge, by the index of its first vertex.
+        first: usize,
+        /// Another.
+        second: usize,
+    },
+}
+
+impl Polygon {
+    /// The simple polygon through `vertices` in either orientation (the last joins the first).
+    pub fn new(mut vertices: Vec<Point>) -> Result<Self, PolygonError> {
+        let n = vertices.len();
+        if n < 3 {
+            return Err(PolygonError::TooFew(n));
+        }
+        if let Some(index) = vertices
+            .iter()
+            .position(|p| !p.iter().all(|c| c.is_finite()))
+        {
+            return Err(PolygonError::NotFinite {
+                index,
+                point: vertices[index],
+            });
+        }
+        let edge = |i: usize| (vertices[i], vertices[(i + 1) % n]);
+        for i in 0..n {
+            for j in i + 1..n {
+                let adjacent = j == i + 1 || (i == 0 && j == n - 1);
+                let (a, b) = edge(i);
+                let (c, d) = edge(j);
+                let meet = if adjacent {
+                    // Neighbours share one vertex; they must not also overlap along a line.
+                    let (shared, far_i, far_j) = if j == i + 1 { (b, a, d) } else { (a, b, c) };
+                    far_i == shared
+                        || far_j == shared
+                        || (orient(far_i, shared, far_j) == 0.0
+                            && !strictly_between(far_i, far_j, shared))
+                } else {
+                    segments_meet(a, b, c, d)
+                };
+                if meet {
+                    return Err(PolygonError::NotSimple {
+                        first: i,
+                        second: j,
+                    });
+                }
+            }
+        }
+        let area2: f64 = (0..n)
+            .map(|i| {
+                let (a, b) = edge(i);
+                a[0] * b[1] - b[0] * a[1]
+            })
+            .sum();
+        if (0..n).all(|i| orient(vertices[0], vertices[1], vertices[i]) == 0.0) {
+            return Err(PolygonError::Flat);
+        }
+        if area2 < 0.0 {
+            vertices.reverse();
+        }
+        Ok(Polygon { vertices })
+    }
+
+    /// The vertices, counter-clockwise.
+    pub fn vertices(&self) -> &[Point] {
+        &self.vertices
+    }
+
+    fn edges(&self) -> impl Iterator<Item = (Point, Point)> + '_ {
+        let n = self.vertices.len();
+        (0..n).map(move |i| (self.vertices[i], self.vertices[(i + 1) % n]))
+    }
+
+    /// Whether `p` lies on an edge or vertex.
+    pub fn on_boundary(&self, p: Point) -> bool {
+        self.edges()
+            .any(|(a, b)| p == a || (orient(a, b, p) == 0.0 && strictly_between(a, b, p)))
+    }
+
+    /// Whether `p` lies in the open interior (exact, by the crossing number with exact
+    /// orientations).
+    pub fn contains(&self, p: Point) -> bool {
+        if self.on_boundary(p) {
+            return false;
+        }
+        let mut inside = false;
+        for (a, b) in self.edges() {
+            // The edge crosses the horizontal ray to the right of p (half-open in y).
+            if (a[1] > p[1]) != (b[1] > p[1]) {
+                let side = orient(a, b, p);
+                if (side > 0.0) == (b[1] > a[1]) {
+                    inside = !inside;
+                }
+            }
+        }
+        inside
+    }
+
+    /// Whether the open segment from `a` to `b` meets the open interior: whether the polygon
+    /// blocks the line of sight between robots at `a` and `b` (L1538). Grazing a vertex, running
+    /// along an edge or ending on the boundary does not block.
+    pub fn blocks(&self, a: Point, b: Point) -> bool {
+        if a == b {
+            return self.contains(a);
+        }
+        let n = self.vertices.len();
+        for i in 0..n {
+            let (u, v, w) = (
+                self.vertices[(i + n - 1) % n],
+                self.vertices[i],
+                self.vertices[(i + 1) % n],
+            );
+            // A proper crossing of the edge v -> w enters the interior.
+            let (s1, s2) = (orient(a, b, v), orient(a, b, w));
+            let (s3, s4) = (orient(v, w, a), orient(v, w, b));
+            if opposite(s1, s2) && opposite(s3, s4) {
+                return true;
+            }
+            // Through the vertex v: it enters if either direction along the segment points
+            // strictly into the interior angle at v.
+            if s1 == 0.0 && strictly_between(a, b, v) && (into(u, v, w, a) || into(u, v, w, b)) {
+                return true;
+            }
+            // From an endpoint on the boundary, towards the other.
+            for (end, other) in [(a, b), (b, a)] {
+                if end == v && into(u, v, w, other) {
+                    return true;
+                }
+                let on_edge = orient(v, w, end) == 0.0 && strictly_between(v, w, end);
+                if on_edge && orient(v, w, other) > 0.0 {
+                    return true;
+                }
+            }
+        }
+        // No boundary contact leads inside: the segment is inside entirely or not at all.
+        [a, b].iter().any(|&p| self.contains(p))
+    }
+}
+
+/// Whether two orientations have strictly opposite signs (compared, not multiplied, so that
+/// tiny values cannot underflow to zero).
+fn opposite(x: f64, y: f64) -> bool {
+    (x > 0.0 && y < 0.0) || (x < 0.0 && y > 0.0)
+}
+
+/// Whether the closed segments `ab` and `cd` share a point (exact).
+fn segments_meet(a: Point, b: Point, c: Point, d: Point) -> bool {
+    let (d1, d2) = (orient(c, d, a), orient(c, d, b));
+    let (d3, d4) = (orient(a, b, c), orient(a, b, d));
+    if opposite(d1, d2) && opposite(d3, d4) {
+        return true;
+    }
+    let on = |p: Point, q: Point, r: Point, side: f64| {
+        side == 0.0 && (r == p || r == q || strictly_between(p, q, r))
+    };
+    on(c, d, a, d1) || on(c, d, b, d2) || on(a, b, c, d3) || on(a, b, d, d4)
+}
+
+/// Whether the direction from the vertex `v` towards `t` points strictly into the interior
+/// angle at `v` of a counter-clockwise polygon with neighbours `u` (before) and `w` (after).
+fn into(u: Point, v: Point, w: Point, t: Point) -> bool {
+    let (left_of_in, left_of_out) = (orient(u, v, t) > 0.0, orient(v, w, t) > 0.0);
+    let corner = orient(u, v, w);
+    if corner > 0.0 {
+        left_of_in && left_of_out
+    } else if corner < 0.0 {
+        left_of_in || left_of_out
+    } else {
+        left_of_in
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square() -> Polygon {
+        Polygon::new(vec![[0.0, 0.0], [0.0, 2.0], [2.0, 2.0], [2.0, 0.0]]).unwrap()
+    }
+
+    #[test]
+    fn the_square_is_stored_counter_clockwise_and_classifies_points() {
+        let s = square();
+        assert!(orient(s.vertices()[0], s.vertices()[1], s.vertices()[2]) > 0.0);
+        assert!(s.contains([1.0, 1.0]));
+        assert!(!s.contains([2.0, 1.0]) && s.on_boundary([2.0, 1.0]));
+        assert!(!s.contains([3.0, 1.0]) && !s.on_boundary([3.0, 1.0]));
+        assert!(s.on_boundary([0.0, 0.0]));
+    }
+
+    #[test]
+    fn lines_of_sight_past_a_square() {
+        let s = square();
+        let cases = [
+            ([-1.0, 1.0], [3.0, 1.0], true, "straight through"),
+            ([-1.0, 3.0], [3.0, 3.0], false, "above"),
+            ([-1.0, 2.0], [3.0, 2.0], false, "along the top edge"),
+            (
+                [-1.0, -1.0],
+                [3.0, 3.0],
+                true,
+                "through two opposite corners",
+            ),
+            ([-1.0, 1.0], [1.0, 3.0], false, "grazing the corner (0, 2)"),
+            ([0.0, 1.0], [2.0, 1.0], true, "a chord from edge to edge"),
+            ([0.0, 0.0], [0.0, 2.0], false, "an edge itself"),
+            ([0.0, 0.0], [2.0, 2.0], true, "a diagonal, corner to corner"),
+            (
+                [0.0, 1.0],
+                [-1.0, 1.0],
+                false,
+                "leaving the boundary outward",
+            ),
+            ([0.5, 0.5], [1.5, 1.5], true, "wholly inside"),
+            ([1.0, 2.0], [1.0, 5.0], false, "leaving the top edge upward"),
+        ];
+        for (a, b, blocked, what) in cases {
+            assert_eq!(s.blocks(a, b), blocked, "{what}");
+            assert_eq!(s.blocks(b, a), blocked, "{what}, reversed");
+        }
+    }
+
+    #[test]
+    fn a_reflex_corner_is_seen_into_only_through_its_wide_angle() {
+        // An L: the reflex vertex at (1, 1).
+        let l = Polygon::new(vec![
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [2.0, 1.0],
+            [1.0, 1.0],
+            [1.0, 2.0],
+            [0.0, 2.0],
+        ])
+        .unwrap();
+        assert!(
+            !l.blocks([3.0, 3.0], [1.0, 1.0]),
+            "ends at the reflex vertex from outside"
+        );
+        assert!(
+            l.blocks([3.0, 3.0], [0.5, 0.5]),
+            "through the reflex vertex into the L"
+        );
+        assert!(
+            !l.blocks([2.0, 1.0], [1.0, 2.0]),
+            "across the notch, corner to corner"
+        );
+        assert!(l.blocks([2.0, 0.5], [0.5, 2.0]), "cuts the corner of the L");
+    }
+
+    #[test]
+    fn non_simple_and_degenerate_polygons_are_refused() {
+        let bow = Polygon::new(vec![[0.0, 0.0], [2.0, 2.0], [2.0, 0.0], [0.0, 2.0]]);
+        assert!(
+            matches!(bow, Err(PolygonError::NotSimple { .. })),
+            "{bow:?}"
+        );
+        let flat = Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]);
+        assert!(flat.is_err(), "{flat:?}");
+        let spike = Polygon::new(vec![[0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [1.0, 1.0]]);
+        assert!(
+            matches!(spike, Err(PolygonError::NotSimple { .. })),
+            "{spike:?}"
+        );
+        assert_eq!(
+            Polygon::new(vec![[0.0, 0.0], [1.0, 0.0]]),
+            Err(PolygonError::TooFew(2))
+        );
+    }
+}

@@ -1,0 +1,129 @@
+use super::Point;
+
+/// A path through the plane, walked by arc length.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Polyline {
+    vertices: Vec<Point>,
+    /// Arc length at each vertex; the first is 0.
+    lengths: Vec<f64>,
+}
+
+/// Why a list of points is not a path.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PolylineError {
+    /// Fewer than two vertices.
+    #[error("a path needs at least two vertices, got {0}")]
+    TooShort(usize),
+    /// A coordinate is infinite or NaN.
+    #[error("vertex {index} has a non-finite coordinate {point:?}")]
+    NotFinite {
+        /// Which vertex.
+        index: usize,
+        /// Its coordinates.
+        point: Point,
+    },
+    /// Two consecutive vertices coincide.
+    #[error("vertices {index} and {} coincide at {point:?}", index + 1)]
+    Repeated {
+        /// The first of the two.
+        index: usize,
+        /// Where.
+        point: Point,
+    },
+}
+
+impl Polyline {
+    /// The path through `vertices`, in order.
+    pub fn new(vertices: Vec<Point>) -> Result<Self, PolylineError> {
+        if vertices.len() < 2 {
+            return Err(PolylineError::TooShort(vertices.len()));
+        }
+        if let Some(index) = vertices
+            .iter()
+            .position(|p| !p.iter().all(|c| c.is_finite()))
+        {
+            return Err(PolylineError::NotFinite {
+                index,
+                point: vertices[index],
+            });
+        }
+        let mut lengths = Vec::with_capacity(vertices.len());
+        lengths.push(0.0);
+        for (index, w) in vertices.windows(2).enumerate() {
+            let step = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
+            if step == 0.0 {
+                return Err(PolylineError::Repeated { index, point: w[0] });
+            }
+            lengths.push(lengths[index] + step);
+        }
+        Ok(Polyline { vertices, lengths })
+    }
+
+    /// The vertices.
+    pub fn vertices(&self) -> &[Point] {
+        &self.vertices
+    }
+
+    /// The arc length at each vertex.
+    pub fn vertex_lengths(&self) -> &[f64] {
+        &self.lengths
+    }
+
+    /// The total length, m.
+    pub fn length(&self) -> f64 {
+        self.lengths[self.lengths.len() - 1]
+    }
+
+    /// The segment that holds arc length `s` (clamped to the path): the index of its first
+    /// vertex. A vertex belongs to the segment it starts, except the last.
+    pub fn segment_at(&self, s: f64) -> usize {
+        let last = self.vertices.len() - 2;
+        self.lengths
+            .partition_point(|&l| l <= s)
+            .saturating_sub(1)
+            .min(last)
+    }
+
+    /// The point at arc length `s`, clamped to `[0, length]`.
+    pub fn at(&self, s: f64) -> Point {
+        let s = s.clamp(0.0, self.length());
+        let i = self.segment_at(s);
+        let (a, b) = (self.vertices[i], self.vertices[i + 1]);
+        let f = (s - self.lengths[i]) / (self.lengths[i + 1] - self.lengths[i]);
+        [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_l_shaped_path_is_walked_by_arc_length() {
+        let path = Polyline::new(vec![[0.0, 0.0], [3.0, 0.0], [3.0, 4.0]]).unwrap();
+        assert_eq!(path.length(), 7.0);
+        assert_eq!(path.at(1.5), [1.5, 0.0]);
+        assert_eq!(path.at(3.0), [3.0, 0.0]);
+        assert_eq!(path.at(5.0), [3.0, 2.0]);
+        assert_eq!(path.at(-1.0), [0.0, 0.0]);
+        assert_eq!(path.at(99.0), [3.0, 4.0]);
+        assert_eq!(path.segment_at(3.0), 1);
+        assert_eq!(path.segment_at(7.0), 1);
+    }
+
+    #[test]
+    fn bad_paths_are_named() {
+        assert_eq!(
+            Polyline::new(vec![[0.0, 0.0]]),
+            Err(PolylineError::TooShort(1))
+        );
+        assert!(matches!(
+            Polyline::new(vec![[0.0, 0.0], [f64::NAN, 1.0]]),
+            Err(PolylineError::NotFinite { index: 1, .. })
+        ));
+        assert!(matches!(
+            Polyline::new(vec![[0.0, 0.0], [1.0, 1.0], [1.0, 1.0]]),
+            Err(PolylineError::Repeated { index: 1, .. })
+        ));
+    }
+}
