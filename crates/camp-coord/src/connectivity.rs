@@ -1,0 +1,187 @@
+//! The connectivity graph `G_C(x)` of Section 6.1 and the two notions of its connectedness.
+
+use crate::geometry::{Point, Polygon};
+
+/// The most robots a graph holds: one 64-bit row per robot.
+pub const MAX_ROBOTS: usize = 64;
+
+/// The links of `G_C(x)`: `{i, j}` exists when the line of sight between robots `i` and `j`
+/// misses the interior of every obstacle (L1538). Stored as one bit row per robot.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Links {
+    rows: Vec<u64>,
+}
+
+impl Links {
+    /// No links among `n <= MAX_ROBOTS` robots.
+    pub fn empty(n: usize) -> Self {
+        assert!(n <= MAX_ROBOTS, "at most {MAX_ROBOTS} robots, got {n}");
+        Links { rows: vec![0; n] }
+    }
+
+    /// The links among robots at `positions` past `obstacles`.
+    pub fn of(positions: &[Point], obstacles: &[Polygon]) -> Self {
+        let mut links = Links::empty(positions.len());
+        for i in 0..positions.len() {
+            for j in i + 1..positions.len() {
+                if !obstacles
+                    .iter()
+                    .any(|o| o.blocks(positions[i], positions[j]))
+                {
+                    links.insert(i, j);
+                }
+            }
+        }
+        links
+    }
+
+    /// The number of robots.
+    pub fn robots(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// Adds the link `{i, j}`.
+    pub fn insert(&mut self, i: usize, j: usize) {
+        self.rows[i] |= 1 << j;
+        self.rows[j] |= 1 << i;
+    }
+
+    /// Removes the link `{i, j}`.
+    pub fn remove(&mut self, i: usize, j: usize) {
+        self.rows[i] &= !(1 << j);
+        self.rows[j] &= !(1 << i);
+    }
+
+    /// Whether `{i, j}` exists (false for indices past the robots).
+    pub fn has(&self, i: usize, j: usize) -> bool {
+        i < self.rows.len() && j < self.rows.len() && self.rows[i] >> j & 1 == 1
+    }
+
+    /// Whether every robot reaches every other (breadth first over bit rows).
+    pub fn connected(&self) -> bool {
+        let n = self.rows.len();
+        if n <= 1 {
+            return true;
+        }
+        let all = if n == MAX_ROBOTS {
+            u64::MAX
+        } else {
+            (1 << n) - 1
+        };
+        let (mut reached, mut frontier) = (1u64, 1u64);
+        while frontier != 0 {
+            let i = frontier.trailing_zeros() as usize;
+            frontier &= frontier - 1;
+            let new = self.rows[i] & !reached;
+            reached |= new;
+            frontier |= new;
+        }
+        reached == all
+    }
+
+    /// Local connectivity (Definition 6.4.1, robots ordered along parallel paths): every
+    /// neighbour link `{i, i+1}` exists except perhaps one, `{j, j+1}`, and then one of the
+    /// two-hop links `{j-1, j+1}`, `{j, j+2}` does.
+    pub fn locally_connected(&self) -> bool {
+        let n = self.rows.len();
+        let missing: Vec<usize> = (0..n.saturating_sub(1))
+            .filter(|&i| !self.has(i, i + 1))
+            .collect();
+        match missing.as_slice() {
+            [] => true,
+            [j] => (*j > 0 && self.has(j - 1, j + 1)) || self.has(*j, j + 2),
+            _ => false,
+        }
+    }
+}
+
+/// Which connectedness the group must keep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Connectivity {
+    /// Any connected graph (Definition 6.1.1).
+    #[default]
+    General,
+    /// Local connectivity over parallel paths (Definition 6.4.1).
+    Local,
+}
+
+impl Connectivity {
+    /// Whether `links` satisfy this notion.
+    pub fn holds(self, links: &Links) -> bool {
+        match self {
+            Connectivity::General => links.connected(),
+            Connectivity::Local => links.locally_connected(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn chain(n: usize) -> Links {
+        let mut l = Links::empty(n);
+        (0..n - 1).for_each(|i| l.insert(i, i + 1));
+        l
+    }
+
+    #[test]
+    fn a_chain_is_connected_both_ways_until_a_link_breaks() {
+        let mut l = chain(5);
+        assert!(l.connected() && l.locally_connected());
+        l.remove(2, 3);
+        assert!(!l.connected() && !l.locally_connected());
+        l.insert(1, 3); // the two-hop link {j-1, j+1} around the break
+        assert!(l.connected() && l.locally_connected());
+        l.remove(1, 3);
+        l.insert(0, 4); // connected, but not locally
+        assert!(l.connected() && !l.locally_connected());
+    }
+
+    #[test]
+    fn obstacles_cut_lines_of_sight() {
+        let wall = Polygon::new(vec![[1.0, -1.0], [2.0, -1.0], [2.0, 1.0], [1.0, 1.0]]).unwrap();
+        let links = Links::of(&[[0.0, 0.0], [3.0, 0.0], [1.5, 2.0]], &[wall]);
+        assert!(!links.has(0, 1) && links.has(0, 2) && links.has(1, 2));
+        assert!(links.connected());
+    }
+
+    /// Union-find over the same links: an independent connectedness.
+    fn union_find_connected(n: usize, edges: &[(usize, usize)]) -> bool {
+        let mut parent: Vec<usize> = (0..n).collect();
+        fn root(p: &mut [usize], i: usize) -> usize {
+            if p[i] == i {
+                i
+            } else {
+                let r = root(p, p[i]);
+                p[i] = r;
+                r
+            }
+        }
+        for &(a, b) in edges {
+            let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+            parent[ra] = rb;
+        }
+        let r0 = root(&mut parent, 0);
+        (0..n).all(|i| root(&mut parent, i) == r0)
+    }
+
+    proptest! {
+        #[test]
+        fn connectedness_matches_union_find_and_local_implies_general(
+            n in 1usize..=MAX_ROBOTS,
+            raw in proptest::collection::vec((0usize..MAX_ROBOTS, 0usize..MAX_ROBOTS), 0..200),
+        ) {
+            let edges: Vec<(usize, usize)> =
+                raw.into_iter().map(|(a, b)| (a % n, b % n)).filter(|(a, b)| a != b).collect();
+            let mut links = Links::empty(n);
+            edges.iter().for_each(|&(a, b)| links.insert(a, b));
+            prop_assert_eq!(links.connected(), union_find_connected(n, &edges));
+            if links.locally_connected() {
+                prop_assert!(links.connected());
+            }
+        }
+    }
+}
