@@ -21,6 +21,11 @@ pub fn orient(a: Point, b: Point, c: Point) -> f64 {
     robust::orient2d(p(a), p(b), p(c))
 }
 
+/// The first point with an infinite or NaN coordinate.
+fn first_non_finite(points: &[Point]) -> Option<usize> {
+    points.iter().position(|p| !p.iter().all(|c| c.is_finite()))
+}
+
 /// Whether `p`, known to be collinear with `a != b`, lies strictly between them. Exact: it
 /// compares x coordinates, or y coordinates for a vertical segment.
 fn strictly_between(a: Point, b: Point, p: Point) -> bool {

@@ -1,4 +1,4 @@
-use super::{Point, orient, strictly_between};
+use super::{Point, first_non_finite, orient, strictly_between};
 
 /// A simple polygon (an obstacle), stored counter-clockwise.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,10 +40,7 @@ impl Polygon {
         if n < 3 {
             return Err(PolygonError::TooFew(n));
         }
-        if let Some(index) = vertices
-            .iter()
-            .position(|p| !p.iter().all(|c| c.is_finite()))
-        {
+        if let Some(index) = first_non_finite(&vertices) {
             return Err(PolygonError::NotFinite {
                 index,
                 point: vertices[index],

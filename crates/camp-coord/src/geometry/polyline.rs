@@ -1,4 +1,4 @@
-use super::Point;
+use super::{Point, first_non_finite};
 
 /// A path through the plane, walked by arc length.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,10 +38,7 @@ impl Polyline {
         if vertices.len() < 2 {
             return Err(PolylineError::TooShort(vertices.len()));
         }
-        if let Some(index) = vertices
-            .iter()
-            .position(|p| !p.iter().all(|c| c.is_finite()))
-        {
+        if let Some(index) = first_non_finite(&vertices) {
             return Err(PolylineError::NotFinite {
                 index,
                 point: vertices[index],

@@ -117,24 +117,27 @@ impl Controller {
     fn look_ahead(&self, x: &State) -> Decision {
         let problem = self.problem();
         let alpha = self.relaxation().lower();
-        let mut best = (f64::INFINITY, Mode::Stand, 0.0, 0);
+        let modes: Vec<Mode> = Mode::BOTH
+            .into_iter()
+            .filter(|&m| self.admissible(m, x))
+            .collect();
+        let mut best = (f64::INFINITY, Mode::Drive, 0);
         for (index, c) in self.candidates().iter().enumerate() {
-            for mode in Mode::BOTH.into_iter().filter(|&m| self.admissible(m, x)) {
+            for &mode in &modes {
                 let cost = problem.lookahead(&c.p, mode, alpha, x);
                 if cost < best.0 {
-                    let u = match mode {
-                        Mode::Stand => 0.0,
-                        Mode::Drive => -(problem.backup(&c.p, mode, alpha).1 * x)[(0, 0)],
-                    };
-                    best = (cost, mode, u, index);
+                    best = (cost, mode, index);
                 }
             }
         }
-        Decision {
-            mode: best.1,
-            u: best.2,
-            index: best.3,
-        }
+        let (_, mode, index) = best;
+        let u = match mode {
+            Mode::Stand => 0.0,
+            Mode::Drive => {
+                -(problem.backup(&self.candidates()[index].p, mode, alpha).1 * x)[(0, 0)]
+            }
+        };
+        Decision { mode, u, index }
     }
 
     /// The first mode and gain of the cheapest admissible sequence.
@@ -162,11 +165,13 @@ impl Controller {
     }
 
     fn best(&self, x: &State) -> usize {
+        let allowed = Mode::BOTH.map(|m| self.admissible(m, x));
         self.candidates()
             .iter()
             .enumerate()
-            .filter(|(_, c)| self.admissible(c.mode, x))
-            .min_by(|a, b| a.1.cost(x).total_cmp(&b.1.cost(x)))
+            .filter(|(_, c)| allowed[c.mode as usize])
+            .map(|(i, c)| (i, c.cost(x)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(i, _)| i)
             .unwrap_or_else(|| self.fallback())
     }
