@@ -1,0 +1,132 @@
+//! The world of Section 6.1: N robots on given paths among polygonal obstacles. A configuration
+//! `x` holds each robot's arc length along its own path, `x in [0, L_1] x ... x [0, L_N]`.
+
+use crate::connectivity::{Connectivity, Links, MAX_ROBOTS};
+use crate::geometry::{Point, Polygon, Polyline};
+
+/// Paths and obstacles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct World {
+    paths: Vec<Polyline>,
+    obstacles: Vec<Polygon>,
+}
+
+/// Why paths and obstacles do not make a world.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum WorldError {
+    /// No robots, or more than one graph row holds.
+    #[error("a world needs 1 to {MAX_ROBOTS} robots, got {0}")]
+    Robots(usize),
+    /// A path runs through an obstacle's interior.
+    #[error("robot {robot}'s path enters obstacle {obstacle} on its segment {segment}")]
+    PathEntersObstacle {
+        /// The robot, from 0.
+        robot: usize,
+        /// The segment, by the index of its first vertex.
+        segment: usize,
+        /// The obstacle, from 0.
+        obstacle: usize,
+    },
+}
+
+impl World {
+    /// The world, if no path enters an obstacle (paths may touch obstacle boundaries).
+    pub fn new(paths: Vec<Polyline>, obstacles: Vec<Polygon>) -> Result<Self, WorldError> {
+        if paths.is_empty() || paths.len() > MAX_ROBOTS {
+            return Err(WorldError::Robots(paths.len()));
+        }
+        for (robot, path) in paths.iter().enumerate() {
+            for (segment, w) in path.vertices().windows(2).enumerate() {
+                if let Some(obstacle) = obstacles.iter().position(|o| o.blocks(w[0], w[1])) {
+                    return Err(WorldError::PathEntersObstacle {
+                        robot,
+                        segment,
+                        obstacle,
+                    });
+                }
+            }
+        }
+        Ok(World { paths, obstacles })
+    }
+
+    /// The paths, one per robot.
+    pub fn paths(&self) -> &[Polyline] {
+        &self.paths
+    }
+
+    /// The obstacles.
+    pub fn obstacles(&self) -> &[Polygon] {
+        &self.obstacles
+    }
+
+    /// The goal configuration: every robot at the end of its path.
+    pub fn goal(&self) -> Vec<f64> {
+        self.paths.iter().map(Polyline::length).collect()
+    }
+
+    /// Where the robots are at configuration `x` (each clamped to its path).
+    pub fn positions(&self, x: &[f64]) -> Vec<Point> {
+        self.paths.iter().zip(x).map(|(p, &s)| p.at(s)).collect()
+    }
+
+    /// The links of `G_C(x)`.
+    pub fn links(&self, x: &[f64]) -> Links {
+        Links::of(&self.positions(x), &self.obstacles)
+    }
+
+    /// Whether `x` is free (not in outage) under `notion`.
+    pub fn free(&self, x: &[f64], notion: Connectivity) -> bool {
+        notion.holds(&self.links(x))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line(y: f64, length: f64) -> Polyline {
+        Polyline::new(vec![[0.0, y], [length, y]]).unwrap()
+    }
+
+    fn block(x0: f64, x1: f64, y0: f64, y1: f64) -> Polygon {
+        Polygon::new(vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]).unwrap()
+    }
+
+    #[test]
+    fn two_robots_lose_sight_behind_a_block_between_their_paths() {
+        let world = World::new(
+            vec![line(0.0, 10.0), line(2.0, 10.0)],
+            vec![block(4.0, 6.0, 0.5, 1.5)],
+        )
+        .unwrap();
+        assert_eq!(world.goal(), vec![10.0, 10.0]);
+        assert!(world.free(&[0.0, 0.0], Connectivity::General));
+        assert!(
+            !world.free(&[5.0, 5.0], Connectivity::General),
+            "the block is between them"
+        );
+        assert!(
+            world.free(&[5.0, 9.0], Connectivity::General),
+            "seen past its corner"
+        );
+        assert_eq!(world.positions(&[5.0, 99.0]), vec![[5.0, 0.0], [10.0, 2.0]]);
+    }
+
+    #[test]
+    fn paths_through_obstacles_are_refused_by_robot_segment_and_obstacle() {
+        let bent = Polyline::new(vec![[0.0, 3.0], [5.0, 3.0], [5.0, -3.0]]).unwrap();
+        let err = World::new(vec![line(0.0, 2.0), bent], vec![block(4.0, 6.0, 0.5, 1.5)]);
+        assert_eq!(
+            err,
+            Err(WorldError::PathEntersObstacle {
+                robot: 1,
+                segment: 1,
+                obstacle: 0
+            })
+        );
+        // Along an edge is allowed: the path touches the boundary only.
+        let along = Polyline::new(vec![[0.0, 0.5], [10.0, 0.5]]).unwrap();
+        assert!(World::new(vec![along], vec![block(4.0, 6.0, 0.5, 1.5)]).is_ok());
+        assert_eq!(World::new(vec![], vec![]), Err(WorldError::Robots(0)));
+    }
+}
