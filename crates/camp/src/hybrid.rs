@@ -250,8 +250,7 @@ fn ship(dp: &RelaxedDp, rule: Rule, tables: &[Vec<Candidate>]) -> Result<(Contro
     )
 }
 
-/// The first iteration after which N_k never again exceeds its running maximum by more than
-/// 10 %: where the growth stops.
+/// The first iteration at which N_k reaches 90 % of its largest value: where the growth stops.
 fn stopped_growing(sizes: &[usize]) -> Option<usize> {
     let last_max = *sizes.iter().max()?;
     sizes
@@ -581,7 +580,9 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
             }
         })
         .collect();
-    write_output_if(args.output.as_deref(), &csv_of(&rows)?)?;
+    if let Some(path) = &args.output {
+        write_output(Some(path), &csv_of(&rows)?)?;
+    }
     if let Some(p) = &args.plot {
         plot_run(p, &run, &args.impulse, args.stand_noise_std)?;
     }
@@ -615,14 +616,6 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
         ))?;
     }
     Ok(())
-}
-
-/// Writes to a file when one is given.
-fn write_output_if(path: Option<&Path>, bytes: &[u8]) -> Result<()> {
-    match path {
-        Some(p) => write_output(Some(p), bytes),
-        None => Ok(()),
-    }
 }
 
 fn plot_run(path: &Path, run: &Trajectory, impulses: &[Impulse], noise: f64) -> Result<()> {

@@ -175,9 +175,7 @@ impl Controller {
             .map(|(i, _)| i)
             .unwrap_or_else(|| self.fallback())
     }
-}
 
-impl Controller {
     /// A driving candidate, for a state where every candidate's first mode is inadmissible.
     fn fallback(&self) -> usize {
         self.candidates()
