@@ -35,6 +35,11 @@ impl Links {
         links
     }
 
+    /// Removes every link.
+    pub fn clear(&mut self) {
+        self.rows.iter_mut().for_each(|r| *r = 0);
+    }
+
     /// The number of robots.
     pub fn robots(&self) -> usize {
         self.rows.len()
@@ -57,26 +62,24 @@ impl Links {
         i < self.rows.len() && j < self.rows.len() && self.rows[i] >> j & 1 == 1
     }
 
-    /// Whether every robot reaches every other (breadth first over bit rows).
+    /// Whether every robot reaches every other.
     pub fn connected(&self) -> bool {
         let n = self.rows.len();
-        if n <= 1 {
-            return true;
-        }
-        let all = if n == MAX_ROBOTS {
-            u64::MAX
-        } else {
-            (1 << n) - 1
-        };
-        let (mut reached, mut frontier) = (1u64, 1u64);
+        n <= 1 || self.reached_from(0).count_ones() as usize == n
+    }
+
+    /// The robots that robot `i < robots()` reaches, itself included, as bits (breadth first
+    /// over bit rows).
+    pub fn reached_from(&self, i: usize) -> u64 {
+        let (mut reached, mut frontier) = (1u64 << i, 1u64 << i);
         while frontier != 0 {
-            let i = frontier.trailing_zeros() as usize;
+            let k = frontier.trailing_zeros() as usize;
             frontier &= frontier - 1;
-            let new = self.rows[i] & !reached;
+            let new = self.rows[k] & !reached;
             reached |= new;
             frontier |= new;
         }
-        reached == all
+        reached
     }
 
     /// Local connectivity (Definition 6.4.1, robots ordered along parallel paths): every

@@ -17,6 +17,21 @@ pub enum WorldError {
     /// No robots, or more than one graph row holds.
     #[error("a world needs 1 to {MAX_ROBOTS} robots, got {0}")]
     Robots(usize),
+    /// A path comes closer to an obstacle than [`MIN_CLEARANCE`] without entering it.
+    #[error(
+        "robot {robot}'s path passes {clearance_m:e} m from obstacle {obstacle} on its segment \
+         {segment}; keep at least {MIN_CLEARANCE:e} m clear"
+    )]
+    PathTouchesObstacle {
+        /// The robot, from 0.
+        robot: usize,
+        /// The segment, by the index of its first vertex.
+        segment: usize,
+        /// The obstacle, from 0.
+        obstacle: usize,
+        /// The distance between them, m.
+        clearance_m: f64,
+    },
     /// A path runs through an obstacle's interior.
     #[error("robot {robot}'s path enters obstacle {obstacle} on its segment {segment}")]
     PathEntersObstacle {
@@ -29,20 +44,36 @@ pub enum WorldError {
     },
 }
 
+/// How far every path must stay from every obstacle, m. A robot cannot drive touching a wall,
+/// and a path on an obstacle's boundary would leave the robot's computed position a rounding
+/// error inside or outside it, so that its lines of sight flicker.
+pub const MIN_CLEARANCE: f64 = 1e-6;
+
 impl World {
-    /// The world, if no path enters an obstacle (paths may touch obstacle boundaries).
+    /// The world, if every path keeps [`MIN_CLEARANCE`] from every obstacle.
     pub fn new(paths: Vec<Polyline>, obstacles: Vec<Polygon>) -> Result<Self, WorldError> {
         if paths.is_empty() || paths.len() > MAX_ROBOTS {
             return Err(WorldError::Robots(paths.len()));
         }
         for (robot, path) in paths.iter().enumerate() {
             for (segment, w) in path.vertices().windows(2).enumerate() {
-                if let Some(obstacle) = obstacles.iter().position(|o| o.blocks(w[0], w[1])) {
-                    return Err(WorldError::PathEntersObstacle {
-                        robot,
-                        segment,
-                        obstacle,
-                    });
+                for (obstacle, o) in obstacles.iter().enumerate() {
+                    if o.blocks(w[0], w[1]) {
+                        return Err(WorldError::PathEntersObstacle {
+                            robot,
+                            segment,
+                            obstacle,
+                        });
+                    }
+                    let clearance_m = o.distance_to_segment(w[0], w[1]);
+                    if clearance_m < MIN_CLEARANCE {
+                        return Err(WorldError::PathTouchesObstacle {
+                            robot,
+                            segment,
+                            obstacle,
+                            clearance_m,
+                        });
+                    }
                 }
             }
         }
@@ -124,9 +155,14 @@ mod tests {
                 obstacle: 0
             })
         );
-        // Along an edge is allowed: the path touches the boundary only.
+        // Along an edge is refused too: the path must keep clear.
         let along = Polyline::new(vec![[0.0, 0.5], [10.0, 0.5]]).unwrap();
-        assert!(World::new(vec![along], vec![block(4.0, 6.0, 0.5, 1.5)]).is_ok());
+        assert!(matches!(
+            World::new(vec![along], vec![block(4.0, 6.0, 0.5, 1.5)]),
+            Err(WorldError::PathTouchesObstacle { clearance_m, .. }) if clearance_m == 0.0
+        ));
+        let near = Polyline::new(vec![[0.0, 0.5 - 1e-3], [10.0, 0.5 - 1e-3]]).unwrap();
+        assert!(World::new(vec![near], vec![block(4.0, 6.0, 0.5, 1.5)]).is_ok());
         assert_eq!(World::new(vec![], vec![]), Err(WorldError::Robots(0)));
     }
 }

@@ -70,16 +70,23 @@ impl Polygon {
                 }
             }
         }
-        let area2: f64 = (0..n)
-            .map(|i| {
-                let (a, b) = edge(i);
-                a[0] * b[1] - b[0] * a[1]
-            })
-            .sum();
         if (0..n).all(|i| orient(vertices[0], vertices[1], vertices[i]) == 0.0) {
             return Err(PolygonError::Flat);
         }
-        if area2 < 0.0 {
+        // The orientation, exactly: at the lowest (then leftmost) vertex the polygon turns the
+        // way it runs. (A floating-point area can have the wrong sign for a needle.)
+        let low = (0..n)
+            .min_by(|&a, &b| {
+                let (p, q) = (vertices[a], vertices[b]);
+                p[1].total_cmp(&q[1]).then(p[0].total_cmp(&q[0]))
+            })
+            .expect("at least three vertices");
+        if orient(
+            vertices[(low + n - 1) % n],
+            vertices[low],
+            vertices[(low + 1) % n],
+        ) < 0.0
+        {
             vertices.reverse();
         }
         Ok(Polygon { vertices })
@@ -99,6 +106,33 @@ impl Polygon {
     pub fn on_boundary(&self, p: Point) -> bool {
         self.edges()
             .any(|(a, b)| p == a || (orient(a, b, p) == 0.0 && strictly_between(a, b, p)))
+    }
+
+    /// Whether vertex `i` is strictly convex: the interior angle there is below 180 degrees.
+    /// Only such vertices can start or end a blockage of a passing line of sight; at a reflex
+    /// or straight vertex the line is blocked on both sides or crosses an edge.
+    pub fn convex_at(&self, i: usize) -> bool {
+        let n = self.vertices.len();
+        let (u, v, w) = (
+            self.vertices[(i + n - 1) % n],
+            self.vertices[i],
+            self.vertices[(i + 1) % n],
+        );
+        orient(u, v, w) > 0.0
+    }
+
+    /// The distance from the closed segment `a b` to the boundary, m (0 when they meet).
+    pub fn distance_to_segment(&self, a: Point, b: Point) -> f64 {
+        self.edges()
+            .map(|(u, v)| {
+                if segments_meet(a, b, u, v) {
+                    0.0
+                } else {
+                    let d = |p, s, t| point_segment_distance(p, s, t);
+                    d(a, u, v).min(d(b, u, v)).min(d(u, a, b)).min(d(v, a, b))
+                }
+            })
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Whether `p` lies in the open interior (exact, by the crossing number with exact
@@ -178,6 +212,19 @@ fn segments_meet(a: Point, b: Point, c: Point, d: Point) -> bool {
         side == 0.0 && (r == p || r == q || strictly_between(p, q, r))
     };
     on(c, d, a, d1) || on(c, d, b, d2) || on(a, b, c, d3) || on(a, b, d, d4)
+}
+
+/// The distance from `p` to the closed segment `s t`.
+fn point_segment_distance(p: Point, s: Point, t: Point) -> f64 {
+    let st = [t[0] - s[0], t[1] - s[1]];
+    let sp = [p[0] - s[0], p[1] - s[1]];
+    let length2 = st[0] * st[0] + st[1] * st[1];
+    let f = if length2 == 0.0 {
+        0.0
+    } else {
+        ((sp[0] * st[0] + sp[1] * st[1]) / length2).clamp(0.0, 1.0)
+    };
+    (sp[0] - f * st[0]).hypot(sp[1] - f * st[1])
 }
 
 /// Whether the direction from the vertex `v` towards `t` points strictly into the interior
@@ -269,6 +316,18 @@ mod tests {
             "across the notch, corner to corner"
         );
         assert!(l.blocks([2.0, 0.5], [0.5, 2.0]), "cuts the corner of the L");
+    }
+
+    #[test]
+    fn a_needle_is_oriented_exactly() {
+        // Nearly collinear: the floating-point shoelace area of this triangle is unreliable.
+        for v in [
+            vec![[5.0137, 7.0071], [8.5137, 7.5071], [12.0137, 8.0071]],
+            vec![[12.0137, 8.0071], [8.5137, 7.5071], [5.0137, 7.0071]],
+        ] {
+            let p = Polygon::new(v).unwrap();
+            assert!((0..3).all(|i| p.convex_at(i)), "{:?}", p.vertices());
+        }
     }
 
     #[test]

@@ -91,6 +91,54 @@ impl Polyline {
     }
 }
 
+/// A robot's motion `a + g b` along one segment of its path, for a fraction `g` of a move.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Motion {
+    /// Where the line of the motion is at `g = 0`.
+    pub a: Point,
+    /// The velocity per unit fraction.
+    pub b: Point,
+}
+
+impl Motion {
+    /// The position at fraction `g`.
+    pub fn at(&self, g: f64) -> Point {
+        [self.a[0] + g * self.b[0], self.a[1] + g * self.b[1]]
+    }
+}
+
+impl Polyline {
+    /// For a move from arc length `s` by `d`: the fractions of the move in (0, 1) where the
+    /// robot passes a vertex, ascending, written to `out`. Between them it moves affinely.
+    pub fn breaks(&self, s: f64, d: f64, out: &mut Vec<f64>) {
+        out.clear();
+        let (lo, hi) = (s.min(s + d), s.max(s + d));
+        out.extend(
+            self.lengths
+                .iter()
+                .filter(|&&l| lo < l && l < hi)
+                .map(|&l| (l - s) / d),
+        );
+        if d < 0.0 {
+            out.reverse();
+        }
+    }
+
+    /// For a move from arc length `s` by `d`: the affine motion over the piece between breaks
+    /// that holds fraction `g`.
+    pub fn motion(&self, s: f64, d: f64, g: f64) -> Motion {
+        let seg = self.segment_at(s + g * d);
+        let (p, q) = (self.vertices[seg], self.vertices[seg + 1]);
+        let length = self.lengths[seg + 1] - self.lengths[seg];
+        let u = [(q[0] - p[0]) / length, (q[1] - p[1]) / length];
+        let offset = s - self.lengths[seg];
+        Motion {
+            a: [p[0] + offset * u[0], p[1] + offset * u[1]],
+            b: [d * u[0], d * u[1]],
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -106,6 +154,25 @@ mod tests {
         assert_eq!(path.at(99.0), [3.0, 4.0]);
         assert_eq!(path.segment_at(3.0), 1);
         assert_eq!(path.segment_at(7.0), 1);
+    }
+
+    #[test]
+    fn a_move_is_affine_between_the_vertices_it_passes() {
+        let path = Polyline::new(vec![[0.0, 0.0], [3.0, 0.0], [3.0, 4.0]]).unwrap();
+        let mut breaks = Vec::new();
+        path.breaks(1.0, 4.0, &mut breaks);
+        assert_eq!(breaks, vec![0.5]);
+        path.breaks(5.0, -4.0, &mut breaks);
+        assert_eq!(breaks, vec![0.5]);
+        path.breaks(0.0, 3.0, &mut breaks);
+        assert!(breaks.is_empty(), "ending on a vertex is not passing it");
+        for (s, d) in [(1.0, 4.0), (5.0, -4.0)] {
+            for g in [0.1, 0.4, 0.6, 0.9] {
+                let m = path.motion(s, d, g);
+                let (p, q) = (m.at(g), path.at(s + g * d));
+                assert!((p[0] - q[0]).abs() < 1e-12 && (p[1] - q[1]).abs() < 1e-12);
+            }
+        }
     }
 
     #[test]

@@ -1,0 +1,586 @@
+//! An independent check that a plan keeps the group connected at every point, not only at
+//! samples: the `camp verify` of a plan, by a different route than the outage detector.
+//!
+//! Each obstacle is cut into triangles (ear clipping). A closed segment misses an open
+//! triangle exactly when some axis separates them: both ends weakly outside one edge, or all
+//! three corners weakly on one side of the segment's line (the separating axis theorem for a
+//! segment and a triangle). Along a straight piece of the plan those are sign conditions on
+//! linear and quadratic polynomials in the fraction travelled, so each link's free set is a
+//! union of closed intervals whose ends are among the polynomials' roots. The check finds
+//! those intervals for every pair of robots, then tests the graph at every interval end and
+//! between every two consecutive ends, and each waypoint by the exact static test. Outages
+//! narrower than [`RESOLUTION`] of a segment are rounding (see there) and pass.
+//!
+//! It assumes nothing the detector assumes (no convex-vertex reasoning, no culling, no
+//! special cases for robots touching obstacles) and shares with it only the robots' motion
+//! along their paths and the notion of connectivity.
+
+use crate::connectivity::{Connectivity, Links};
+use crate::geometry::{Motion, Point, Polygon, cross, orient, quadratic_roots};
+use crate::outage::RESOLUTION;
+use crate::world::World;
+
+/// What a passing verification looked at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Verified {
+    /// Straight pieces of the plan.
+    pub segments: usize,
+    /// Configurations at which the graph was tested.
+    pub tests: usize,
+}
+
+/// Why a plan does not keep the group connected, or is not a plan for the world.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    /// Fewer than one waypoint.
+    #[error("a plan needs at least one waypoint")]
+    Empty,
+    /// A waypoint has the wrong number of entries.
+    #[error("waypoint {waypoint} has {got} entries, but the world has {robots} robots")]
+    Dimension {
+        /// Which waypoint.
+        waypoint: usize,
+        /// Its entries.
+        got: usize,
+        /// The robots.
+        robots: usize,
+    },
+    /// An entry is not a distance along its robot's path.
+    #[error("waypoint {waypoint}: robot {robot} at {value} m is off its path of {length} m")]
+    OffPath {
+        /// Which waypoint.
+        waypoint: usize,
+        /// Which robot.
+        robot: usize,
+        /// The entry.
+        value: f64,
+        /// The path's length.
+        length: f64,
+    },
+    /// The plan does not start at the start or end at the goal.
+    #[error("the {which} waypoint is {got:?}, not the {which} configuration {expected:?}")]
+    Endpoint {
+        /// "first" or "last".
+        which: &'static str,
+        /// The waypoint.
+        got: Vec<f64>,
+        /// The start (all zeros) or the goal (every path's length).
+        expected: Vec<f64>,
+    },
+    /// The group is disconnected somewhere on the plan.
+    #[error(
+        "outage on segment {segment} (waypoints {segment} -> {}), {fraction:.9} of the way: \
+         robots {cut_off:?} are cut off from robot 0 at {configuration:?}",
+        segment + 1
+    )]
+    Outage {
+        /// The straight piece, by its first waypoint.
+        segment: usize,
+        /// How far along it.
+        fraction: f64,
+        /// The configuration there.
+        configuration: Vec<f64>,
+        /// The robots robot 0 cannot reach (under general connectivity; under local
+        /// connectivity possibly none, when only the locality is lost).
+        cut_off: Vec<usize>,
+    },
+}
+
+/// Checks that `waypoints` is a plan for `world` (from the start to the goal) whose every
+/// point is connected under `notion`.
+pub fn verify(
+    world: &World,
+    waypoints: &[Vec<f64>],
+    notion: Connectivity,
+) -> Result<Verified, PlanError> {
+    Verifier::new(world, notion).plan(waypoints)
+}
+
+/// The checks of this module over one world.
+pub struct Verifier<'w> {
+    world: &'w World,
+    solids: Vec<Solid>,
+    notion: Connectivity,
+}
+
+impl<'w> Verifier<'w> {
+    /// The verifier for `world` under `notion`.
+    pub fn new(world: &'w World, notion: Connectivity) -> Self {
+        Verifier {
+            world,
+            solids: world.obstacles().iter().map(Solid::new).collect(),
+            notion,
+        }
+    }
+
+    /// Checks a whole plan, as [`verify`] does.
+    pub fn plan(&self, waypoints: &[Vec<f64>]) -> Result<Verified, PlanError> {
+        check_shape(self.world, waypoints)?;
+        let mut tests = 0;
+        for (segment, pair) in waypoints.windows(2).enumerate() {
+            tests += self
+                .segment(&pair[0], &pair[1])
+                .map_err(|e| e.on_segment(segment))?;
+        }
+        if let [only] = waypoints {
+            tests += self.segment(only, only)?;
+        }
+        Ok(Verified {
+            segments: waypoints.len().saturating_sub(1),
+            tests,
+        })
+    }
+
+    /// Whether the configuration `x` is connected (the exact static test).
+    pub fn free(&self, x: &[f64]) -> bool {
+        self.static_test(x).is_ok()
+    }
+}
+
+fn check_shape(world: &World, waypoints: &[Vec<f64>]) -> Result<(), PlanError> {
+    let robots = world.paths().len();
+    let (first, last) = match (waypoints.first(), waypoints.last()) {
+        (Some(f), Some(l)) => (f, l),
+        _ => return Err(PlanError::Empty),
+    };
+    for (waypoint, point) in waypoints.iter().enumerate() {
+        if point.len() != robots {
+            return Err(PlanError::Dimension {
+                waypoint,
+                got: point.len(),
+                robots,
+            });
+        }
+        for (robot, (&value, path)) in point.iter().zip(world.paths()).enumerate() {
+            if !(0.0..=path.length()).contains(&value) {
+                return Err(PlanError::OffPath {
+                    waypoint,
+                    robot,
+                    value,
+                    length: path.length(),
+                });
+            }
+        }
+    }
+    let goal = world.goal();
+    let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-9);
+    if !close(first, &vec![0.0; robots]) {
+        return Err(PlanError::Endpoint {
+            which: "first",
+            got: first.clone(),
+            expected: vec![0.0; robots],
+        });
+    }
+    if !close(last, &goal) {
+        return Err(PlanError::Endpoint {
+            which: "last",
+            got: last.clone(),
+            expected: goal,
+        });
+    }
+    Ok(())
+}
+
+/// An obstacle as triangles whose open interiors, with the open diagonals between them, make
+/// up its open interior.
+struct Solid {
+    triangles: Vec<[Point; 3]>,
+    diagonals: Vec<[Point; 2]>,
+}
+
+impl Solid {
+    fn new(polygon: &Polygon) -> Self {
+        let mut ring: Vec<Point> = polygon.vertices().to_vec();
+        let (mut triangles, mut diagonals) = (Vec::new(), Vec::new());
+        while ring.len() > 3 {
+            let n = ring.len();
+            let ear = (0..n)
+                .find(|&i| is_ear(&ring, i, true))
+                .or_else(|| (0..n).find(|&i| is_ear(&ring, i, false)))
+                .expect("a simple polygon has an ear (the two ears theorem)");
+            let (u, v, w) = (ring[(ear + n - 1) % n], ring[ear], ring[(ear + 1) % n]);
+            triangles.push([u, v, w]);
+            diagonals.push([u, w]);
+            ring.remove(ear);
+        }
+        triangles.push([ring[0], ring[1], ring[2]]);
+        Solid {
+            triangles,
+            diagonals,
+        }
+    }
+
+    /// Whether the closed segment `a b` misses the open interior.
+    fn misses(&self, a: Point, b: Point) -> bool {
+        self.triangles.iter().all(|t| misses_triangle(t, a, b))
+            && self.diagonals.iter().all(|d| !runs_along(d, a, b))
+    }
+
+    /// The polynomials (as coefficients `c0 + c1 g + c2 g^2`) whose signs decide `misses`
+    /// while the ends move as `ma`, `mb`.
+    fn conditions(&self, ma: &Motion, mb: &Motion, out: &mut Vec<[f64; 3]>) {
+        let side = |u: Point, v: Point, m: &Motion| {
+            let e = [v[0] - u[0], v[1] - u[1]];
+            [cross(e, [m.a[0] - u[0], m.a[1] - u[1]]), cross(e, m.b), 0.0]
+        };
+        for t in &self.triangles {
+            for k in 0..3 {
+                let (u, v) = (t[k], t[(k + 1) % 3]);
+                out.push(side(u, v, ma));
+                out.push(side(u, v, mb));
+                // orient(a, b, t_k) = cross(b - a, t_k - a) with a, b moving.
+                let d0 = [mb.a[0] - ma.a[0], mb.a[1] - ma.a[1]];
+                let d1 = [mb.b[0] - ma.b[0], mb.b[1] - ma.b[1]];
+                let e0 = [u[0] - ma.a[0], u[1] - ma.a[1]];
+                let e1 = [-ma.b[0], -ma.b[1]];
+                out.push([cross(d0, e0), cross(d0, e1) + cross(d1, e0), cross(d1, e1)]);
+            }
+        }
+        for d in &self.diagonals {
+            out.push(side(d[0], d[1], ma));
+            out.push(side(d[0], d[1], mb));
+        }
+    }
+}
+
+/// Whether vertex `i` of the counter-clockwise `ring` is an ear: strictly convex, with no other
+/// vertex in its triangle (closed, or only open when `closed` is false).
+fn is_ear(ring: &[Point], i: usize, closed: bool) -> bool {
+    let n = ring.len();
+    let (u, v, w) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
+    if orient(u, v, w) <= 0.0 {
+        return false;
+    }
+    ring.iter().all(|&p| {
+        if p == u || p == v || p == w {
+            return true;
+        }
+        let s = [orient(u, v, p), orient(v, w, p), orient(w, u, p)];
+        if closed {
+            s.iter().any(|&x| x < 0.0)
+        } else {
+            s.iter().any(|&x| x <= 0.0)
+        }
+    })
+}
+
+/// The separating axis test: the closed segment `a b` misses the open triangle `t`
+/// (counter-clockwise).
+fn misses_triangle(t: &[Point; 3], a: Point, b: Point) -> bool {
+    let outside_edge = (0..3).any(|k| {
+        let (u, v) = (t[k], t[(k + 1) % 3]);
+        orient(u, v, a) <= 0.0 && orient(u, v, b) <= 0.0
+    });
+    if outside_edge || a == b {
+        return outside_edge;
+    }
+    let s = t.map(|c| orient(a, b, c));
+    s.iter().all(|&x| x >= 0.0) || s.iter().all(|&x| x <= 0.0)
+}
+
+/// Whether the segment `a b` runs along the open diagonal `d` over a positive length.
+fn runs_along(d: &[Point; 2], a: Point, b: Point) -> bool {
+    if orient(d[0], d[1], a) != 0.0 || orient(d[0], d[1], b) != 0.0 {
+        return false;
+    }
+    let axis = usize::from((d[1][0] - d[0][0]).abs() < (d[1][1] - d[0][1]).abs());
+    let (lo, hi) = (d[0][axis].min(d[1][axis]), d[0][axis].max(d[1][axis]));
+    let (sa, sb) = (a[axis].min(b[axis]), a[axis].max(b[axis]));
+    sa.max(lo) < sb.min(hi)
+}
+
+impl Verifier<'_> {
+    fn sees(&self, a: Point, b: Point) -> bool {
+        self.solids.iter().all(|s| s.misses(a, b))
+    }
+
+    /// The exact test at one configuration; on failure the robots cut off from robot 0.
+    fn static_test(&self, x: &[f64]) -> Result<(), Vec<usize>> {
+        let positions = self.world.positions(x);
+        let n = positions.len();
+        let mut graph = Links::empty(n);
+        for i in 0..n {
+            for j in i + 1..n {
+                if self.sees(positions[i], positions[j]) {
+                    graph.insert(i, j);
+                }
+            }
+        }
+        self.judge(&graph)
+    }
+
+    fn judge(&self, graph: &Links) -> Result<(), Vec<usize>> {
+        if self.notion.holds(graph) {
+            return Ok(());
+        }
+        let reached = graph.reached_from(0);
+        Err((0..graph.robots())
+            .filter(|&r| reached >> r & 1 == 0)
+            .collect())
+    }
+
+    /// Checks that every point of the straight piece from `x` to `y` is connected, its ends
+    /// by the exact static test; returns the number of configurations tested. An outage is
+    /// reported on segment 0.
+    pub fn segment(&self, x: &[f64], y: &[f64]) -> Result<usize, PlanError> {
+        for (fraction, end) in [(0.0, x), (1.0, y)] {
+            self.static_test(end).map_err(|cut_off| PlanError::Outage {
+                segment: 0,
+                fraction,
+                configuration: end.to_vec(),
+                cut_off,
+            })?;
+        }
+        let n = x.len();
+        let paths = self.world.paths();
+        let d: Vec<f64> = x.iter().zip(y).map(|(a, b)| b - a).collect();
+        let breaks: Vec<Vec<f64>> = (0..n)
+            .map(|r| {
+                let mut b = Vec::new();
+                paths[r].breaks(x[r], d[r], &mut b);
+                b
+            })
+            .collect();
+        let mut free: Vec<(usize, usize, Vec<[f64; 2]>)> = Vec::new();
+        for i in 0..n {
+            for j in i + 1..n {
+                let mut cuts: Vec<f64> = vec![0.0, 1.0];
+                cuts.extend(&breaks[i]);
+                cuts.extend(&breaks[j]);
+                cuts.sort_by(f64::total_cmp);
+                let mut roots = Vec::new();
+                let mut conditions = Vec::new();
+                for piece in cuts.windows(2) {
+                    let (g0, g1) = (piece[0], piece[1]);
+                    if g1 <= g0 {
+                        continue;
+                    }
+                    let mid = 0.5 * (g0 + g1);
+                    let ma = paths[i].motion(x[i], d[i], mid);
+                    let mb = paths[j].motion(x[j], d[j], mid);
+                    conditions.clear();
+                    self.solids
+                        .iter()
+                        .for_each(|s| s.conditions(&ma, &mb, &mut conditions));
+                    roots.extend(
+                        conditions
+                            .iter()
+                            .flat_map(|c| quadratic_roots(c[0], c[1], c[2]))
+                            .filter(|&g| g > g0 && g < g1),
+                    );
+                }
+                roots.extend(cuts);
+                roots.sort_by(f64::total_cmp);
+                roots.dedup();
+                let sees_at = |g: f64| {
+                    let a = paths[i].at(x[i] + g * d[i]);
+                    let b = paths[j].at(x[j] + g * d[j]);
+                    self.sees(a, b)
+                };
+                free.push((i, j, free_intervals(&roots, sees_at)));
+            }
+        }
+        // Every interval end, and a point between every two consecutive ends.
+        let mut ends: Vec<f64> = free
+            .iter()
+            .flat_map(|(_, _, iv)| iv.iter().flatten().copied())
+            .chain([0.0, 1.0])
+            .collect();
+        ends.sort_by(f64::total_cmp);
+        ends.dedup();
+        let probes = ends
+            .windows(2)
+            .flat_map(|w| [w[0], 0.5 * (w[0] + w[1])])
+            .chain([1.0]);
+        // A failing run of probes is an outage unless it fits within the resolution.
+        let (mut tests, mut last_pass, mut failing) = (0, 0.0, None);
+        for g in probes.chain([f64::INFINITY]) {
+            let verdict = if g.is_finite() {
+                tests += 1;
+                let mut graph = Links::empty(n);
+                for (i, j, intervals) in &free {
+                    if intervals.iter().any(|iv| iv[0] <= g && g <= iv[1]) {
+                        graph.insert(*i, *j);
+                    }
+                }
+                self.judge(&graph)
+            } else {
+                Ok(()) // y itself passed the static test
+            };
+            match verdict {
+                Err(cut_off) => {
+                    failing.get_or_insert((g, cut_off));
+                }
+                Ok(()) => {
+                    if let Some((at, cut_off)) = failing.take()
+                        && g.min(1.0) - last_pass >= RESOLUTION
+                    {
+                        return Err(PlanError::Outage {
+                            segment: 0,
+                            fraction: at,
+                            configuration: x.iter().zip(&d).map(|(a, b)| a + at * b).collect(),
+                            cut_off,
+                        });
+                    }
+                    last_pass = g;
+                }
+            }
+        }
+        Ok(tests + 2)
+    }
+}
+
+impl PlanError {
+    /// The same error, placed on the plan's segment `segment`.
+    fn on_segment(self, segment: usize) -> Self {
+        match self {
+            PlanError::Outage {
+                fraction,
+                configuration,
+                cut_off,
+                ..
+            } => PlanError::Outage {
+                segment,
+                fraction,
+                configuration,
+                cut_off,
+            },
+            other => other,
+        }
+    }
+}
+
+/// The closed intervals where a link is free, given every point where its state can change
+/// (`cuts`, ascending from 0 to 1) and a test of its state: between two cuts the state is that
+/// of the midpoint; a cut between two free stretches joins them, and one between two blocked
+/// stretches is counted blocked (an isolated free instant is no use to a plan).
+fn free_intervals(cuts: &[f64], sees_at: impl Fn(f64) -> bool) -> Vec<[f64; 2]> {
+    let mut intervals: Vec<[f64; 2]> = Vec::new();
+    for w in cuts.windows(2) {
+        if sees_at(0.5 * (w[0] + w[1])) {
+            match intervals.last_mut() {
+                Some(last) if last[1] == w[0] => last[1] = w[1],
+                _ => intervals.push([w[0], w[1]]),
+            }
+        }
+    }
+    intervals
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Polyline;
+
+    fn square(x0: f64, y0: f64, side: f64) -> Polygon {
+        Polygon::new(vec![
+            [x0, y0],
+            [x0 + side, y0],
+            [x0 + side, y0 + side],
+            [x0, y0 + side],
+        ])
+        .unwrap()
+    }
+
+    #[test]
+    fn triangles_and_diagonals_see_what_the_polygon_sees() {
+        let l = Polygon::new(vec![
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [2.0, 1.0],
+            [1.0, 1.0],
+            [1.0, 2.0],
+            [0.0, 2.0],
+        ])
+        .unwrap();
+        let solid = Solid::new(&l);
+        assert_eq!(solid.triangles.len(), 4);
+        let grid: Vec<Point> = (-1..=3)
+            .flat_map(|x| (-1..=3).map(move |y| [f64::from(x), f64::from(y)]))
+            .chain([[0.5, 0.5], [1.5, 0.5], [0.5, 1.5]])
+            .collect();
+        for &a in &grid {
+            for &b in &grid {
+                if a != b && !l.contains(a) && !l.contains(b) {
+                    assert_eq!(solid.misses(a, b), !l.blocks(a, b), "{a:?} -> {b:?}");
+                }
+            }
+        }
+    }
+
+    fn line(y: f64, length: f64) -> Polyline {
+        Polyline::new(vec![[0.0, y], [length, y]]).unwrap()
+    }
+
+    #[test]
+    fn two_robots_cannot_pass_a_block_between_their_paths() {
+        let world = World::new(
+            vec![line(0.0, 10.0), line(2.0, 10.0)],
+            vec![square(4.0, 0.5, 1.0)],
+        )
+        .unwrap();
+        match verify(
+            &world,
+            &[vec![0.0, 0.0], vec![10.0, 10.0]],
+            Connectivity::General,
+        ) {
+            Err(PlanError::Outage {
+                segment: 0,
+                fraction,
+                cut_off,
+                ..
+            }) => {
+                assert!(fraction > 0.4 && fraction < 0.5, "{fraction}");
+                assert_eq!(cut_off, vec![1]);
+            }
+            other => panic!("expected an outage, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_third_robot_that_leads_far_enough_bridges_the_block() {
+        // As in the detector's test: robot 2 on y = 4 leading by 18 m clears the block in time,
+        // leading by 14 m it does not (outage for 4 < x < 4.25).
+        let block = Polygon::new(vec![[4.0, 0.5], [6.0, 0.5], [6.0, 1.5], [4.0, 1.5]]).unwrap();
+        let paths = vec![line(0.0, 30.0), line(2.0, 30.0), line(4.0, 30.0)];
+        let world = World::new(paths, vec![block]).unwrap();
+        let plan = |lead: f64| {
+            vec![
+                vec![0.0, 0.0, 0.0],
+                vec![0.0, 0.0, lead],
+                vec![10.0, 10.0, 10.0 + lead],
+                vec![30.0, 30.0, 30.0],
+            ]
+        };
+        let verified = verify(&world, &plan(18.0), Connectivity::General).unwrap();
+        assert_eq!(verified.segments, 3);
+        match verify(&world, &plan(14.0), Connectivity::General) {
+            Err(PlanError::Outage {
+                segment: 1,
+                fraction,
+                cut_off,
+                ..
+            }) => {
+                assert!((0.4..=0.425).contains(&fraction), "{fraction}");
+                assert_eq!(cut_off, vec![1, 2]);
+            }
+            other => panic!("expected an outage, got {other:?}"),
+        }
+        assert!(matches!(
+            verify(&world, &plan(18.0)[1..], Connectivity::General),
+            Err(PlanError::Endpoint { which: "first", .. })
+        ));
+        assert!(matches!(
+            verify(
+                &world,
+                &[vec![0.0, 0.0, 0.0], vec![31.0, 30.0, 30.0]],
+                Connectivity::General
+            ),
+            Err(PlanError::OffPath {
+                waypoint: 1,
+                robot: 0,
+                ..
+            })
+        ));
+    }
+}
