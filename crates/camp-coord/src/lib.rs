@@ -11,5 +11,7 @@
 pub mod connectivity;
 pub mod geometry;
 pub mod outage;
+pub mod rrt;
+pub mod scenario;
 pub mod verify;
 pub mod world;
