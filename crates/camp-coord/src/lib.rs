@@ -11,6 +11,7 @@
 pub mod connectivity;
 pub mod geometry;
 pub mod outage;
+pub mod plan;
 pub mod rrt;
 pub mod scenario;
 pub mod verify;

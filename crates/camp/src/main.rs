@@ -4,7 +4,9 @@
 //! `camp-coord`, `camp-mission`) and prints. Exit codes: 0 success, 2 bad input or usage,
 //! 3 proven infeasible, 4 budget exhausted, 1 any other failure.
 
+mod bench;
 mod channel;
+mod coord;
 mod demo;
 mod hybrid;
 mod length;
@@ -41,6 +43,18 @@ enum Command {
     /// State-triggered stopping by hybrid optimal control and relaxed DP (chapter 5).
     #[command(subcommand)]
     Hybrid(hybrid::HybridCommand),
+    /// Plan velocities that keep robots on given paths connected by line of sight (chapter 6).
+    Plan(coord::PlanArgs),
+    /// Check independently that every point of a plan is connected.
+    Verify(coord::VerifyArgs),
+    /// Time a plan under speed bounds: one trajectory per robot.
+    Trajectory(coord::TrajectoryArgs),
+    /// Write scenario files (the random corridors of Figs 6.8-6.11).
+    #[command(subcommand)]
+    Scenario(coord::ScenarioCommand),
+    /// Whole experiments with timing statistics.
+    #[command(subcommand)]
+    Bench(bench::BenchCommand),
     /// A short tour of what camp can do today, written to a folder.
     Demo(demo::DemoArgs),
 }
@@ -49,6 +63,14 @@ enum Command {
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]
 pub struct BadInput(pub String);
+
+/// A planner that ended without a plan: out of budget (exit code 4).
+#[derive(Debug, thiserror::Error)]
+pub enum Unsolved {
+    /// A budget ran out first.
+    #[error("{0}")]
+    GaveUp(String),
+}
 
 /// Levels beyond this many dB are typing errors, not radio links.
 pub const MAX_DB: f64 = 300.0;
@@ -73,6 +95,11 @@ fn main() -> ExitCode {
         Command::Stopping(command) => stopping::run(command),
         Command::Timed(command) => timed::run(command),
         Command::Hybrid(command) => hybrid::run(command),
+        Command::Plan(args) => coord::plan(args),
+        Command::Verify(args) => coord::verify(args),
+        Command::Trajectory(args) => coord::trajectory(args),
+        Command::Scenario(command) => coord::scenario(command),
+        Command::Bench(command) => bench::run(command),
         Command::Demo(args) => demo::run(args),
     };
     match outcome {
@@ -84,8 +111,12 @@ fn main() -> ExitCode {
     }
 }
 
-/// 2 when the error is the user's input (a bad file, value or flag), 1 otherwise.
+/// 2 when the error is the user's input (a bad file, value or flag), 4 for a planner out of
+/// budget, 1 otherwise.
 fn exit_code(error: &anyhow::Error) -> u8 {
+    if let Some(Unsolved::GaveUp(_)) = error.downcast_ref::<Unsolved>() {
+        return 4;
+    }
     let bad_input = error.chain().any(|cause| {
         cause.is::<BadInput>()
             || cause.is::<length::LengthError>()

@@ -289,3 +289,41 @@ pub fn plane(
     root.present().map_err(err)?;
     Ok(())
 }
+
+/// Writes a histogram of `values` in `bins` equal bins from 0 to the largest value (solution
+/// times, Figs 6.8-6.11).
+pub fn histogram(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    values: &[f64],
+    bins: usize,
+) -> Result<()> {
+    register_font();
+    let root = SVGBackend::new(path, (900, 500)).into_drawing_area();
+    let err = |e: DrawingAreaErrorKind<std::io::Error>| anyhow!("{e:?}");
+    root.fill(&WHITE).map_err(err)?;
+    let root = root.titled(title, (FONT, 20)).map_err(err)?;
+    let top = values.iter().copied().fold(0.0, f64::max).max(1e-9);
+    let width = top / bins as f64;
+    let mut counts = vec![0usize; bins];
+    for &v in values {
+        counts[((v / width) as usize).min(bins - 1)] += 1;
+    }
+    let highest = counts.iter().copied().max().unwrap_or(0) as f64;
+    let mut chart = axes(
+        &root,
+        0.0..top * 1.02,
+        0.0..highest * 1.1 + 1.0,
+        x_label,
+        "trials",
+    )?;
+    chart
+        .draw_series(counts.iter().enumerate().map(|(k, &c)| {
+            let x0 = k as f64 * width;
+            Rectangle::new([(x0, 0.0), (x0 + width, c as f64)], PALETTE[0].filled())
+        }))
+        .map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
+}

@@ -3,6 +3,8 @@
 
 use kiddo::SquaredEuclidean;
 
+use super::distance2;
+
 /// Points with integer items, queried by Euclidean distance.
 pub(super) trait PointIndex {
     /// Adds `point` (of the index's dimension) carrying `item`.
@@ -90,10 +92,6 @@ impl<const K: usize> PointIndex for Kd<K> {
 struct Scan {
     dimension: usize,
     points: Vec<(Vec<f64>, usize)>,
-}
-
-fn distance2(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
 }
 
 impl PointIndex for Scan {

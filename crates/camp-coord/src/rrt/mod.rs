@@ -124,6 +124,10 @@ const REPORT_EVERY: u64 = 256;
 /// Trees index their edges every this fraction of the configuration space's diagonal.
 const SPACING: f64 = 0.01;
 
+/// The shortest move that counts as progress, as a fraction of the diagonal (the scale of the
+/// detector's [`crate::outage::BACKOFF`]).
+const MIN_STEP: f64 = 1e-9;
+
 /// Searches for a plan from the start (all zeros) to `goal` through configurations `detector`
 /// finds connected; the start and goal must be connected. `observe` sees the progress.
 pub fn plan(
@@ -140,6 +144,7 @@ pub fn plan(
         settings,
         started,
         iterations: 0,
+        diagonal: distance(goal, &vec![0.0; goal.len()]).max(f64::MIN_POSITIVE),
         sample: vec![0.0; goal.len()],
         near: vec![0.0; goal.len()],
         reached: vec![0.0; goal.len()],
@@ -185,6 +190,8 @@ struct Search<'a> {
     settings: &'a Settings,
     started: Instant,
     iterations: u64,
+    /// The length of the configuration space's diagonal.
+    diagonal: f64,
     sample: Vec<f64>,
     near: Vec<f64>,
     reached: Vec<f64>,
@@ -192,8 +199,7 @@ struct Search<'a> {
 
 impl Search<'_> {
     fn spacing(&self) -> f64 {
-        let diagonal = self.goal.iter().map(|l| l * l).sum::<f64>().sqrt();
-        SPACING * diagonal.max(f64::MIN_POSITIVE)
+        SPACING * self.diagonal
     }
 
     /// The budget that has run out with `nodes` vertices, if any.
@@ -240,8 +246,11 @@ impl Search<'_> {
         tree.point(near, &mut self.near);
         let reach = detector.reach(&self.near, target);
         along(&self.near, target, reach.fraction, &mut self.reached);
-        // Progress means a new configuration (L1609), not a fraction that rounds to none.
-        (self.reached != self.near).then(|| (tree.grow(near, &self.reached), reach.fraction == 1.0))
+        // Progress (L1609) means moving: a tip pressed against an outage would otherwise creep
+        // on by steps of a few ulps, below what positions in floating point resolve.
+        let step = distance(&self.reached, &self.near);
+        (step > MIN_STEP * self.diagonal)
+            .then(|| (tree.grow(near, &self.reached), reach.fraction == 1.0))
     }
 
     fn thesis(
@@ -307,6 +316,15 @@ impl Search<'_> {
             a = 1 - a;
         }
     }
+}
+
+/// The squared Euclidean distance between two configurations.
+fn distance2(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    distance2(a, b).sqrt()
 }
 
 /// Shortens a plan greedily: from each waypoint, the farthest later one reachable by one

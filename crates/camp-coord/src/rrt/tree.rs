@@ -7,6 +7,7 @@
 //! nearest index point gives a first distance `d`, and every segment that could be closer has
 //! an index point within `d + spacing / 2`.
 
+use super::distance2;
 use super::index::{PointIndex, for_dimension};
 
 /// A rapidly exploring tree in configuration space.
@@ -208,10 +209,6 @@ impl Tree {
             .sum();
         (t, d)
     }
-}
-
-fn distance2(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
 }
 
 #[cfg(test)]

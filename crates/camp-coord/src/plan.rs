@@ -1,0 +1,186 @@
+//! Plan files (JSON, the contract in DESIGN.md): what a planner found, and the timed
+//! trajectories a plan becomes under speed bounds.
+
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::Point;
+use crate::world::World;
+
+/// A planner's answer.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    /// Solved, proven infeasible, or gave up.
+    pub status: PlanStatus,
+    /// Which planner.
+    pub method: Method,
+    /// Configurations from the start to the goal (empty unless solved): entry `i` is robot
+    /// `i`'s distance along its path, m. The plan is the straight moves between them.
+    pub waypoints: Vec<Vec<f64>>,
+    /// What it took.
+    pub stats: PlanStats,
+}
+
+/// How a planner ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlanStatus {
+    /// The waypoints reach the goal.
+    Solved,
+    /// No plan exists (only the exact method can say so).
+    Infeasible,
+    /// A budget ran out first.
+    GaveUp,
+}
+
+/// The planners.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// The RRT of Section 6.3.
+    Rrt,
+    /// The exact cell decomposition of Section 6.4.
+    Exact,
+}
+
+/// What a planner did; fields that do not apply to a method are left out.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct PlanStats {
+    /// Wall time, s.
+    pub seconds: f64,
+    /// RRT vertices.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nodes: Option<usize>,
+    /// RRT samples drawn.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub iterations: Option<u64>,
+    /// Outage detector queries.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outage_queries: Option<u64>,
+    /// Exact method: cells explored.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cells_explored: Option<usize>,
+    /// Exact method: cells on the solution.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cells_on_path: Option<usize>,
+}
+
+/// One robot's timed motion: samples at which it is at a waypoint or passes a path vertex,
+/// moving at constant speed along its path in between.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// The samples, in time order.
+    pub samples: Vec<Sample>,
+}
+
+/// A robot at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Sample {
+    /// Since the start, s.
+    pub time_s: f64,
+    /// Distance along its path, m.
+    pub arc_length_m: f64,
+    /// Position, m.
+    pub x_m: f64,
+    /// Position, m.
+    pub y_m: f64,
+    /// Speed until the next sample, m/s.
+    pub speed_m_per_s: f64,
+}
+
+/// Times `waypoints` as fast as the speed bounds allow while keeping the plan's curve in
+/// configuration space: each straight move takes the longest any robot needs at its bound,
+/// and every robot moves at constant speed during it. Returns the time at each waypoint and
+/// each robot's trajectory. Speeds must be positive.
+pub fn timed(world: &World, waypoints: &[Vec<f64>], speeds: &[f64]) -> (Vec<f64>, Vec<Trajectory>) {
+    let mut times = vec![0.0];
+    for w in waypoints.windows(2) {
+        let duration = w[0]
+            .iter()
+            .zip(&w[1])
+            .zip(speeds)
+            .map(|((a, b), v)| (b - a).abs() / v)
+            .fold(0.0, f64::max);
+        times.push(times[times.len() - 1] + duration);
+    }
+    let mut breaks = Vec::new();
+    let trajectories = world
+        .paths()
+        .iter()
+        .enumerate()
+        .map(|(r, path)| {
+            let sample = |t: f64, s: f64, speed: f64| {
+                let p: Point = path.at(s);
+                Sample {
+                    time_s: t,
+                    arc_length_m: s,
+                    x_m: p[0],
+                    y_m: p[1],
+                    speed_m_per_s: speed,
+                }
+            };
+            let mut samples = Vec::new();
+            for (k, w) in waypoints.windows(2).enumerate() {
+                let (s, d, t0, dt) = (
+                    w[0][r],
+                    w[1][r] - w[0][r],
+                    times[k],
+                    times[k + 1] - times[k],
+                );
+                let speed = if dt > 0.0 { d.abs() / dt } else { 0.0 };
+                samples.push(sample(t0, s, speed));
+                path.breaks(s, d, &mut breaks);
+                samples.extend(
+                    breaks
+                        .iter()
+                        .map(|&g| sample(t0 + g * dt, s + g * d, speed)),
+                );
+            }
+            let (last, t) = (waypoints.len() - 1, times[times.len() - 1]);
+            samples.push(sample(t, waypoints[last][r], 0.0));
+            Trajectory { samples }
+        })
+        .collect();
+    (times, trajectories)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Polyline;
+
+    #[test]
+    fn the_slowest_robot_sets_each_moves_duration() {
+        let l = Polyline::new(vec![[0.0, 0.0], [3.0, 0.0], [3.0, 4.0]]).unwrap();
+        let straight = Polyline::new(vec![[0.0, 5.0], [10.0, 5.0]]).unwrap();
+        let world = World::new(vec![l, straight], vec![]).unwrap();
+        let plan = vec![vec![0.0, 0.0], vec![7.0, 2.0], vec![7.0, 10.0]];
+        let (times, robots) = timed(&world, &plan, &[1.0, 2.0]);
+        assert_eq!(times, vec![0.0, 7.0, 11.0]);
+        // Robot 0 passes its corner at 3 m, 3 s in; robot 1 moves at 2/7 m/s, then 2 m/s.
+        let corner = robots[0].samples[1];
+        assert_eq!((corner.time_s, corner.x_m, corner.y_m), (3.0, 3.0, 0.0));
+        assert!((robots[1].samples[0].speed_m_per_s - 2.0 / 7.0).abs() < 1e-15);
+        assert_eq!(robots[1].samples[1].speed_m_per_s, 2.0);
+        assert_eq!(robots[1].samples.last().unwrap().x_m, 10.0);
+    }
+
+    #[test]
+    fn plans_round_trip_through_json_without_unused_fields() {
+        let plan = Plan {
+            status: PlanStatus::Solved,
+            method: Method::Rrt,
+            waypoints: vec![vec![0.0, 0.0], vec![1.0, 2.0]],
+            stats: PlanStats {
+                seconds: 0.5,
+                nodes: Some(3),
+                ..PlanStats::default()
+            },
+        };
+        let text = serde_json::to_string(&plan).unwrap();
+        assert!(
+            text.contains(r#""status":"solved""#) && !text.contains("cells"),
+            "{text}"
+        );
+        assert_eq!(serde_json::from_str::<Plan>(&text).unwrap(), plan);
+    }
+}
