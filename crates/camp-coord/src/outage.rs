@@ -105,9 +105,14 @@ struct Scratch {
     breaks: Vec<Vec<f64>>,
     /// Per robot: a box around the part of its path the move sweeps.
     swept: Vec<Aabb>,
-    /// Per link, this query: the obstacles of `K(e)` whose box meets the swept boxes.
-    culled: Vec<usize>,
-    culled_start: Vec<usize>,
+    /// This query's pairs of a link and an obstacle of its `K(e)` whose box meets the swept
+    /// boxes, link by link: `pairs[pair_start[l]..pair_start[l + 1]]` are link `l`'s obstacles.
+    pairs: Vec<usize>,
+    pair_start: Vec<usize>,
+    pair_link: Vec<usize>,
+    /// Per pair: whether the obstacle blocks the link now; per link: how many do.
+    blocking: Vec<bool>,
+    blockers: Vec<usize>,
     events: Vec<Event>,
     next: Vec<f64>,
     point: Vec<f64>,
@@ -117,11 +122,12 @@ struct Scratch {
     still: Links,
 }
 
-/// A fraction of the move where a link may change state, and the link's next such fraction.
+/// A fraction of the move where an obstacle may start or stop blocking a link (a pair), and
+/// the pair's next such fraction.
 #[derive(Debug, Clone, Copy)]
 struct Event {
     g: f64,
-    link: usize,
+    pair: usize,
     next: f64,
 }
 
@@ -176,8 +182,11 @@ impl<'w> ExactDetector<'w> {
                 d: Vec::with_capacity(n),
                 breaks: vec![Vec::new(); n],
                 swept: vec![Aabb::around([]); n],
-                culled: Vec::new(),
-                culled_start: Vec::new(),
+                pairs: Vec::new(),
+                pair_start: Vec::new(),
+                pair_link: Vec::new(),
+                blocking: Vec::new(),
+                blockers: Vec::new(),
                 events: Vec::new(),
                 next: Vec::new(),
                 point: Vec::with_capacity(n),
@@ -199,14 +208,32 @@ impl<'w> ExactDetector<'w> {
         self.world.paths()[r].at(s.x[r] + g * s.d[r])
     }
 
-    /// Whether link `l` is free a fraction `g` along the current move.
-    fn link_free(&self, l: usize, g: f64) -> bool {
-        let link = &self.links[l];
+    /// Whether pair `p`'s obstacle blocks its link a fraction `g` along the current move.
+    fn pair_blocks(&self, p: usize, g: f64) -> bool {
+        let link = &self.links[self.scratch.pair_link[p]];
         let (a, b) = (self.position(link.i, g), self.position(link.j, g));
-        let s = &self.scratch;
-        s.culled[s.culled_start[l]..s.culled_start[l + 1]]
-            .iter()
-            .all(|&k| !self.world.obstacles()[k].blocks(a, b))
+        self.world.obstacles()[self.scratch.pairs[p]].blocks(a, b)
+    }
+
+    /// Sets pair `p`'s state to that a fraction `g` along the move, and its link's in `graph`.
+    fn update(&mut self, p: usize, g: f64, graph: &mut Links) {
+        let blocks = self.pair_blocks(p, g);
+        let s = &mut self.scratch;
+        let l = s.pair_link[p];
+        if blocks != s.blocking[p] {
+            s.blocking[p] = blocks;
+            if blocks {
+                s.blockers[l] += 1;
+            } else {
+                s.blockers[l] -= 1;
+            }
+        }
+        let (i, j) = (self.links[l].i, self.links[l].j);
+        if s.blockers[l] == 0 {
+            graph.insert(i, j);
+        } else {
+            graph.remove(i, j);
+        }
     }
 
     /// Robot `r`'s affine motion over the piece of the move holding fraction `g`.
@@ -233,18 +260,20 @@ impl<'w> ExactDetector<'w> {
             }
             s.swept[r] = swept;
         }
-        s.culled.clear();
-        s.culled_start.clear();
-        for link in &self.links {
-            s.culled_start.push(s.culled.len());
+        s.pairs.clear();
+        s.pair_start.clear();
+        s.pair_link.clear();
+        for (l, link) in self.links.iter().enumerate() {
+            s.pair_start.push(s.pairs.len());
             let swept = s.swept[link.i].union(s.swept[link.j]);
-            s.culled.extend(
-                link.can_block
-                    .iter()
-                    .filter(|&&k| self.boxes[k].meets(&swept)),
-            );
+            for &k in &link.can_block {
+                if self.boxes[k].meets(&swept) {
+                    s.pairs.push(k);
+                    s.pair_link.push(l);
+                }
+            }
         }
-        s.culled_start.push(s.culled.len());
+        s.pair_start.push(s.pairs.len());
     }
 
     /// Pushes link `l`'s events over the whole move, piece by piece.
@@ -271,20 +300,17 @@ impl<'w> ExactDetector<'w> {
         let mid = 0.5 * (g0 + g1);
         let ends = [self.motion(link.i, mid), self.motion(link.j, mid)];
         let [mi, mj] = ends;
-        let mut push = |g: f64| {
-            if g >= g0 - ROOT_WINDOW && g <= g1 + ROOT_WINDOW {
-                let g = g.clamp(g0, g1);
-                if g > 0.0 && g < 1.0 {
-                    events.push(Event {
-                        g,
-                        link: l,
-                        next: 1.0,
-                    });
-                }
-            }
-        };
         let s = &self.scratch;
-        for &k in &s.culled[s.culled_start[l]..s.culled_start[l + 1]] {
+        for pair in s.pair_start[l]..s.pair_start[l + 1] {
+            let k = s.pairs[pair];
+            let mut push = |g: f64| {
+                if g >= g0 - ROOT_WINDOW && g <= g1 + ROOT_WINDOW {
+                    let g = g.clamp(g0, g1);
+                    if g > 0.0 && g < 1.0 {
+                        events.push(Event { g, pair, next: 1.0 });
+                    }
+                }
+            };
             let polygon = &self.world.obstacles()[k];
             let vertices = polygon.vertices();
             let m = vertices.len();
@@ -303,7 +329,7 @@ impl<'w> ExactDetector<'w> {
                         push(g);
                     }
                 }
-                let scale = (norm(p) + norm(mi.b)) * (norm(q) + norm(mj.b));
+                let scale = (size(p) + size(mi.b)) * (size(q) + size(mj.b));
                 if c0.abs().max(c1.abs()).max(c2.abs()) <= VANISHING * scale {
                     // The line of sight pivots about w: it changes where either robot crosses
                     // the line of an edge at w.
@@ -315,18 +341,13 @@ impl<'w> ExactDetector<'w> {
         }
     }
 
-    /// Applies every event at the fraction of `events[k]` to `graph`, each link taking its
+    /// Applies every event at the fraction of `events[k]` to `graph`, each pair taking its
     /// state on the stretch up to its next event; returns the index of the first later event.
-    fn apply(&self, events: &[Event], mut k: usize, graph: &mut Links) -> usize {
+    fn apply(&mut self, events: &[Event], mut k: usize, graph: &mut Links) -> usize {
         let g = events[k].g;
         while k < events.len() && events[k].g == g {
             let e = events[k];
-            let (i, j) = (self.links[e.link].i, self.links[e.link].j);
-            if self.link_free(e.link, 0.5 * (g + e.next)) {
-                graph.insert(i, j);
-            } else {
-                graph.remove(i, j);
-            }
+            self.update(e.pair, 0.5 * (g + e.next), graph);
             k += 1;
         }
         k
@@ -388,19 +409,32 @@ impl OutageDetector for ExactDetector<'_> {
             self.link_events(l, &mut events);
         }
         events.sort_unstable_by(|a, b| a.g.total_cmp(&b.g));
-        // Each event learns its link's next event; `next` ends as each link's first.
+        // Each event learns its pair's next event; `next` ends as each pair's first.
+        let pairs = self.scratch.pairs.len();
         let mut next = std::mem::take(&mut self.scratch.next);
         next.clear();
-        next.resize(self.links.len(), 1.0);
+        next.resize(pairs, 1.0);
         for e in events.iter_mut().rev() {
-            e.next = next[e.link];
-            next[e.link] = e.g;
+            e.next = next[e.pair];
+            next[e.pair] = e.g;
         }
         let mut graph = std::mem::replace(&mut self.scratch.graph, Links::empty(0));
         graph.clear();
-        for (l, &first) in next.iter().enumerate() {
-            if self.link_free(l, 0.5 * first) {
-                graph.insert(self.links[l].i, self.links[l].j);
+        let s = &mut self.scratch;
+        s.blocking.clear();
+        s.blocking.resize(pairs, false);
+        s.blockers.clear();
+        s.blockers.resize(self.links.len(), 0);
+        for link in &self.links {
+            graph.insert(link.i, link.j);
+        }
+        for (p, &first) in next.iter().enumerate() {
+            if self.pair_blocks(p, 0.5 * first) {
+                let s = &mut self.scratch;
+                let l = s.pair_link[p];
+                s.blocking[p] = true;
+                s.blockers[l] += 1;
+                graph.remove(self.links[l].i, self.links[l].j);
             }
         }
         let mut answer = Reach {
@@ -481,8 +515,9 @@ fn edge_crossings(edge: (Point, Point), ends: &[Motion; 2], push: &mut impl FnMu
     }
 }
 
-fn norm(v: Point) -> f64 {
-    v[0].hypot(v[1])
+/// The max-norm: within a factor sqrt(2) of the length, which a tolerance does not mind.
+fn size(v: Point) -> f64 {
+    v[0].abs().max(v[1].abs())
 }
 
 #[cfg(test)]
