@@ -1,12 +1,13 @@
 //! The coordination layer of camp: N robots on given paths among polygonal obstacles get
 //! velocity profiles that keep the group connected by line of sight (thesis chapter 6).
 //!
-//! This crate is being built. It has the exact planar geometry ([`geometry`]), the
-//! connectivity graph with both notions of connectedness ([`connectivity`]), the world of
-//! paths and obstacles with its configurations ([`world`]), the exact outage detector
-//! FIRST_OUTAGE of Algorithm 6.2 ([`outage`]) and an independent verifier of plans
-//! ([`verify`]); the RRT of Algorithm 6.1 and the exact cell-decomposition planner of Section
-//! 6.4 are to come. It knows nothing of radio.
+//! The pieces, bottom up: exact planar geometry ([`geometry`]), the connectivity graph with
+//! both notions of connectedness ([`connectivity`]), the world of paths and obstacles
+//! ([`world`]) and its file format ([`scenario`]), the exact outage detector FIRST_OUTAGE of
+//! Algorithm 6.2 ([`outage`]), an independent verifier of plans ([`verify`]), the RRT of
+//! Algorithm 6.1 with its variants ([`rrt`]), and plans with their timed trajectories
+//! ([`plan`]). The exact cell-decomposition planner of Section 6.4 is to come. The crate knows
+//! nothing of radio.
 
 pub mod connectivity;
 pub mod geometry;

@@ -160,8 +160,11 @@ impl Scenario {
 /// between two neighbours a number of triangles, vertically centred, at random horizontal
 /// positions and orientations. The thesis gives the number of paths (5), the triangles per
 /// corridor (2) and their base as a fraction of the spacing (20 % or 50 %); it does not give
-/// the shape, the spacing or the length, which are the defaults here (equilateral triangles,
-/// 1 m spacing, 10 m paths).
+/// the shape, the spacing, the length or where along the paths the triangles may lie, which
+/// are the defaults here: equilateral triangles, 1 m spacing, 10 m paths, and centres at
+/// least one spacing from either end. Without that margin, a triangle at a path's start can
+/// leave only a sliver of free configurations (a few millimetres wide) to leave by, which no
+/// sampling planner finds; the thesis solved all its small-triangle instances.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Corridors {
     /// The number of paths.
@@ -174,6 +177,8 @@ pub struct Corridors {
     pub triangles: usize,
     /// A triangle's side as a fraction of the spacing.
     pub base: f64,
+    /// No triangle's centre is closer than this to either end of the paths, m.
+    pub margin_m: f64,
 }
 
 impl Default for Corridors {
@@ -184,6 +189,7 @@ impl Default for Corridors {
             length_m: 10.0,
             triangles: 2,
             base: 0.2,
+            margin_m: 1.0,
         }
     }
 }
@@ -216,7 +222,7 @@ impl Corridors {
             .flat_map(|k| (0..self.triangles).map(move |_| k))
             .map(|k| {
                 let centre = [
-                    rng.random_range(0.0..self.length_m),
+                    rng.random_range(self.margin_m..=self.length_m - self.margin_m),
                     (k as f64 + 0.5) * self.spacing_m,
                 ];
                 let turn = rng.random_range(0.0..TAU);
@@ -327,6 +333,8 @@ polygon = [[3.0, 0.8], [4.0, 0.8], [3.5, 1.5]]
                 let p = &o.polygon;
                 assert!((side(p[0], p[1]) - 0.5).abs() < 1e-12);
                 assert!(p.iter().all(|v| v[1] > corridor && v[1] < corridor + 1.0));
+                let centre = (p[0][0] + p[1][0] + p[2][0]) / 3.0;
+                assert!((1.0..=9.0).contains(&centre), "{centre}: within the margin");
             }
         }
     }

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use camp_coord::rrt::Status;
+use camp_coord::rrt::{Budget, Status};
 use clap::{Args, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::SeedableRng;
@@ -49,6 +49,9 @@ pub struct PlanBenchArgs {
     /// Path length, m (with 1 m spacing).
     #[arg(long, default_value_t = 10.0)]
     pub length: f64,
+    /// No triangle centre closer than this to either end of the paths, m.
+    #[arg(long, default_value_t = 1.0)]
+    pub margin: f64,
     #[command(flatten)]
     pub rrt: RrtArgs,
     /// Write a histogram of the solution times (SVG) here.
@@ -72,6 +75,8 @@ struct Trial {
     scenario_seed: u64,
     rrt_seed: u64,
     solved: bool,
+    /// "nodes" or "time" when a budget ended the trial, empty when solved.
+    exhausted: &'static str,
     seconds: f64,
     nodes: usize,
     iterations: u64,
@@ -131,6 +136,7 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
             Suite::Small => 0.2,
             Suite::Large => 0.5,
         },
+        margin: args.margin,
         seed: args.rrt.seed,
         output: None,
     }
@@ -162,6 +168,11 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
             scenario_seed: stream,
             rrt_seed: rrt.seed,
             solved: outcome.status == Status::Solved,
+            exhausted: match outcome.exhausted {
+                None => "",
+                Some(Budget::Nodes) => "nodes",
+                Some(Budget::Time) => "time",
+            },
             seconds: s.seconds,
             nodes: s.nodes,
             iterations: s.iterations,

@@ -429,6 +429,9 @@ pub struct CorridorArgs {
     /// Triangle side as a fraction of the spacing (the thesis: 0.2 small, 0.5 large).
     #[arg(long, default_value_t = 0.2)]
     pub base: f64,
+    /// No triangle centre closer than this to either end of the paths, m.
+    #[arg(long, default_value_t = 1.0)]
+    pub margin: f64,
     /// The seed.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -462,12 +465,22 @@ impl CorridorArgs {
             ))
             .into());
         }
+        let length_m = positive("length", self.length)?;
+        if !(self.margin >= 0.0 && 2.0 * self.margin <= length_m) {
+            return Err(BadInput(format!(
+                "--margin must be between 0 and half the length ({} m), got {}",
+                0.5 * length_m,
+                self.margin
+            ))
+            .into());
+        }
         Ok(Corridors {
             paths: self.paths,
             spacing_m: positive("spacing", self.spacing)?,
-            length_m: positive("length", self.length)?,
+            length_m,
             triangles: self.triangles,
             base: self.base,
+            margin_m: self.margin,
         })
     }
 }

@@ -1,0 +1,82 @@
+//! Chapter 6's computations: outage queries on the 7-robot, 19-obstacle scenario, and whole
+//! RRT solves of both example scenarios.
+
+use std::hint::black_box;
+
+use camp_coord::connectivity::Connectivity;
+use camp_coord::outage::{ExactDetector, OutageDetector};
+use camp_coord::rrt::{Settings, Variant, plan};
+use camp_coord::scenario::{Format, Scenario};
+use camp_coord::world::World;
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn world(name: &str) -> World {
+    let path = format!("{}/../../scenarios/{name}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(path).expect("the scenario is in the repository");
+    Scenario::parse(&text, Format::Toml)
+        .and_then(|s| s.world())
+        .expect("a valid scenario")
+}
+
+/// `n` moves from free configurations to uniform random ones, as the RRT asks.
+fn moves(world: &World, n: usize) -> Vec<(Vec<f64>, Vec<f64>)> {
+    let goal = world.goal();
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let mut draw = || -> Vec<f64> { goal.iter().map(|&l| rng.random_range(0.0..=l)).collect() };
+    let mut out = Vec::with_capacity(n);
+    while out.len() < n {
+        let x = draw();
+        if world.free(&x, Connectivity::General) {
+            out.push((x, draw()));
+        }
+    }
+    out
+}
+
+fn outage_queries(c: &mut Criterion) {
+    let world = world("fig6_7.toml");
+    let moves = moves(&world, 1000);
+    let mut detector = ExactDetector::new(&world, Connectivity::General);
+    let mut group = c.benchmark_group("outage detector, 7 robots / 19 obstacles");
+    group.throughput(Throughput::Elements(moves.len() as u64));
+    group.bench_function("1000 random moves", |b| {
+        b.iter(|| {
+            for (x, y) in &moves {
+                black_box(detector.reach(x, y));
+            }
+        })
+    });
+    group.finish();
+}
+
+fn solves(c: &mut Criterion) {
+    let mut group = c.benchmark_group("RRT solve");
+    group.sample_size(10);
+    for (name, label) in [
+        ("fig6_4.toml", "3 robots / 2 obstacles"),
+        ("fig6_7.toml", "7 robots / 19 obstacles"),
+    ] {
+        let world = world(name);
+        for variant in [Variant::Thesis, Variant::Bidirectional] {
+            group.bench_function(format!("{label}, {variant:?}, seeds 0-9"), |b| {
+                b.iter(|| {
+                    for seed in 0..10 {
+                        let settings = Settings {
+                            variant,
+                            seed,
+                            ..Settings::default()
+                        };
+                        let mut detector = ExactDetector::new(&world, Connectivity::General);
+                        black_box(plan(&mut detector, &world.goal(), &settings, |_| {}));
+                    }
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, outage_queries, solves);
+criterion_main!(benches);
