@@ -9,6 +9,9 @@
 //! ([`plan`]). The exact cell-decomposition planner of Section 6.4 is to come. The crate knows
 //! nothing of radio.
 
+#[cfg(test)]
+mod fixtures;
+
 pub mod connectivity;
 pub mod geometry;
 pub mod outage;

@@ -470,29 +470,11 @@ fn free_intervals(cuts: &[f64], sees_at: impl Fn(f64) -> bool) -> Vec<[f64; 2]> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Polyline;
-
-    fn square(x0: f64, y0: f64, side: f64) -> Polygon {
-        Polygon::new(vec![
-            [x0, y0],
-            [x0 + side, y0],
-            [x0 + side, y0 + side],
-            [x0, y0 + side],
-        ])
-        .unwrap()
-    }
+    use crate::fixtures::{block, l_shape, line};
 
     #[test]
     fn triangles_and_diagonals_see_what_the_polygon_sees() {
-        let l = Polygon::new(vec![
-            [0.0, 0.0],
-            [2.0, 0.0],
-            [2.0, 1.0],
-            [1.0, 1.0],
-            [1.0, 2.0],
-            [0.0, 2.0],
-        ])
-        .unwrap();
+        let l = l_shape();
         let solid = Solid::new(&l);
         assert_eq!(solid.triangles.len(), 4);
         let grid: Vec<Point> = (-1..=3)
@@ -508,15 +490,11 @@ mod tests {
         }
     }
 
-    fn line(y: f64, length: f64) -> Polyline {
-        Polyline::new(vec![[0.0, y], [length, y]]).unwrap()
-    }
-
     #[test]
     fn two_robots_cannot_pass_a_block_between_their_paths() {
         let world = World::new(
             vec![line(0.0, 10.0), line(2.0, 10.0)],
-            vec![square(4.0, 0.5, 1.0)],
+            vec![block(4.0, 5.0, 0.5, 1.5)],
         )
         .unwrap();
         match verify(
@@ -541,9 +519,8 @@ mod tests {
     fn a_third_robot_that_leads_far_enough_bridges_the_block() {
         // As in the detector's test: robot 2 on y = 4 leading by 18 m clears the block in time,
         // leading by 14 m it does not (outage for 4 < x < 4.25).
-        let block = Polygon::new(vec![[4.0, 0.5], [6.0, 0.5], [6.0, 1.5], [4.0, 1.5]]).unwrap();
         let paths = vec![line(0.0, 30.0), line(2.0, 30.0), line(4.0, 30.0)];
-        let world = World::new(paths, vec![block]).unwrap();
+        let world = World::new(paths, vec![block(4.0, 6.0, 0.5, 1.5)]).unwrap();
         let plan = |lead: f64| {
             vec![
                 vec![0.0, 0.0, 0.0],

@@ -114,14 +114,7 @@ impl World {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn line(y: f64, length: f64) -> Polyline {
-        Polyline::new(vec![[0.0, y], [length, y]]).unwrap()
-    }
-
-    fn block(x0: f64, x1: f64, y0: f64, y1: f64) -> Polygon {
-        Polygon::new(vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]).unwrap()
-    }
+    use crate::fixtures::{block, line};
 
     #[test]
     fn two_robots_lose_sight_behind_a_block_between_their_paths() {

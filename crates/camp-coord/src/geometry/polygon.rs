@@ -294,15 +294,7 @@ mod tests {
     #[test]
     fn a_reflex_corner_is_seen_into_only_through_its_wide_angle() {
         // An L: the reflex vertex at (1, 1).
-        let l = Polygon::new(vec![
-            [0.0, 0.0],
-            [2.0, 0.0],
-            [2.0, 1.0],
-            [1.0, 1.0],
-            [1.0, 2.0],
-            [0.0, 2.0],
-        ])
-        .unwrap();
+        let l = crate::fixtures::l_shape();
         assert!(
             !l.blocks([3.0, 3.0], [1.0, 1.0]),
             "ends at the reflex vertex from outside"

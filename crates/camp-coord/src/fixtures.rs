@@ -1,0 +1,26 @@
+//! Small worlds the unit tests share.
+
+use crate::geometry::{Polygon, Polyline};
+
+/// A straight path along `y` from x = 0 to `length`.
+pub fn line(y: f64, length: f64) -> Polyline {
+    Polyline::new(vec![[0.0, y], [length, y]]).expect("two distinct vertices")
+}
+
+/// The rectangle `[x0, x1] x [y0, y1]`.
+pub fn block(x0: f64, x1: f64, y0: f64, y1: f64) -> Polygon {
+    Polygon::new(vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]).expect("a rectangle is simple")
+}
+
+/// An L in the 2 m square, its reflex vertex at (1, 1).
+pub fn l_shape() -> Polygon {
+    Polygon::new(vec![
+        [0.0, 0.0],
+        [2.0, 0.0],
+        [2.0, 1.0],
+        [1.0, 1.0],
+        [1.0, 2.0],
+        [0.0, 2.0],
+    ])
+    .expect("an L is simple")
+}
