@@ -173,15 +173,12 @@ pub fn solve(world: &World, args: &RrtArgs, quiet: bool) -> Result<Outcome> {
         ("goal", world.goal()),
     ] {
         if !verifier.free(&x) {
-            return Err(BadInput(format!(
-                "the {which} configuration is not {} connected",
-                if notion == Connectivity::Local {
-                    "locally"
-                } else {
-                    ""
-                }
-            ))
-            .into());
+            let how = if notion == Connectivity::Local {
+                "locally connected (Definition 6.4.1)"
+            } else {
+                "connected"
+            };
+            return Err(BadInput(format!("the {which} configuration is not {how}")).into());
         }
     }
     let bar = if quiet {
