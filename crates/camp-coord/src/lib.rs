@@ -6,12 +6,13 @@
 //! ([`world`]) and its file format ([`scenario`]), the exact outage detector FIRST_OUTAGE of
 //! Algorithm 6.2 ([`outage`]), an independent verifier of plans ([`verify`]), the RRT of
 //! Algorithm 6.1 with its variants ([`rrt`]), and plans with their timed trajectories
-//! ([`plan`]). The exact cell-decomposition planner of Section 6.4 is to come. The crate knows
-//! nothing of radio.
+//! ([`plan`]), and the exact cell-decomposition planner of Section 6.4 ([`cells`]), which
+//! proves infeasibility. The crate knows nothing of radio.
 
 #[cfg(test)]
 mod fixtures;
 
+pub mod cells;
 pub mod connectivity;
 pub mod geometry;
 pub mod outage;

@@ -18,6 +18,28 @@ pub struct Plan {
     pub waypoints: Vec<Vec<f64>>,
     /// What it took.
     pub stats: PlanStats,
+    /// Exact method: where the plan changes topology.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub switches: Vec<Switch>,
+    /// Exact method, infeasible: why, in words.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+}
+
+/// A change of network topology on a plan of the exact method: at a waypoint the group is in
+/// two cells at once, and gives up links of one for links of the other.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Switch {
+    /// The waypoint where the switch happens.
+    pub waypoint: usize,
+    /// The topology before (`T0`, `Tk+`, `Tk-`; corridors counted from 0 below).
+    pub from: String,
+    /// The topology after.
+    pub to: String,
+    /// Links given up, robots as in the world.
+    pub gives_up: Vec<[usize; 2]>,
+    /// Links established.
+    pub establishes: Vec<[usize; 2]>,
 }
 
 /// How a planner ended.
@@ -62,6 +84,12 @@ pub struct PlanStats {
     /// Exact method: cells on the solution.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cells_on_path: Option<usize>,
+    /// Exact method: n-cells in the explored graph (the thesis' count).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nearest_cells: Option<usize>,
+    /// Exact method: slack programs solved.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adjacency_tests: Option<usize>,
 }
 
 /// One robot's timed motion: samples at which it is at a waypoint or passes a path vertex,
@@ -175,10 +203,14 @@ mod tests {
                 nodes: Some(3),
                 ..PlanStats::default()
             },
+            switches: Vec::new(),
+            reason: None,
         };
         let text = serde_json::to_string(&plan).unwrap();
         assert!(
-            text.contains(r#""status":"solved""#) && !text.contains("cells"),
+            text.contains(r#""status":"solved""#)
+                && !text.contains("cells")
+                && !text.contains("switches"),
             "{text}"
         );
         assert_eq!(serde_json::from_str::<Plan>(&text).unwrap(), plan);

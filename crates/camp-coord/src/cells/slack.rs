@@ -1,0 +1,142 @@
+//! Whether cells meet: the linear program of the issue and DESIGN.md. The cells' inequalities
+//! (6.2) are strict, so their common interior is tested by maximising a slack `t` shared by
+//! every line-of-sight row over the box of configurations, and it is nonempty when `t > 0`.
+//! The program is always feasible (`t` may be negative) and bounded (`t <= CAP`), so the
+//! solver never has to prove infeasibility, which is where interior-point methods are weakest.
+//! The answer is certified: the maximiser is clamped into the box and its slack recomputed
+//! from the rows, so a meeting claimed is a configuration that really is inside both cells.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
+
+use super::restricted::Row;
+
+/// Cells meet when a configuration keeps every line of sight of their inequalities at least
+/// this far (horizontally, m) from every obstacle vertex. Narrower passages count as closed:
+/// the solver's answer is accurate to about 1e-9 m, and the verifier's resolution is finer
+/// still, so a plan through a passage this narrow could not be told from an outage.
+pub const MIN_SLACK: f64 = 1e-7;
+
+/// A configuration inside a set of inequalities, with its certified slack.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Witness {
+    /// The configuration, robots from below, m.
+    pub point: Vec<f64>,
+    /// Its smallest slack over the rows, m (the cap when there are none).
+    pub slack: f64,
+}
+
+/// The solver did not converge on a program that always has a solution: a numerical failure.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("the slack program of {rows} rows did not converge: {status}")]
+pub struct SolverFailure {
+    /// Rows of the program.
+    pub rows: usize,
+    /// What Clarabel said.
+    pub status: String,
+}
+
+/// The most interior configuration of `rows` within `0 <= s <= length`, if its slack exceeds
+/// [`MIN_SLACK`]. The slack is capped at the longest path: beyond that, a larger clearance says
+/// nothing more.
+pub fn max_slack(rows: &[Row], length: &[f64]) -> Result<Option<Witness>, SolverFailure> {
+    let n = length.len();
+    let cap = length.iter().fold(1.0_f64, |a, &b| a.max(b));
+    let t = n;
+    let m = rows.len() + 2 * n + 1;
+    let (mut i, mut j, mut v) = (
+        Vec::with_capacity(3 * m),
+        Vec::with_capacity(3 * m),
+        Vec::with_capacity(3 * m),
+    );
+    let mut b = Vec::with_capacity(m);
+    let mut entry = |row: usize, col: usize, value: f64| {
+        i.push(row);
+        j.push(col);
+        v.push(value);
+    };
+    for (r, row) in rows.iter().enumerate() {
+        entry(r, row.i, row.a);
+        entry(r, row.j, row.b);
+        entry(r, t, 1.0);
+        b.push(row.c);
+    }
+    for (k, &l) in length.iter().enumerate() {
+        entry(rows.len() + 2 * k, k, -1.0);
+        b.push(0.0);
+        entry(rows.len() + 2 * k + 1, k, 1.0);
+        b.push(l);
+    }
+    entry(m - 1, t, 1.0);
+    b.push(cap);
+    let a = CscMatrix::new_from_triplets(m, n + 1, i, j, v);
+    let p = CscMatrix::zeros((n + 1, n + 1));
+    let mut q = vec![0.0; n + 1];
+    q[t] = -1.0;
+    let settings = DefaultSettings {
+        verbose: false,
+        tol_gap_abs: 1e-10,
+        tol_gap_rel: 1e-10,
+        tol_feas: 1e-10,
+        max_iter: 200,
+        ..DefaultSettings::default()
+    };
+    let failure = |status: String| SolverFailure {
+        rows: rows.len(),
+        status,
+    };
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &[NonnegativeConeT(m)], settings)
+        .map_err(|e| failure(format!("{e:?}")))?;
+    solver.solve();
+    let status = solver.solution.status;
+    if !matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+        return Err(failure(format!("{status:?}")));
+    }
+    let point: Vec<f64> = solver.solution.x[..n]
+        .iter()
+        .zip(length)
+        .map(|(&s, &l)| s.clamp(0.0, l))
+        .collect();
+    let slack = rows.iter().map(|r| r.slack(&point)).fold(cap, f64::min);
+    Ok((slack > MIN_SLACK).then_some(Witness { point, slack }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `s_0 - s_1 + t <= c`: robot 0 at least `t - c` behind robot 1.
+    fn behind(c: f64) -> Row {
+        Row {
+            i: 0,
+            a: 1.0,
+            j: 1,
+            b: -1.0,
+            c,
+        }
+    }
+
+    #[test]
+    fn the_slack_is_the_distance_to_the_nearest_row() {
+        // s_0 <= s_1 - 1 and s_1 <= s_0 + 3 in [0, 10]^2: the widest gap is 1 either side.
+        let rows = [behind(-1.0), {
+            let mut r = behind(3.0);
+            (r.a, r.b) = (-1.0, 1.0);
+            r
+        }];
+        let w = max_slack(&rows, &[10.0, 10.0]).unwrap().unwrap();
+        assert!((w.slack - 1.0).abs() < 1e-7, "{w:?}");
+        assert!((w.point[1] - w.point[0] - 2.0).abs() < 1e-6);
+        // Without room, no witness: s_0 <= s_1 - 1 and s_1 <= s_0 + 1 leaves a line.
+        let rows = [behind(-1.0), {
+            let mut r = behind(1.0);
+            (r.a, r.b) = (-1.0, 1.0);
+            r
+        }];
+        assert_eq!(max_slack(&rows, &[10.0, 10.0]).unwrap(), None);
+        // The box counts: robot 0 eleven metres behind robot 1 cannot be on 10 m paths.
+        assert_eq!(max_slack(&[behind(-11.0)], &[10.0, 10.0]).unwrap(), None);
+        // No rows: any configuration, at the cap.
+        assert_eq!(max_slack(&[], &[4.0, 2.0]).unwrap().unwrap().slack, 4.0);
+    }
+}
