@@ -173,7 +173,8 @@ pub struct Corridors {
     pub spacing_m: f64,
     /// The length of every path, m.
     pub length_m: f64,
-    /// Triangles in each corridor.
+    /// Triangles in all, spread over the corridors as evenly as possible (the lower corridors
+    /// take any remainder), drawn corridor by corridor from below.
     pub triangles: usize,
     /// A triangle's side as a fraction of the spacing.
     pub base: f64,
@@ -187,7 +188,7 @@ impl Default for Corridors {
             paths: 5,
             spacing_m: 1.0,
             length_m: 10.0,
-            triangles: 2,
+            triangles: 8,
             base: 0.2,
             margin_m: 1.0,
         }
@@ -218,8 +219,12 @@ impl Corridors {
         let side = self.base * self.spacing_m;
         // The circumradius: corners at side / sqrt(3) from the centre.
         let radius = side / 3f64.sqrt();
-        let obstacles = (0..self.paths.saturating_sub(1))
-            .flat_map(|k| (0..self.triangles).map(move |_| k))
+        let corridors = self.paths.saturating_sub(1).max(1);
+        let obstacles = (0..corridors)
+            .flat_map(|k| {
+                let here = self.triangles / corridors + usize::from(k < self.triangles % corridors);
+                (0..here).map(move |_| k)
+            })
             .map(|k| {
                 let centre = [
                     rng.random_range(self.margin_m..=self.length_m - self.margin_m),
@@ -237,7 +242,7 @@ impl Corridors {
             .collect();
         Scenario {
             name: format!(
-                "{} parallel paths, {} triangles per corridor of side {:.0} % of the spacing",
+                "{} parallel paths, {} triangles of side {:.0} % of the spacing",
                 self.paths,
                 self.triangles,
                 100.0 * self.base

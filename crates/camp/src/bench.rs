@@ -132,6 +132,7 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
         spacing: 1.0,
         length: args.length,
         triangles: 2,
+        obstacles: None,
         base: match args.suite {
             Suite::Small => 0.2,
             Suite::Large => 0.5,

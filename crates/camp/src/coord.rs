@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use anyhow::{Context, Result};
+use camp_coord::cells;
 use camp_coord::connectivity::Connectivity;
 use camp_coord::outage::ExactDetector;
 use camp_coord::plan::{Method, Plan, PlanStats, PlanStatus, timed};
@@ -63,11 +64,15 @@ impl From<ConnectivityArg> for Connectivity {
     }
 }
 
-/// The planners built so far.
+/// The planners.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum MethodArg {
-    /// The RRT of Algorithm 6.1 with the exact outage detector.
+    /// The RRT of Algorithm 6.1 with the exact outage detector: any paths, no proof of
+    /// infeasibility.
     Rrt,
+    /// The cell decomposition of Section 6.4: parallel straight paths under local
+    /// connectivity; a plan or a proof that none exists.
+    Exact,
 }
 
 /// The RRT's variants.
@@ -103,26 +108,35 @@ pub struct RrtArgs {
     /// Give up once the tree holds this many vertices (the thesis' bound).
     #[arg(long, default_value_t = 50_000)]
     pub max_nodes: usize,
-    /// Give up after this many seconds.
+    /// Give up after this many seconds (both methods).
     #[arg(long)]
     pub time_limit: Option<f64>,
-    /// The connectivity the group must keep.
-    #[arg(long, value_enum, default_value_t = ConnectivityArg::General)]
-    pub connectivity: ConnectivityArg,
+    /// The connectivity the group must keep [default: general; the exact method keeps local].
+    #[arg(long, value_enum)]
+    pub connectivity: Option<ConnectivityArg>,
 }
 
 impl RrtArgs {
+    /// `--time-limit`, checked.
+    fn time_limit(&self) -> Result<Option<Duration>> {
+        match self.time_limit {
+            None => Ok(None),
+            Some(s) if s.is_finite() && s > 0.0 => Ok(Some(Duration::from_secs_f64(s))),
+            Some(s) => {
+                Err(BadInput(format!("--time-limit must be positive seconds, got {s}")).into())
+            }
+        }
+    }
+
+    /// The connectivity notion (general unless asked).
+    fn notion(&self) -> Connectivity {
+        self.connectivity
+            .map_or(Connectivity::General, Connectivity::from)
+    }
+
     /// The search settings, checked.
     pub fn settings(&self) -> Result<Settings> {
-        let time_limit = match self.time_limit {
-            None => None,
-            Some(s) if s.is_finite() && s > 0.0 => Some(Duration::from_secs_f64(s)),
-            Some(s) => {
-                return Err(
-                    BadInput(format!("--time-limit must be positive seconds, got {s}")).into(),
-                );
-            }
-        };
+        let time_limit = self.time_limit()?;
         if self.max_nodes < 2 {
             return Err(BadInput(format!(
                 "--max-nodes must be at least 2, got {}",
@@ -141,7 +155,7 @@ impl RrtArgs {
     }
 }
 
-/// Plan velocities that keep the group connected (Section 6.3).
+/// Plan velocities that keep the group connected (Sections 6.3 and 6.4).
 #[derive(Debug, Args)]
 pub struct PlanArgs {
     /// The scenario (TOML, or JSON by its extension).
@@ -149,8 +163,15 @@ pub struct PlanArgs {
     /// The planner.
     #[arg(long, value_enum, default_value_t = MethodArg::Rrt)]
     pub method: MethodArg,
-    #[command(flatten)]
+    #[command(flatten, next_help_heading = "Search")]
     pub rrt: RrtArgs,
+    /// Exact method: give up after expanding this many cells.
+    #[arg(long)]
+    pub max_cells: Option<usize>,
+    /// Exact method: write the explored cell graph here, as Graphviz DOT for a `.dot` or `.gv`
+    /// file and JSON otherwise, with the reason when the instance is infeasible.
+    #[arg(long)]
+    pub explain: Option<PathBuf>,
     /// Write the plan (JSON) here.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -166,21 +187,8 @@ pub struct PlanArgs {
 /// independent verifier (a failure there is a bug, not bad input).
 pub fn solve(world: &World, args: &RrtArgs, quiet: bool) -> Result<Outcome> {
     let settings = args.settings()?;
-    let notion = Connectivity::from(args.connectivity);
-    let verifier = Verifier::new(world, notion);
-    for (which, x) in [
-        ("start", vec![0.0; world.paths().len()]),
-        ("goal", world.goal()),
-    ] {
-        if !verifier.free(&x) {
-            let how = if notion == Connectivity::Local {
-                "locally connected (Definition 6.4.1)"
-            } else {
-                "connected"
-            };
-            return Err(BadInput(format!("the {which} configuration is not {how}")).into());
-        }
-    }
+    let notion = args.notion();
+    let verifier = checked_ends(world, notion)?;
     let bar = if quiet {
         ProgressBar::hidden()
     } else {
@@ -204,25 +212,38 @@ pub fn solve(world: &World, args: &RrtArgs, quiet: bool) -> Result<Outcome> {
     Ok(outcome)
 }
 
+/// The verifier of `notion`, once the start and goal configurations pass it.
+fn checked_ends(world: &World, notion: Connectivity) -> Result<Verifier<'_>> {
+    let verifier = Verifier::new(world, notion);
+    for (which, x) in [
+        ("start", vec![0.0; world.paths().len()]),
+        ("goal", world.goal()),
+    ] {
+        if !verifier.free(&x) {
+            let how = if notion == Connectivity::Local {
+                "locally connected (Definition 6.4.1)"
+            } else {
+                "connected"
+            };
+            return Err(BadInput(format!("the {which} configuration is not {how}")).into());
+        }
+    }
+    Ok(verifier)
+}
+
 /// `camp plan`.
 pub fn plan(args: &PlanArgs) -> Result<()> {
     let world = load_scenario(&args.scenario)?;
-    let MethodArg::Rrt = args.method;
-    let outcome = solve(&world, &args.rrt, args.quiet)?;
-    let plan = Plan {
-        status: match outcome.status {
-            Status::Solved => PlanStatus::Solved,
-            Status::GaveUp => PlanStatus::GaveUp,
-        },
-        method: Method::Rrt,
-        waypoints: outcome.waypoints.clone(),
-        stats: PlanStats {
-            seconds: outcome.stats.seconds,
-            nodes: Some(outcome.stats.nodes),
-            iterations: Some(outcome.stats.iterations),
-            outage_queries: Some(outcome.stats.outage_queries),
-            ..PlanStats::default()
-        },
+    let (plan, verdict) = match args.method {
+        MethodArg::Rrt => {
+            if args.explain.is_some() || args.max_cells.is_some() {
+                return Err(
+                    BadInput("--explain and --max-cells belong to --method exact".into()).into(),
+                );
+            }
+            plan_rrt(&world, &args.rrt, args.quiet)?
+        }
+        MethodArg::Exact => plan_exact(&world, args)?,
     };
     let text = serde_json::to_string_pretty(&plan)? + "\n";
     if let Some(path) = &args.output {
@@ -231,34 +252,186 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
     if args.json {
         emit(&text)?;
     }
+    match verdict {
+        Ok(summary) if !args.json => emit(&summary),
+        Ok(_) => Ok(()),
+        Err(unsolved) => Err(unsolved.into()),
+    }
+}
+
+/// A plan, and either the summary to print or why there is no plan.
+type Answer = (Plan, std::result::Result<String, Unsolved>);
+
+fn plan_rrt(world: &World, args: &RrtArgs, quiet: bool) -> Result<Answer> {
+    let outcome = solve(world, args, quiet)?;
     let s = &outcome.stats;
-    match outcome.status {
-        Status::Solved => {
-            if !args.json {
-                emit(&format!(
-                    "solved in {:.3} s: {} nodes, {} samples, {} outage queries; {} waypoints \
-                     (verified)\n",
-                    s.seconds,
-                    s.nodes,
-                    s.iterations,
-                    s.outage_queries,
-                    plan.waypoints.len()
-                ))?;
-            }
-            Ok(())
-        }
+    let plan = Plan {
+        status: match outcome.status {
+            Status::Solved => PlanStatus::Solved,
+            Status::GaveUp => PlanStatus::GaveUp,
+        },
+        method: Method::Rrt,
+        waypoints: outcome.waypoints.clone(),
+        stats: PlanStats {
+            seconds: s.seconds,
+            nodes: Some(s.nodes),
+            iterations: Some(s.iterations),
+            outage_queries: Some(s.outage_queries),
+            ..PlanStats::default()
+        },
+        switches: Vec::new(),
+        reason: None,
+    };
+    let verdict = match outcome.status {
+        Status::Solved => Ok(format!(
+            "solved in {:.3} s: {} nodes, {} samples, {} outage queries; {} waypoints \
+             (verified)\n",
+            s.seconds,
+            s.nodes,
+            s.iterations,
+            s.outage_queries,
+            plan.waypoints.len()
+        )),
         Status::GaveUp => Err(Unsolved::GaveUp(format!(
             "gave up after {} nodes and {:.1} s ({} budget) without reaching the goal; the RRT \
-             cannot tell a hard problem from an unsolvable one",
+             cannot tell a hard problem from an unsolvable one (for parallel paths, try \
+             --method exact)",
             s.nodes,
             s.seconds,
             match outcome.exhausted {
                 Some(rrt::Budget::Time) => "time",
                 _ => "node",
             }
-        ))
-        .into()),
+        ))),
+    };
+    Ok((plan, verdict))
+}
+
+fn plan_exact(world: &World, args: &PlanArgs) -> Result<Answer> {
+    if args.rrt.connectivity == Some(ConnectivityArg::General) {
+        return Err(BadInput(
+            "the exact method plans under local connectivity (Definition 6.4.1); drop \
+             --connectivity general or use --method rrt"
+                .into(),
+        )
+        .into());
     }
+    let verifier = checked_ends(world, Connectivity::Local)?;
+    let settings = cells::Settings {
+        time_limit: args.rrt.time_limit()?,
+        max_cells: args.max_cells,
+    };
+    let bar = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new_spinner()
+    }
+    .with_style(
+        ProgressStyle::with_template("{spinner} {msg} [{elapsed}]")
+            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+    );
+    let outcome = cells::plan(world, &settings, |p| {
+        bar.set_message(format!(
+            "{} cells explored, {} found, {} adjacency tests",
+            p.cells_explored, p.cells_found, p.adjacency_tests
+        ));
+        bar.tick();
+    })
+    .map_err(|e| match e {
+        cells::Error::NotRestricted(e) => anyhow::Error::from(BadInput(format!(
+            "{}: not an instance of the exact method's problem: {e}",
+            args.scenario.display()
+        ))),
+        e => anyhow::Error::from(e),
+    })?;
+    bar.finish_and_clear();
+    if outcome.status == cells::Status::Solved {
+        verifier
+            .plan(&outcome.waypoints)
+            .context("the exact plan failed the independent verification (a bug in camp)")?;
+    }
+    if let Some(path) = &args.explain {
+        let explanation = cells::Explanation::of(&outcome);
+        let dot = matches!(
+            path.extension().and_then(|e| e.to_str()),
+            Some("dot" | "gv")
+        );
+        let text = if dot {
+            explanation.dot()
+        } else {
+            serde_json::to_string_pretty(&explanation)? + "\n"
+        };
+        write_output(Some(path), text.as_bytes())?;
+    }
+    let s = outcome.stats;
+    let plan = Plan {
+        status: match outcome.status {
+            cells::Status::Solved => PlanStatus::Solved,
+            cells::Status::Infeasible => PlanStatus::Infeasible,
+            cells::Status::GaveUp(_) => PlanStatus::GaveUp,
+        },
+        method: Method::Exact,
+        waypoints: outcome.waypoints.clone(),
+        stats: PlanStats {
+            seconds: s.seconds,
+            cells_explored: Some(s.cells_explored),
+            cells_on_path: Some(s.cells_on_path),
+            nearest_cells: Some(s.nearest_cells),
+            adjacency_tests: Some(s.adjacency_tests),
+            ..PlanStats::default()
+        },
+        switches: outcome.switches.clone(),
+        reason: outcome.reason.clone(),
+    };
+    let searched = format!(
+        "{} cells explored ({} n-cells in the graph), {} adjacency tests",
+        s.cells_explored, s.nearest_cells, s.adjacency_tests
+    );
+    let verdict = match outcome.status {
+        cells::Status::Solved => {
+            let mut text = format!(
+                "solved in {:.3} s: {searched}; {} cells, {} waypoints (verified)\n",
+                s.seconds,
+                s.cells_on_path,
+                plan.waypoints.len()
+            );
+            let pairs = |links: &[[usize; 2]]| {
+                links
+                    .iter()
+                    .map(|[a, b]| format!("{a}-{b}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            for w in &plan.switches {
+                text += &format!(
+                    "  at waypoint {}: {} -> {}, gives up {}, establishes {}\n",
+                    w.waypoint,
+                    w.from,
+                    w.to,
+                    pairs(&w.gives_up),
+                    pairs(&w.establishes)
+                );
+            }
+            Ok(text)
+        }
+        cells::Status::Infeasible => Err(Unsolved::Infeasible(format!(
+            "infeasible, proved in {:.3} s ({searched}): {}",
+            s.seconds,
+            outcome
+                .reason
+                .as_deref()
+                .unwrap_or("no cell reachable from the start holds the goal")
+        ))),
+        cells::Status::GaveUp(budget) => Err(Unsolved::GaveUp(format!(
+            "gave up after {:.1} s ({} budget): {searched}, no answer yet",
+            s.seconds,
+            match budget {
+                cells::Budget::Time => "time",
+                cells::Budget::Cells => "cell",
+            }
+        ))),
+    };
+    Ok((plan, verdict))
 }
 
 /// Check, independently of the planner, that every point of a plan is connected.
@@ -423,6 +596,9 @@ pub struct CorridorArgs {
     /// Triangles per corridor.
     #[arg(long, default_value_t = 2)]
     pub triangles: usize,
+    /// Triangles in all instead, spread over the corridors as evenly as possible.
+    #[arg(long, conflicts_with = "triangles")]
+    pub obstacles: Option<usize>,
     /// Triangle side as a fraction of the spacing (the thesis: 0.2 small, 0.5 large).
     #[arg(long, default_value_t = 0.2)]
     pub base: f64,
@@ -475,7 +651,7 @@ impl CorridorArgs {
             paths: self.paths,
             spacing_m: positive("spacing", self.spacing)?,
             length_m,
-            triangles: self.triangles,
+            triangles: self.obstacles.unwrap_or(self.triangles * (self.paths - 1)),
             base: self.base,
             margin_m: self.margin,
         })

@@ -64,9 +64,12 @@ enum Command {
 #[error("{0}")]
 pub struct BadInput(pub String);
 
-/// A planner that ended without a plan: out of budget (exit code 4).
+/// A planner that ended without a plan: proved infeasible (exit code 3) or out of budget (4).
 #[derive(Debug, thiserror::Error)]
 pub enum Unsolved {
+    /// No plan exists.
+    #[error("{0}")]
+    Infeasible(String),
     /// A budget ran out first.
     #[error("{0}")]
     GaveUp(String),
@@ -111,11 +114,13 @@ fn main() -> ExitCode {
     }
 }
 
-/// 2 when the error is the user's input (a bad file, value or flag), 4 for a planner out of
-/// budget, 1 otherwise.
+/// 2 when the error is the user's input (a bad file, value or flag), 3 for a problem proved
+/// infeasible, 4 for a planner out of budget, 1 otherwise.
 fn exit_code(error: &anyhow::Error) -> u8 {
-    if let Some(Unsolved::GaveUp(_)) = error.downcast_ref::<Unsolved>() {
-        return 4;
+    match error.downcast_ref::<Unsolved>() {
+        Some(Unsolved::Infeasible(_)) => return 3,
+        Some(Unsolved::GaveUp(_)) => return 4,
+        None => {}
     }
     let bad_input = error.chain().any(|cause| {
         cause.is::<BadInput>()

@@ -18,7 +18,7 @@ pub const STRAIGHT: f64 = 1e-9;
 pub enum NotRestricted {
     /// A path with a vertex off the line between its ends, or one that turns back.
     #[error(
-        "robot {robot}'s path is not straight: vertex {vertex} is {off_m:e} m off the line \
+        "robot {robot}'s path is not straight: vertex {vertex} is {off_m} m off the line \
          through its ends (the exact method needs straight parallel paths, Definition 6.4.1)"
     )]
     Bent {
@@ -127,6 +127,10 @@ pub struct Link {
     /// The obstacles (indices into [`Restricted::obstacles`]) some line of sight of this link
     /// meets; the side of each is one bit of a cell's mask.
     pub obstacles: Vec<usize>,
+    /// For a hop, where each of its obstacles sits for the neighbour links it spans: the
+    /// corridor offset (0 or 1 above `lo`) and the obstacle's slot in that link, if it can meet
+    /// it. Empty for a neighbour link.
+    slots: Vec<(usize, Option<usize>)>,
     /// `rows[r][side]`: the inequalities keeping the line of sight on `side` (0 right, 1
     /// left) of obstacle `obstacles[r]`, one per vertex of its convex hull.
     rows: Vec<[Vec<Row>; 2]>,
@@ -279,9 +283,11 @@ impl Restricted {
         let pairs = (0..n.saturating_sub(1))
             .map(|k| (k, k + 1))
             .chain((0..n.saturating_sub(2)).map(|k| (k, k + 2)));
-        restricted.links = pairs
-            .map(|(lo, hi)| restricted.link(lo, hi))
-            .collect::<Result<_, _>>()?;
+        // Neighbour links first: a hop refers to them.
+        for (lo, hi) in pairs {
+            let link = restricted.link(lo, hi)?;
+            restricted.links.push(link);
+        }
         Ok(restricted)
     }
 
@@ -355,12 +361,45 @@ impl Restricted {
                 [side(-1.0), side(1.0)]
             })
             .collect();
+        let slots = if hi - lo == 2 {
+            obstacles
+                .iter()
+                .map(|&o| {
+                    let k = self.obstacles[o]
+                        .corridor
+                        .expect("a hop's obstacle is in a corridor");
+                    let near = &self.links[k];
+                    (k - lo, near.obstacles.iter().position(|&p| p == o))
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         Ok(Link {
             lo,
             hi,
             obstacles,
+            slots,
             rows,
         })
+    }
+
+    /// Whether hop `{k, k+2}` with `mask` can be open together with its neighbour links
+    /// `{k, k+1}` and `{k+1, k+2}` with the masks given (`None` for one not in the cell). The hop
+    /// and the two links leave from the same robots, and the hop crosses the middle robot's
+    /// line at a point Q: if Q is left of the middle robot, the hop runs left of both links
+    /// throughout both corridors, so it passes on the left every obstacle they pass on the
+    /// left; if Q is right, it passes on the right every obstacle they pass on the right.
+    pub fn nested(&self, k: usize, mask: u64, near: [Option<u64>; 2]) -> bool {
+        let (mut compared, mut left) = (0u64, 0u64);
+        for (r, &(offset, slot)) in self.hop(k).slots.iter().enumerate() {
+            if let (Some(m), Some(q)) = (near[offset], slot) {
+                compared |= 1 << r;
+                left |= (m >> q & 1) << r;
+            }
+        }
+        let hop = mask & compared;
+        left & !hop == 0 || hop & !left == 0
     }
 
     /// The mask of `link` at the start (`end` 0) or goal (1): bit `r` set when the line of
@@ -460,6 +499,63 @@ mod tests {
         // of the block's corner (5, 0.5).
         let right = r.near(0).rows(0).map(|row| row.slack(&[6.0, 8.0]));
         assert!((right.fold(f64::INFINITY, f64::min) - 1.5).abs() < 1e-12);
+    }
+
+    /// A link's mask at `s` by its rows: an obstacle's side is the one all of whose rows have
+    /// positive slack; `None` when neither has (the link is cut or grazes).
+    fn mask_of(link: &Link, s: &[f64]) -> Option<u64> {
+        let mut mask = 0;
+        for (r, sides) in link.rows.iter().enumerate() {
+            let clear = |side: usize| sides[side].iter().all(|row| row.slack(s) > 0.0);
+            match (clear(0), clear(1)) {
+                (false, true) => mask |= 1 << r,
+                (true, false) => {}
+                _ => return None,
+            }
+        }
+        Some(mask)
+    }
+
+    #[test]
+    fn a_hop_is_nested_with_the_links_beside_it_wherever_all_three_are_open() {
+        use rand::{RngExt, SeedableRng};
+        // Three paths, three triangles in each corridor: the masks of the hop and the two
+        // links at random configurations must always pass the test, and the test must reject
+        // some masks, or it prunes nothing.
+        let tri =
+            |x: f64, y: f64| Polygon::new(vec![[x, y - 0.2], [x + 0.4, y], [x, y + 0.2]]).unwrap();
+        let obstacles = [2.0, 5.0, 8.0]
+            .iter()
+            .flat_map(|&x| [tri(x, 0.5), tri(x + 0.7, 1.5)])
+            .collect();
+        let w = world(
+            vec![line(0.0, 10.0), line(1.0, 10.0), line(2.0, 10.0)],
+            obstacles,
+        );
+        let r = Restricted::new(&w).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let mut open = 0;
+        for _ in 0..20_000 {
+            let s: Vec<f64> = (0..3).map(|_| rng.random_range(0.0..10.0)).collect();
+            let masks = (
+                mask_of(r.hop(0), &s),
+                mask_of(r.near(0), &s),
+                mask_of(r.near(1), &s),
+            );
+            if let (Some(h), Some(a), Some(b)) = masks {
+                open += 1;
+                assert!(
+                    r.nested(0, h, [Some(a), Some(b)]),
+                    "{s:?}: {h:b} {a:b} {b:b}"
+                );
+                assert!(r.nested(0, h, [Some(a), None]) && r.nested(0, h, [None, Some(b)]));
+            }
+        }
+        assert!(open > 1000, "{open} configurations with all three open");
+        let rejected = (0..64u64)
+            .filter(|&h| !r.nested(0, h, [Some(0b101), Some(0b010)]))
+            .count();
+        assert!(rejected > 0);
     }
 
     #[test]

@@ -69,7 +69,7 @@ struct Search<'a, F> {
     /// Neighbours found when each node was expanded.
     adjacent: Vec<Vec<usize>>,
     /// Whether one link with one mask alone has an interior (a cheap necessary condition).
-    alone: HashMap<(LinkId, u64), bool>,
+    alone: HashMap<Vec<(LinkId, u64)>, bool>,
     starts: Vec<(usize, Witness)>,
     goals: HashSet<Cell>,
     /// The goal's mask of each neighbour link, `None` where an obstacle cuts it there.
@@ -228,11 +228,35 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
                 continue;
             }
             let links = union(&cell, &candidate, corridors);
-            // Only the candidate's own links are new; each must have an interior alone.
-            let new = candidate
+            if !self.nested(&links) {
+                continue;
+            }
+            // Only the candidate's own links are new. Each, with the links among the robots it
+            // and the hops touching it span, must have an interior: a necessary condition on a
+            // few links, which recurs across cells and is cached.
+            let new: Vec<LinkId> = candidate
                 .links(corridors)
-                .filter(|l| !cell.links(corridors).any(|m| m == *l));
-            if !new.collect::<Vec<_>>().into_iter().all(|l| self.alone(l)) {
+                .filter(|l| !cell.links(corridors).any(|m| m == *l))
+                .map(|(l, _)| l)
+                .collect();
+            if !new.into_iter().all(|l| {
+                let [mut lo, mut hi] = self.robots(l);
+                for &(m, _) in &links {
+                    let [a, b] = self.robots(m);
+                    if b - a == 2 && (a..=b).any(|r| r == lo || r == hi) {
+                        (lo, hi) = (lo.min(a), hi.max(b));
+                    }
+                }
+                let window: Vec<(LinkId, u64)> = links
+                    .iter()
+                    .copied()
+                    .filter(|&(m, _)| {
+                        let [a, b] = self.robots(m);
+                        lo <= a && b <= hi
+                    })
+                    .collect();
+                self.alone(window)
+            }) {
                 continue;
             }
             self.fill_rows(&links);
@@ -264,12 +288,35 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         self.adjacent[id].iter().map(|&n| (n, 1)).collect()
     }
 
-    /// Whether `link` with `mask` alone has an interior, cached.
-    fn alone(&mut self, (link, mask): (LinkId, u64)) -> bool {
-        if let Some(&ok) = self.alone.get(&(link, mask)) {
+    /// Whether every hop among `links` is [`Restricted::nested`] with the neighbour links.
+    fn nested(&self, links: &[(LinkId, u64)]) -> bool {
+        let corridors = self.world.corridors();
+        let near = |k: usize| links.iter().find(|&&(l, _)| l == k).map(|&(_, m)| m);
+        links
+            .iter()
+            .filter(|&&(l, _)| l >= corridors)
+            .all(|&(l, mask)| {
+                let k = l - corridors;
+                self.world.nested(k, mask, [near(k), near(k + 1)])
+            })
+    }
+
+    /// The robots of a link, lower first.
+    fn robots(&self, link: LinkId) -> [usize; 2] {
+        let corridors = self.world.corridors();
+        if link < corridors {
+            [link, link + 1]
+        } else {
+            [link - corridors, link - corridors + 2]
+        }
+    }
+
+    /// Whether `links` alone have an interior, cached.
+    fn alone(&mut self, links: Vec<(LinkId, u64)>) -> bool {
+        if let Some(&ok) = self.alone.get(&links) {
             return ok;
         }
-        self.fill_rows(&[(link, mask)]);
+        self.fill_rows(&links);
         self.tests += 1;
         let ok = match max_slack(&self.rows, &self.world.length) {
             Ok(w) => w.is_some(),
@@ -278,7 +325,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
                 false
             }
         };
-        self.alone.insert((link, mask), ok);
+        self.alone.insert(links, ok);
         ok
     }
 

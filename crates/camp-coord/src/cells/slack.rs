@@ -13,8 +13,8 @@ use super::restricted::Row;
 
 /// Cells meet when a configuration keeps every line of sight of their inequalities at least
 /// this far (horizontally, m) from every obstacle vertex. Narrower passages count as closed:
-/// the solver's answer is accurate to about 1e-9 m, and the verifier's resolution is finer
-/// still, so a plan through a passage this narrow could not be told from an outage.
+/// the fine solve is accurate to about 1e-9 m, and a plan through a passage this narrow could
+/// not be told from an outage.
 pub const MIN_SLACK: f64 = 1e-7;
 
 /// A configuration inside a set of inequalities, with its certified slack.
@@ -36,10 +36,32 @@ pub struct SolverFailure {
     pub status: String,
 }
 
+/// Accuracy of the first, quick solve (relative gap and feasibility). Most programs are far
+/// from the threshold either way; one that is not is solved again to [`FINE`].
+const COARSE: f64 = 1e-5;
+/// Accuracy of the second solve, well below [`MIN_SLACK`].
+const FINE: f64 = 1e-10;
+/// A quick solve whose optimum is above this, yet whose certified slack is not above
+/// [`MIN_SLACK`], is too close to call and is solved again finely, m.
+const BORDER: f64 = -1e-3;
+
 /// The most interior configuration of `rows` within `0 <= s <= length`, if its slack exceeds
 /// [`MIN_SLACK`]. The slack is capped at the longest path: beyond that, a larger clearance says
 /// nothing more.
 pub fn max_slack(rows: &[Row], length: &[f64]) -> Result<Option<Witness>, SolverFailure> {
+    let (witness, optimum) = solve(rows, length, COARSE)?;
+    if witness.is_some() || optimum <= BORDER {
+        return Ok(witness);
+    }
+    Ok(solve(rows, length, FINE)?.0)
+}
+
+/// One solve to `accuracy`: the certified witness, if any, and the solver's optimum.
+fn solve(
+    rows: &[Row],
+    length: &[f64],
+    accuracy: f64,
+) -> Result<(Option<Witness>, f64), SolverFailure> {
     let n = length.len();
     let cap = length.iter().fold(1.0_f64, |a, &b| a.max(b));
     let t = n;
@@ -73,12 +95,14 @@ pub fn max_slack(rows: &[Row], length: &[f64]) -> Result<Option<Witness>, Solver
     let p = CscMatrix::zeros((n + 1, n + 1));
     let mut q = vec![0.0; n + 1];
     q[t] = -1.0;
+    // The rows are already in metres of clearance, so equilibration only costs time.
     let settings = DefaultSettings {
         verbose: false,
-        tol_gap_abs: 1e-10,
-        tol_gap_rel: 1e-10,
-        tol_feas: 1e-10,
         max_iter: 200,
+        tol_gap_abs: accuracy,
+        tol_gap_rel: accuracy,
+        tol_feas: accuracy,
+        equilibrate_enable: false,
         ..DefaultSettings::default()
     };
     let failure = |status: String| SolverFailure {
@@ -98,7 +122,8 @@ pub fn max_slack(rows: &[Row], length: &[f64]) -> Result<Option<Witness>, Solver
         .map(|(&s, &l)| s.clamp(0.0, l))
         .collect();
     let slack = rows.iter().map(|r| r.slack(&point)).fold(cap, f64::min);
-    Ok((slack > MIN_SLACK).then_some(Witness { point, slack }))
+    let witness = (slack > MIN_SLACK).then_some(Witness { point, slack });
+    Ok((witness, solver.solution.x[t]))
 }
 
 #[cfg(test)]
@@ -124,9 +149,10 @@ mod tests {
             (r.a, r.b) = (-1.0, 1.0);
             r
         }];
+        // The quick solve is accurate to COARSE, and the certified slack never exceeds the true.
         let w = max_slack(&rows, &[10.0, 10.0]).unwrap().unwrap();
-        assert!((w.slack - 1.0).abs() < 1e-7, "{w:?}");
-        assert!((w.point[1] - w.point[0] - 2.0).abs() < 1e-6);
+        assert!(w.slack <= 1.0 && 1.0 - w.slack < 10.0 * COARSE, "{w:?}");
+        assert!((w.point[1] - w.point[0] - 2.0).abs() < 10.0 * COARSE);
         // Without room, no witness: s_0 <= s_1 - 1 and s_1 <= s_0 + 1 leaves a line.
         let rows = [behind(-1.0), {
             let mut r = behind(1.0);
@@ -134,6 +160,14 @@ mod tests {
             r
         }];
         assert_eq!(max_slack(&rows, &[10.0, 10.0]).unwrap(), None);
+        // A passage 1e-6 m wide (slack 5e-7) is close to the threshold: found by the fine solve.
+        let rows = [behind(-1.0), {
+            let mut r = behind(1.0 + 1e-6);
+            (r.a, r.b) = (-1.0, 1.0);
+            r
+        }];
+        let w = max_slack(&rows, &[10.0, 10.0]).unwrap().expect("open");
+        assert!(w.slack > MIN_SLACK && w.slack <= 5e-7, "{w:?}");
         // The box counts: robot 0 eleven metres behind robot 1 cannot be on 10 m paths.
         assert_eq!(max_slack(&[behind(-11.0)], &[10.0, 10.0]).unwrap(), None);
         // No rows: any configuration, at the cap.
