@@ -1,8 +1,9 @@
-//! Chapter 6's computations: outage queries on the 7-robot, 19-obstacle scenario, and whole
-//! RRT solves of both example scenarios.
+//! Chapter 6's computations: outage queries on the 7-robot, 19-obstacle scenario, whole RRT
+//! solves of both example scenarios, and exact solves of Figs 6.14 and 6.15's sizes.
 
 use std::hint::black_box;
 
+use camp_coord::cells;
 use camp_coord::connectivity::Connectivity;
 use camp_coord::outage::{ExactDetector, OutageDetector};
 use camp_coord::rrt::{Settings, Variant, plan};
@@ -78,5 +79,20 @@ fn solves(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, outage_queries, solves);
+fn exact_solves(c: &mut Criterion) {
+    let mut group = c.benchmark_group("exact solve");
+    group.sample_size(10);
+    for (name, label) in [
+        ("fig6_14.toml", "4 robots / 3 obstacles"),
+        ("fig6_15.toml", "6 robots / 10 obstacles"),
+    ] {
+        let world = world(name);
+        group.bench_function(label, |b| {
+            b.iter(|| black_box(cells::plan(&world, &cells::Settings::default(), |_| {})))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, outage_queries, solves, exact_solves);
 criterion_main!(benches);

@@ -1,17 +1,23 @@
 //! `camp bench`: whole experiments with timing statistics. `camp bench plan` is the experiment
 //! of Figs 6.8-6.11: the RRT on 100 random corridor scenarios (or one scenario 100 times).
+//! `camp bench exact` measures the exact planner of Section 6.4 against the number of robots and
+//! obstacles.
 
 use std::path::PathBuf;
 
-use anyhow::Result;
-use camp_coord::rrt::{Budget, Status};
+use anyhow::{Context, Result};
+use camp_coord::cells;
+use camp_coord::connectivity::Connectivity;
+use camp_coord::outage::ExactDetector;
+use camp_coord::rrt::{self, Budget, Status};
+use camp_coord::verify::verify;
 use clap::{Args, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use crate::coord::{CorridorArgs, RrtArgs, solve};
+use crate::coord::{CorridorArgs, RrtArgs, solve, time_limit};
 use crate::plot::histogram;
 use crate::{BadInput, csv_of, emit, print_json, write_output};
 
@@ -20,6 +26,93 @@ use crate::{BadInput, csv_of, emit, print_json, write_output};
 pub enum BenchCommand {
     /// The RRT on random corridor scenarios (Figs 6.8-6.11): success rate and solution times.
     Plan(PlanBenchArgs),
+    /// The exact planner on random parallel-path scenarios (Section 6.4): answers, times and
+    /// cells explored against the number of robots and obstacles, optionally cross-checked
+    /// against the RRT under local connectivity.
+    Exact(ExactBenchArgs),
+}
+
+/// `camp bench exact`.
+#[derive(Debug, Args)]
+pub struct ExactBenchArgs {
+    /// Parallel paths, comma-separated for a sweep.
+    #[arg(long, value_delimiter = ',', default_values_t = [6])]
+    pub paths: Vec<usize>,
+    /// Triangles in all, spread over the corridors, comma-separated for a sweep.
+    #[arg(long, value_delimiter = ',', default_values_t = [10])]
+    pub obstacles: Vec<usize>,
+    /// Triangle side as a fraction of the 1 m path spacing.
+    #[arg(long, default_value_t = 0.5)]
+    pub base: f64,
+    /// Path length, m.
+    #[arg(long, default_value_t = 10.0)]
+    pub length: f64,
+    /// Trials per combination.
+    #[arg(long, default_value_t = 20)]
+    pub trials: u64,
+    /// Trial t's scenario comes from stream t of this seed.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Give up on a trial after this many seconds.
+    #[arg(long)]
+    pub time_limit: Option<f64>,
+    /// Also run the bidirectional RRT under local connectivity with this node budget, and
+    /// count contradictions (an RRT plan where the exact method says infeasible).
+    #[arg(long)]
+    pub crosscheck: Option<usize>,
+    /// Write one row per trial (CSV) here.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Print the summaries and the trials as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// One exact trial.
+#[derive(Debug, Clone, Serialize)]
+struct ExactTrial {
+    paths: usize,
+    obstacles: usize,
+    trial: u64,
+    /// "solved", "infeasible" or "gave_up".
+    status: &'static str,
+    seconds: f64,
+    cells_explored: usize,
+    nearest_cells: usize,
+    cells_found: usize,
+    adjacency_tests: usize,
+    cells_on_path: usize,
+    /// With --crosscheck: whether the RRT solved it ("" without).
+    rrt: &'static str,
+}
+
+/// The statistics of one combination of paths and obstacles.
+#[derive(Debug, Serialize)]
+struct ExactSummary {
+    paths: usize,
+    obstacles: usize,
+    trials: u64,
+    solved: usize,
+    infeasible: usize,
+    gave_up: usize,
+    median_seconds: f64,
+    mean_seconds: f64,
+    max_seconds: f64,
+    mean_cells_explored: f64,
+    mean_nearest_cells: f64,
+    max_nearest_cells: usize,
+    mean_cells_on_path: f64,
+    rrt_solved: Option<usize>,
+    contradictions: Option<usize>,
+}
+
+#[derive(Debug, Serialize)]
+struct ExactReport {
+    summaries: Vec<ExactSummary>,
+    rows: Vec<ExactTrial>,
 }
 
 /// The two obstacle sizes of the thesis' experiment.
@@ -249,10 +342,182 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
     ))
 }
 
+fn exact(args: &ExactBenchArgs) -> Result<()> {
+    if args.trials == 0 {
+        return Err(BadInput("--trials must be at least 1".into()).into());
+    }
+    let time_limit = time_limit(args.time_limit)?;
+    let combinations: Vec<(usize, usize)> = args
+        .paths
+        .iter()
+        .flat_map(|&n| args.obstacles.iter().map(move |&m| (n, m)))
+        .collect();
+    let mut specs = Vec::new();
+    for &(paths, obstacles) in &combinations {
+        let corridors = CorridorArgs {
+            paths,
+            spacing: 1.0,
+            length: args.length,
+            triangles: 2,
+            obstacles: Some(obstacles),
+            base: args.base,
+            margin: 1.0,
+            seed: args.seed,
+            output: None,
+        }
+        .corridors()?;
+        specs.push(corridors);
+    }
+    let bar = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(args.trials * combinations.len() as u64)
+    }
+    .with_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} trials, {msg} [{elapsed}]")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let settings = cells::Settings {
+        time_limit,
+        max_cells: None,
+    };
+    let mut rows = Vec::new();
+    let mut summaries = Vec::new();
+    for (&(paths, obstacles), spec) in combinations.iter().zip(&specs) {
+        let first = rows.len();
+        for trial in 0..args.trials {
+            let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
+            rng.set_stream(trial);
+            let world = spec.generate(&mut rng).world()?;
+            let local = |x: &[f64]| world.free(x, Connectivity::Local);
+            if !local(&vec![0.0; paths]) || !local(&world.goal()) {
+                bar.inc(1);
+                continue;
+            }
+            let out = cells::plan(&world, &settings, |_| {})?;
+            if out.status == cells::Status::Solved {
+                verify(&world, &out.waypoints, Connectivity::Local)
+                    .context("an exact plan failed the verifier (a bug in camp)")?;
+            }
+            let rrt = match args.crosscheck {
+                None => "",
+                Some(max_nodes) => {
+                    let mut detector = ExactDetector::new(&world, Connectivity::Local);
+                    let settings = rrt::Settings {
+                        variant: rrt::Variant::Bidirectional,
+                        max_nodes,
+                        seed: trial,
+                        ..rrt::Settings::default()
+                    };
+                    let o = rrt::plan(&mut detector, &world.goal(), &settings, |_| {});
+                    if o.status == Status::Solved {
+                        "solved"
+                    } else {
+                        "gave_up"
+                    }
+                }
+            };
+            let s = out.stats;
+            rows.push(ExactTrial {
+                paths,
+                obstacles,
+                trial,
+                status: match out.status {
+                    cells::Status::Solved => "solved",
+                    cells::Status::Infeasible => "infeasible",
+                    cells::Status::GaveUp(_) => "gave_up",
+                },
+                seconds: s.seconds,
+                cells_explored: s.cells_explored,
+                nearest_cells: s.nearest_cells,
+                cells_found: s.cells_found,
+                adjacency_tests: s.adjacency_tests,
+                cells_on_path: s.cells_on_path,
+                rrt,
+            });
+            bar.inc(1);
+            bar.set_message(format!("N = {paths}, M = {obstacles}"));
+        }
+        let these = &rows[first..];
+        let count = |status: &str| these.iter().filter(|r| r.status == status).count();
+        let mut seconds: Vec<f64> = these.iter().map(|r| r.seconds).collect();
+        seconds.sort_by(f64::total_cmp);
+        let mean_of =
+            |f: &dyn Fn(&ExactTrial) -> f64| mean(&these.iter().map(f).collect::<Vec<_>>());
+        let solved_paths: Vec<f64> = these
+            .iter()
+            .filter(|r| r.status == "solved")
+            .map(|r| r.cells_on_path as f64)
+            .collect();
+        summaries.push(ExactSummary {
+            paths,
+            obstacles,
+            trials: these.len() as u64,
+            solved: count("solved"),
+            infeasible: count("infeasible"),
+            gave_up: count("gave_up"),
+            median_seconds: quantile(&seconds, 0.5),
+            mean_seconds: mean(&seconds),
+            max_seconds: seconds.last().copied().unwrap_or(f64::NAN),
+            mean_cells_explored: mean_of(&|r| r.cells_explored as f64),
+            mean_nearest_cells: mean_of(&|r| r.nearest_cells as f64),
+            max_nearest_cells: these.iter().map(|r| r.nearest_cells).max().unwrap_or(0),
+            mean_cells_on_path: mean(&solved_paths),
+            rrt_solved: args
+                .crosscheck
+                .map(|_| these.iter().filter(|r| r.rrt == "solved").count()),
+            contradictions: args.crosscheck.map(|_| {
+                these
+                    .iter()
+                    .filter(|r| r.rrt == "solved" && r.status != "solved")
+                    .count()
+            }),
+        });
+    }
+    bar.finish_and_clear();
+    if let Some(path) = &args.csv {
+        write_output(Some(path), &csv_of(&rows)?)?;
+    }
+    if args.json {
+        return print_json(&ExactReport { summaries, rows });
+    }
+    let mut text = String::from(
+        "paths obstacles trials solved infeasible gave_up  median_s   mean_s    max_s  \
+         cells  n-cells (max)  path\n",
+    );
+    for s in &summaries {
+        text += &format!(
+            "{:>5} {:>9} {:>6} {:>6} {:>10} {:>7} {:>9.4} {:>8.4} {:>8.3} {:>6.0} {:>8.0} ({:>3}) {:>5.1}\n",
+            s.paths,
+            s.obstacles,
+            s.trials,
+            s.solved,
+            s.infeasible,
+            s.gave_up,
+            s.median_seconds,
+            s.mean_seconds,
+            s.max_seconds,
+            s.mean_cells_explored,
+            s.mean_nearest_cells,
+            s.max_nearest_cells,
+            s.mean_cells_on_path
+        );
+        if let (Some(solved), Some(bad)) = (s.rrt_solved, s.contradictions) {
+            text += &format!(
+                "      RRT (local, {} nodes) solved {solved} of the {} solvable; contradictions: {bad}\n",
+                args.crosscheck.unwrap_or_default(),
+                s.solved
+            );
+        }
+    }
+    emit(&text)
+}
+
 /// Runs a `camp bench` command.
 pub fn run(command: &BenchCommand) -> Result<()> {
     match command {
         BenchCommand::Plan(args) => plan(args),
+        BenchCommand::Exact(args) => exact(args),
     }
 }
 

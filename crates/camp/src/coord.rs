@@ -116,18 +116,16 @@ pub struct RrtArgs {
     pub connectivity: Option<ConnectivityArg>,
 }
 
-impl RrtArgs {
-    /// `--time-limit`, checked.
-    fn time_limit(&self) -> Result<Option<Duration>> {
-        match self.time_limit {
-            None => Ok(None),
-            Some(s) if s.is_finite() && s > 0.0 => Ok(Some(Duration::from_secs_f64(s))),
-            Some(s) => {
-                Err(BadInput(format!("--time-limit must be positive seconds, got {s}")).into())
-            }
-        }
+/// A `--time-limit` in seconds, checked.
+pub fn time_limit(seconds: Option<f64>) -> Result<Option<Duration>> {
+    match seconds {
+        None => Ok(None),
+        Some(s) if s.is_finite() && s > 0.0 => Ok(Some(Duration::from_secs_f64(s))),
+        Some(s) => Err(BadInput(format!("--time-limit must be positive seconds, got {s}")).into()),
     }
+}
 
+impl RrtArgs {
     /// The connectivity notion (general unless asked).
     fn notion(&self) -> Connectivity {
         self.connectivity
@@ -136,7 +134,7 @@ impl RrtArgs {
 
     /// The search settings, checked.
     pub fn settings(&self) -> Result<Settings> {
-        let time_limit = self.time_limit()?;
+        let time_limit = time_limit(self.time_limit)?;
         if self.max_nodes < 2 {
             return Err(BadInput(format!(
                 "--max-nodes must be at least 2, got {}",
@@ -318,7 +316,7 @@ fn plan_exact(world: &World, args: &PlanArgs) -> Result<Answer> {
     }
     let verifier = checked_ends(world, Connectivity::Local)?;
     let settings = cells::Settings {
-        time_limit: args.rrt.time_limit()?,
+        time_limit: time_limit(args.rrt.time_limit)?,
         max_cells: args.max_cells,
     };
     let bar = if args.quiet {
@@ -402,6 +400,12 @@ fn plan_exact(world: &World, args: &PlanArgs) -> Result<Answer> {
                     .collect::<Vec<_>>()
                     .join(", ")
             };
+            if let Some(first) = plan.switches.first() {
+                let cells: Vec<&str> = std::iter::once(first.from.as_str())
+                    .chain(plan.switches.iter().map(|w| w.to.as_str()))
+                    .collect();
+                text += &format!("  cells: {}\n", cells.join(" -> "));
+            }
             for w in &plan.switches {
                 text += &format!(
                     "  at waypoint {}: {} -> {}, gives up {}, establishes {}\n",

@@ -315,3 +315,156 @@ fn corridor_scenarios_are_written_and_benchmarked() {
         ],
     );
 }
+
+#[test]
+fn the_exact_method_solves_fig_6_14_and_lists_its_topology_switches() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let fig = scenario("fig6_14.toml");
+    let out = camp(
+        &[
+            "plan",
+            path_str(&fig),
+            "--method",
+            "exact",
+            "-o",
+            "p.json",
+            "--explain",
+            "cells.dot",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("solved in") && text.contains("gives up"),
+        "{text}"
+    );
+    let plan: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("p.json")).expect("the plan is written"),
+    )
+    .expect("JSON");
+    assert_eq!(plan["method"], "exact");
+    let switches = plan["switches"].as_array().expect("switches");
+    // Three obstacles, one per corridor: each is passed in a cell without its corridor's link,
+    // so every neighbour link is given up or established at some switch.
+    for pair in [[0, 1], [1, 2], [2, 3]] {
+        let pair = serde_json::json!([pair]);
+        assert!(
+            switches
+                .iter()
+                .any(|s| s["gives_up"] == pair || s["establishes"] == pair),
+            "{pair} in {switches:?}"
+        );
+    }
+    assert!(plan["stats"]["cells_explored"].as_u64().expect("cells") > 0);
+    let dot = std::fs::read_to_string(dir.path().join("cells.dot")).expect("the graph");
+    assert!(
+        dot.starts_with("graph cells {") && dot.contains(" -- "),
+        "{dot}"
+    );
+    let verdict = json(&camp(
+        &["verify", path_str(&fig), "p.json", "--local", "--json"],
+        dir.path(),
+    ));
+    assert_eq!(verdict["connected"], true);
+}
+
+#[test]
+fn instances_infeasible_by_construction_exit_3_with_the_reason() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let paths = |n: usize| -> String {
+        (0..n)
+            .map(|k| format!("[[robots]]\npath = [[0.0, {k}.0], [10.0, {k}.0]]\n"))
+            .collect()
+    };
+    // Two robots with a block between them; three robots, the lowest hugged by a wide block.
+    let cases = [
+        (
+            "pair.toml",
+            paths(2)
+                + "[[obstacles]]\npolygon = [[4.0, 0.3], [6.0, 0.3], [6.0, 0.7], [4.0, 0.7]]\n",
+            "no third robot",
+        ),
+        (
+            "hug.toml",
+            paths(3)
+                + "[[obstacles]]\npolygon = [[2.0, 0.002], [8.0, 0.002], [8.0, 0.5], [2.0, 0.5]]\n",
+            "can never get past obstacle 0",
+        ),
+    ];
+    for (name, text, reason) in cases {
+        std::fs::write(dir.path().join(name), text).expect("writable");
+        let out = camp(
+            &[
+                "plan",
+                name,
+                "--method",
+                "exact",
+                "-o",
+                "p.json",
+                "--explain",
+                "g.json",
+            ],
+            dir.path(),
+        );
+        assert_eq!(out.status.code(), Some(3), "{name}: {}", stderr(&out));
+        assert!(
+            stderr(&out).contains("infeasible, proved in"),
+            "{}",
+            stderr(&out)
+        );
+        let plan: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join("p.json")).expect("the plan is written"),
+        )
+        .expect("JSON");
+        assert_eq!(plan["status"], "infeasible");
+        assert!(plan["reason"].as_str().expect("a reason").contains(reason));
+        let graph: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join("g.json")).expect("the graph is written"),
+        )
+        .expect("JSON");
+        assert_eq!(graph["status"], "infeasible");
+        assert!(graph["cells"].as_array().is_some_and(|c| !c.is_empty()));
+    }
+}
+
+#[test]
+fn scenarios_outside_the_restricted_problem_are_refused_with_what_breaks_it() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    std::fs::write(
+        dir.path().join("across.toml"),
+        "[[robots]]\npath = [[0.0, 0.0], [10.0, 0.0]]\n[[robots]]\npath = [[0.0, 1.0], [10.0, 1.0]]\n\
+         [[obstacles]]\npolygon = [[12.0, 0.5], [13.0, 0.5], [13.0, 1.5], [12.0, 1.5]]\n",
+    )
+    .expect("writable");
+    let fig = scenario("fig6_4.toml");
+    assert_bad_input(
+        dir.path(),
+        &[
+            (
+                &["plan", path_str(&fig), "--method", "exact"],
+                "robot 0's path is not straight",
+            ),
+            (
+                &["plan", "across.toml", "--method", "exact"],
+                "obstacle 0 reaches the line of robot 1's path",
+            ),
+            (
+                &[
+                    "plan",
+                    path_str(&scenario("fig6_14.toml")),
+                    "--method",
+                    "exact",
+                    "--connectivity",
+                    "general",
+                ],
+                "local connectivity",
+            ),
+            (
+                &["plan", path_str(&fig), "--explain", "g.json"],
+                "belong to --method exact",
+            ),
+        ],
+    );
+}

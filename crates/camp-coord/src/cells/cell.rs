@@ -2,8 +2,6 @@
 //! convex polyhedron (6.2) of configurations whose topology `T` is available with every line
 //! of sight on the sides `L` says; the masks record `L`, one bit per obstacle a link can meet.
 
-use super::restricted::{Link, Restricted};
-
 /// A minimal locally connected topology.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Topology {
@@ -99,12 +97,22 @@ impl Cell {
             .chain(hop)
     }
 
-    /// The cells that may meet this one, by Properties 6.4.3 and 6.4.4: every link the two share
-    /// keeps its sides, so an n-cell meets only the t-cells that replace one of its links, and a
-    /// t-cell only the n-cells and the other t-cells that drop the same link.
-    pub fn candidates(&self, world: &Restricted) -> Vec<Cell> {
-        let corridors = world.corridors();
-        let masks = |link: &Link| 0..1u64 << link.obstacles.len();
+    /// The same cell with `link`'s mask set to `mask`.
+    pub fn with(&self, link: LinkId, mask: u64, corridors: usize) -> Cell {
+        let mut cell = self.clone();
+        if link < corridors {
+            cell.near[link] = mask;
+        } else {
+            cell.hop = mask;
+        }
+        cell
+    }
+
+    /// The cells that may meet this one, by Properties 6.4.3 and 6.4.4: every link the two
+    /// share keeps its sides, so an n-cell meets only the t-cells that replace one of its links,
+    /// and a t-cell only the n-cells and the other t-cells that drop the same link. Each family
+    /// is one topology with a single new link, whose mask is free.
+    pub fn families(&self, corridors: usize) -> Vec<Family> {
         let mut out = Vec::new();
         match self.topology {
             Topology::Nearest => {
@@ -115,34 +123,39 @@ impl Cell {
                         };
                         let mut near = self.near.clone();
                         near[dropped] = 0;
-                        out.extend(masks(world.hop(hop)).map(|mask| Cell {
-                            topology,
-                            near: near.clone(),
-                            hop: mask,
-                        }));
+                        out.push(Family {
+                            cell: Cell {
+                                topology,
+                                near,
+                                hop: 0,
+                            },
+                            free: corridors + hop,
+                        });
                     }
                 }
             }
             Topology::Bypass { dropped, hop } => {
-                out.extend(masks(world.near(dropped)).map(|mask| {
-                    let mut near = self.near.clone();
-                    near[dropped] = mask;
-                    Cell {
+                out.push(Family {
+                    cell: Cell {
                         topology: Topology::Nearest,
-                        near,
+                        near: self.near.clone(),
                         hop: 0,
-                    }
-                }));
+                    },
+                    free: dropped,
+                });
                 for topology in bypasses(dropped, corridors) {
                     let Topology::Bypass { hop: other, .. } = topology else {
                         unreachable!("bypasses are t-cells")
                     };
                     if other != hop {
-                        out.extend(masks(world.hop(other)).map(|mask| Cell {
-                            topology,
-                            near: self.near.clone(),
-                            hop: mask,
-                        }));
+                        out.push(Family {
+                            cell: Cell {
+                                topology,
+                                near: self.near.clone(),
+                                hop: 0,
+                            },
+                            free: corridors + other,
+                        });
                     }
                 }
             }
@@ -151,13 +164,21 @@ impl Cell {
     }
 }
 
-/// The links (with masks) of the intersection of two cells: the union of theirs, each once.
-pub fn union(a: &Cell, b: &Cell, corridors: usize) -> Vec<(LinkId, u64)> {
-    let mut links: Vec<(LinkId, u64)> = a.links(corridors).chain(b.links(corridors)).collect();
-    links.sort_unstable();
-    links.dedup();
-    links
+/// Cells that differ only in the mask of one link, the one they add to a cell they may meet.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Family {
+    /// A member, with the free link's mask 0.
+    pub cell: Cell,
+    /// The free link.
+    pub free: LinkId,
 }
+
+/// A constraint of a set of cells: a link, the mask of its sides, and which of its obstacles
+/// the mask speaks for (bit `r` of `known`); the others are unconstrained.
+pub type Constraint = (LinkId, u64, u64);
+
+/// Every obstacle of a link known.
+pub const ALL: u64 = u64::MAX;
 
 #[cfg(test)]
 mod tests {

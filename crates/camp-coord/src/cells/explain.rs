@@ -80,11 +80,7 @@ fn sides(r: &Restricted, cell: &Cell) -> Vec<Side> {
     let corridors = r.corridors();
     cell.links(corridors)
         .flat_map(|(id, mask)| {
-            let link = if id < corridors {
-                r.near(id)
-            } else {
-                r.hop(id - corridors)
-            };
+            let link = r.link(id);
             link.obstacles.iter().enumerate().map(move |(k, &o)| Side {
                 link: world_link(r, [link.lo, link.hi]),
                 obstacle: r.obstacles[o].index,

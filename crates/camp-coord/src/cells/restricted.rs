@@ -137,11 +137,13 @@ pub struct Link {
 }
 
 impl Link {
-    /// The inequalities of a mask: bit `r` set keeps the line of sight left of obstacle `r`.
-    pub fn rows(&self, mask: u64) -> impl Iterator<Item = &Row> {
+    /// The inequalities of a mask: bit `r` set keeps the line of sight left of obstacle `r`,
+    /// for the obstacles whose bit in `known` is set.
+    pub fn rows(&self, mask: u64, known: u64) -> impl Iterator<Item = &Row> {
         self.rows
             .iter()
             .enumerate()
+            .filter(move |(r, _)| known >> r & 1 == 1)
             .flat_map(move |(r, sides)| sides[(mask >> r & 1) as usize].iter())
     }
 }
@@ -285,7 +287,7 @@ impl Restricted {
             .chain((0..n.saturating_sub(2)).map(|k| (k, k + 2)));
         // Neighbour links first: a hop refers to them.
         for (lo, hi) in pairs {
-            let link = restricted.link(lo, hi)?;
+            let link = restricted.build_link(lo, hi)?;
             restricted.links.push(link);
         }
         Ok(restricted)
@@ -301,6 +303,11 @@ impl Restricted {
         self.robots().saturating_sub(1)
     }
 
+    /// A link by its index: `k` for `{k, k+1}`, then the hops.
+    pub fn link(&self, id: usize) -> &Link {
+        &self.links[id]
+    }
+
     /// The link `{k, k+1}` across corridor `k`.
     pub fn near(&self, k: usize) -> &Link {
         &self.links[k]
@@ -314,7 +321,7 @@ impl Restricted {
     /// The link `{lo, hi}`, `hi - lo` in `1..=2`, with the obstacles its lines of sight can
     /// meet: those in the corridors it spans whose hull meets the quadrilateral of all its
     /// lines of sight (conservatively: an obstacle kept needlessly only adds empty cells).
-    fn link(&self, lo: usize, hi: usize) -> Result<Link, NotRestricted> {
+    fn build_link(&self, lo: usize, hi: usize) -> Result<Link, NotRestricted> {
         let end = |k: usize, s: f64| [self.origin[k] + s, self.offset[k]];
         let sweep = convex_hull(&[
             end(lo, 0.0),
@@ -322,13 +329,23 @@ impl Restricted {
             end(hi, 0.0),
             end(hi, self.length[hi]),
         ]);
-        let obstacles: Vec<usize> = (0..self.obstacles.len())
+        let mut obstacles: Vec<usize> = (0..self.obstacles.len())
             .filter(|&o| {
                 let ob = &self.obstacles[o];
                 ob.corridor.is_some_and(|c| lo <= c && c < hi)
                     && convex_polygons_meet(&ob.hull, &sweep)
             })
             .collect();
+        // In the order the robots meet them, so that a search over masks decides the sides of
+        // the first obstacles first.
+        let left_end = |o: &usize| {
+            self.obstacles[*o]
+                .hull
+                .iter()
+                .map(|p| p[0])
+                .fold(f64::INFINITY, f64::min)
+        };
+        obstacles.sort_by(|a, b| left_end(a).total_cmp(&left_end(b)));
         if obstacles.len() > MAX_PER_LINK {
             return Err(NotRestricted::Crowded {
                 first: self.order[lo],
@@ -390,10 +407,19 @@ impl Restricted {
     /// line at a point Q: if Q is left of the middle robot, the hop runs left of both links
     /// throughout both corridors, so it passes on the left every obstacle they pass on the
     /// left; if Q is right, it passes on the right every obstacle they pass on the right.
-    pub fn nested(&self, k: usize, mask: u64, near: [Option<u64>; 2]) -> bool {
+    /// Masks come with the obstacles they speak for, as in [`Link::rows`].
+    pub fn nested(
+        &self,
+        k: usize,
+        (mask, known): (u64, u64),
+        near: [Option<(u64, u64)>; 2],
+    ) -> bool {
         let (mut compared, mut left) = (0u64, 0u64);
         for (r, &(offset, slot)) in self.hop(k).slots.iter().enumerate() {
-            if let (Some(m), Some(q)) = (near[offset], slot) {
+            if let (Some((m, m_known)), Some(q)) = (near[offset], slot)
+                && known >> r & 1 == 1
+                && m_known >> q & 1 == 1
+            {
                 compared |= 1 << r;
                 left |= (m >> q & 1) << r;
             }
@@ -431,6 +457,7 @@ impl Restricted {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::cells::cell::ALL;
     use crate::fixtures::{block, line};
     use crate::geometry::{Polygon, Polyline};
 
@@ -469,19 +496,19 @@ mod tests {
             let at = vec![s; 3];
             assert!(
                 r.near(0)
-                    .rows(u64::from(left))
+                    .rows(u64::from(left), ALL)
                     .all(|row| row.slack(&at) > 0.0)
             );
             assert!(
                 r.near(0)
-                    .rows(u64::from(!left))
+                    .rows(u64::from(!left), ALL)
                     .any(|row| row.slack(&at) < 0.0)
             );
         }
         // Halfway, robot 0 under the block: blocked for the slack rows of both sides.
         let at = [5.0, 4.5, 4.5];
         for mask in 0..2 {
-            assert!(r.near(0).rows(mask).any(|row| row.slack(&at) < 0.0));
+            assert!(r.near(0).rows(mask, ALL).any(|row| row.slack(&at) < 0.0));
         }
     }
 
@@ -493,11 +520,11 @@ mod tests {
         );
         let r = Restricted::new(&w).unwrap();
         // Both robots at 3: the vertical line of sight is 1 m left of the block.
-        let left = r.near(0).rows(1).map(|row| row.slack(&[3.0, 3.0]));
+        let left = r.near(0).rows(1, ALL).map(|row| row.slack(&[3.0, 3.0]));
         assert!((left.fold(f64::INFINITY, f64::min) - 1.0).abs() < 1e-12);
         // Robot 0 at 6, robot 1 at 8: the line of sight crosses y = 0.5 at x = 6.5, 1.5 m right
         // of the block's corner (5, 0.5).
-        let right = r.near(0).rows(0).map(|row| row.slack(&[6.0, 8.0]));
+        let right = r.near(0).rows(0, ALL).map(|row| row.slack(&[6.0, 8.0]));
         assert!((right.fold(f64::INFINITY, f64::min) - 1.5).abs() < 1e-12);
     }
 
@@ -544,16 +571,19 @@ mod tests {
             );
             if let (Some(h), Some(a), Some(b)) = masks {
                 open += 1;
+                let (h, a, b) = ((h, ALL), (a, ALL), (b, ALL));
                 assert!(
                     r.nested(0, h, [Some(a), Some(b)]),
-                    "{s:?}: {h:b} {a:b} {b:b}"
+                    "{s:?}: {h:?} {a:?} {b:?}"
                 );
                 assert!(r.nested(0, h, [Some(a), None]) && r.nested(0, h, [None, Some(b)]));
+                // Knowing fewer sides never rejects more.
+                assert!(r.nested(0, (h.0, 0b011), [Some((a.0, 0b1)), Some(b)]));
             }
         }
         assert!(open > 1000, "{open} configurations with all three open");
         let rejected = (0..64u64)
-            .filter(|&h| !r.nested(0, h, [Some(0b101), Some(0b010)]))
+            .filter(|&h| !r.nested(0, (h, ALL), [Some((0b101, ALL)), Some((0b010, ALL))]))
             .count();
         assert!(rejected > 0);
     }

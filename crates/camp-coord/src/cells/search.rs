@@ -6,7 +6,7 @@ use std::cell::RefCell;
 use std::collections::{HashMap, HashSet};
 use std::time::Instant;
 
-use super::cell::{Cell, LinkId, Topology, union};
+use super::cell::{ALL, Cell, Constraint, Family, LinkId, Topology};
 use super::restricted::{Restricted, Row};
 use super::slack::{SolverFailure, Witness, max_slack};
 use super::{Budget, Progress, Settings};
@@ -68,8 +68,8 @@ struct Search<'a, F> {
     ids: HashMap<Cell, usize>,
     /// Neighbours found when each node was expanded.
     adjacent: Vec<Vec<usize>>,
-    /// Whether one link with one mask alone has an interior (a cheap necessary condition).
-    alone: HashMap<Vec<(LinkId, u64)>, bool>,
+    /// Whether a window of constraints has an interior (a cheap necessary condition).
+    alone: HashMap<Vec<Constraint>, bool>,
     starts: Vec<(usize, Witness)>,
     goals: HashSet<Cell>,
     /// The goal's mask of each neighbour link, `None` where an obstacle cuts it there.
@@ -118,7 +118,12 @@ pub fn search(
         observe,
     };
     for cell in starts {
-        s.fill_rows(&cell.links(corridors).collect::<Vec<_>>());
+        s.fill_rows(
+            &cell
+                .links(corridors)
+                .map(|(l, m)| (l, m, ALL))
+                .collect::<Vec<_>>(),
+        );
         s.tests += 1;
         if let Some(w) = max_slack(&s.rows, &world.length)? {
             let id = s.intern(cell.clone());
@@ -173,16 +178,11 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         id
     }
 
-    fn fill_rows(&mut self, links: &[(LinkId, u64)]) {
+    fn fill_rows(&mut self, constraints: &[Constraint]) {
+        let world = self.world;
         self.rows.clear();
-        let corridors = self.world.corridors();
-        for &(link, mask) in links {
-            let l = if link < corridors {
-                self.world.near(link)
-            } else {
-                self.world.hop(link - corridors)
-            };
-            self.rows.extend(l.rows(mask));
+        for &(link, mask, known) in constraints {
+            self.rows.extend(world.link(link).rows(mask, known));
         }
     }
 
@@ -219,63 +219,18 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         self.explored += 1;
         let corridors = self.world.corridors();
         let cell = self.graph.nodes[id].cell.clone();
-        for candidate in cell.candidates(self.world) {
-            if self
-                .ids
-                .get(&candidate)
-                .is_some_and(|&c| self.graph.nodes[c].expanded)
-            {
-                continue;
-            }
-            let links = union(&cell, &candidate, corridors);
-            if !self.nested(&links) {
-                continue;
-            }
-            // Only the candidate's own links are new. Each, with the links among the robots it
-            // and the hops touching it span, must have an interior: a necessary condition on a
-            // few links, which recurs across cells and is cached.
-            let new: Vec<LinkId> = candidate
+        for family in cell.families(corridors) {
+            let mut fixed: Vec<Constraint> = cell
                 .links(corridors)
-                .filter(|l| !cell.links(corridors).any(|m| m == *l))
-                .map(|(l, _)| l)
+                .chain(family.cell.links(corridors))
+                .filter(|&(l, _)| l != family.free)
+                .map(|(l, m)| (l, m, ALL))
                 .collect();
-            if !new.into_iter().all(|l| {
-                let [mut lo, mut hi] = self.robots(l);
-                for &(m, _) in &links {
-                    let [a, b] = self.robots(m);
-                    if b - a == 2 && (a..=b).any(|r| r == lo || r == hi) {
-                        (lo, hi) = (lo.min(a), hi.max(b));
-                    }
-                }
-                let window: Vec<(LinkId, u64)> = links
-                    .iter()
-                    .copied()
-                    .filter(|&(m, _)| {
-                        let [a, b] = self.robots(m);
-                        lo <= a && b <= hi
-                    })
-                    .collect();
-                self.alone(window)
-            }) {
-                continue;
-            }
-            self.fill_rows(&links);
-            self.tests += 1;
-            match max_slack(&self.rows, &self.world.length) {
-                Err(e) => {
-                    self.failure = Some(e);
-                    return Vec::new();
-                }
-                Ok(None) => {}
-                Ok(Some(witness)) => {
-                    let other = self.intern(candidate);
-                    self.graph.edges.push(Edge {
-                        from: id,
-                        to: other,
-                        witness,
-                    });
-                    self.adjacent[id].push(other);
-                }
+            fixed.sort_unstable();
+            fixed.dedup();
+            self.descend(id, &family, &fixed, 0, 0);
+            if self.failure.is_some() {
+                return Vec::new();
             }
         }
         let progress = Progress {
@@ -288,17 +243,114 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         self.adjacent[id].iter().map(|&n| (n, 1)).collect()
     }
 
-    /// Whether every hop among `links` is [`Restricted::nested`] with the neighbour links.
-    fn nested(&self, links: &[(LinkId, u64)]) -> bool {
+    /// Searches `family`'s masks side by side, from the first obstacle its free link meets:
+    /// once the sides decided so far cannot hold together with the fixed links, no mask that
+    /// extends them can, so the search stops there. A complete mask is a candidate, tested with
+    /// the slack program over all the links of both cells.
+    fn descend(
+        &mut self,
+        id: usize,
+        family: &Family,
+        fixed: &[Constraint],
+        mask: u64,
+        depth: usize,
+    ) {
         let corridors = self.world.corridors();
-        let near = |k: usize| links.iter().find(|&&(l, _)| l == k).map(|&(_, m)| m);
-        links
+        let slots = self.world.link(family.free).obstacles.len();
+        let known = if depth == slots {
+            ALL
+        } else {
+            (1 << depth) - 1
+        };
+        let mut constraints = fixed.to_vec();
+        constraints.push((family.free, mask, known));
+        constraints.sort_unstable();
+        if depth > 0 && !(self.nested(&constraints) && self.window(family.free, &constraints)) {
+            return;
+        }
+        if depth < slots {
+            for side in 0..2 {
+                self.descend(id, family, fixed, mask | side << depth, depth + 1);
+            }
+            return;
+        }
+        let candidate = family.cell.with(family.free, mask, corridors);
+        if self
+            .ids
+            .get(&candidate)
+            .is_some_and(|&c| self.graph.nodes[c].expanded)
+        {
+            return;
+        }
+        self.fill_rows(&constraints);
+        self.tests += 1;
+        match max_slack(&self.rows, &self.world.length) {
+            Err(e) => self.failure = Some(e),
+            Ok(None) => {}
+            Ok(Some(witness)) => {
+                let other = self.intern(candidate);
+                self.graph.edges.push(Edge {
+                    from: id,
+                    to: other,
+                    witness,
+                });
+                self.adjacent[id].push(other);
+            }
+        }
+    }
+
+    /// Whether every hop among `constraints` is [`Restricted::nested`] with the neighbour
+    /// links beside it.
+    fn nested(&self, constraints: &[Constraint]) -> bool {
+        let corridors = self.world.corridors();
+        let near = |k: usize| {
+            constraints
+                .iter()
+                .find(|&&(l, _, _)| l == k)
+                .map(|&(_, m, known)| (m, known))
+        };
+        constraints
             .iter()
-            .filter(|&&(l, _)| l >= corridors)
-            .all(|&(l, mask)| {
+            .filter(|&&(l, _, _)| l >= corridors)
+            .all(|&(l, mask, known)| {
                 let k = l - corridors;
-                self.world.nested(k, mask, [near(k), near(k + 1)])
+                self.world.nested(k, (mask, known), [near(k), near(k + 1)])
             })
+    }
+
+    /// A necessary condition for `constraints` to have an interior, on few links so that it
+    /// recurs across cells and is cached: the links among the robots that `free` and the hops
+    /// touching it span must have one.
+    fn window(&mut self, free: LinkId, constraints: &[Constraint]) -> bool {
+        let [mut lo, mut hi] = self.robots(free);
+        for &(m, _, _) in constraints {
+            let [a, b] = self.robots(m);
+            if b - a == 2 && (a..=b).any(|r| r == lo || r == hi) {
+                (lo, hi) = (lo.min(a), hi.max(b));
+            }
+        }
+        let window: Vec<Constraint> = constraints
+            .iter()
+            .copied()
+            .filter(|&(m, _, _)| {
+                let [a, b] = self.robots(m);
+                lo <= a && b <= hi
+            })
+            .collect();
+        if let Some(&ok) = self.alone.get(&window) {
+            return ok;
+        }
+        self.fill_rows(&window);
+        self.tests += 1;
+        let ok = match max_slack(&self.rows, &self.world.length) {
+            Ok(w) => w.is_some(),
+            Err(e) => {
+                self.failure = Some(e);
+                false
+            }
+        };
+        self.alone.insert(window, ok);
+        ok
     }
 
     /// The robots of a link, lower first.
@@ -309,24 +361,6 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         } else {
             [link - corridors, link - corridors + 2]
         }
-    }
-
-    /// Whether `links` alone have an interior, cached.
-    fn alone(&mut self, links: Vec<(LinkId, u64)>) -> bool {
-        if let Some(&ok) = self.alone.get(&links) {
-            return ok;
-        }
-        self.fill_rows(&links);
-        self.tests += 1;
-        let ok = match max_slack(&self.rows, &self.world.length) {
-            Ok(w) => w.is_some(),
-            Err(e) => {
-                self.failure = Some(e);
-                false
-            }
-        };
-        self.alone.insert(links, ok);
-        ok
     }
 
     /// A lower bound on the edges to a goal cell, consistent along edges. Changing the sides
