@@ -87,3 +87,22 @@ fn an_empty_world_is_one_cell() {
     assert_eq!(out.stats.cells_on_path, 1);
     assert!(out.switches.is_empty());
 }
+
+#[test]
+fn a_cell_budget_stops_the_search_with_what_it_found() {
+    let world = World::new(
+        vec![line(0.0), line(1.0), line(2.0)],
+        vec![block(2.0, 3.0, 0.3, 0.7), block(6.0, 7.0, 1.3, 1.7)],
+    )
+    .expect("paths miss the blocks");
+    let settings = Settings {
+        max_cells: Some(1),
+        ..Settings::default()
+    };
+    let out = cells::plan(&world, &settings, |_| {}).expect("a restricted instance");
+    assert_eq!(out.status, Status::GaveUp(cells::Budget::Cells));
+    assert_eq!(out.stats.cells_explored, 1);
+    assert!(out.waypoints.is_empty());
+    // Unbounded, the same instance is solved.
+    assert_eq!(solve(&world).status, Status::Solved);
+}

@@ -54,7 +54,8 @@ pub struct Side {
     pub link: [usize; 2],
     /// The obstacle.
     pub obstacle: usize,
-    /// "left" or "right", looking along the direction of travel.
+    /// "left" or "right": the side of the obstacle the line of sight passes, with the paths
+    /// drawn left to right as in the thesis' figures ("left" while the obstacle is still ahead).
     pub side: &'static str,
 }
 

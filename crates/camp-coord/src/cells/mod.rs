@@ -4,9 +4,9 @@
 //! to the goal or proves in finite time that there is none (Algorithm 6.3).
 //!
 //! The plan runs through one certified configuration in each intersection of consecutive cells;
-//! straight moves between them stay inside a convex cell, so every point is connected with a
-//! horizontal clearance of at least [`MIN_SLACK`] from every obstacle vertex in the way.
-//! "Infeasible" is exact for passages wider than that.
+//! straight moves between them stay inside a convex cell, so every point is locally connected,
+//! strictly inside a cell except at the start and goal (where a line of sight may graze an
+//! obstacle). "Infeasible" means no passage with a horizontal clearance above [`MIN_SLACK`].
 
 mod cell;
 mod explain;

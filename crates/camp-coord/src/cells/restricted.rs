@@ -8,9 +8,10 @@
 use crate::geometry::{Point, convex_hull, convex_polygons_meet, orient};
 use crate::world::World;
 
-/// A path may bend or turn by this much (relative to its length, or in radians) and still be
-/// straight and parallel: the cells are built in a rotated frame, and a user's coordinates
-/// carry rounding of this order. Any plan is still verified in the original geometry.
+/// How far, m, a path may stray from straight, or from parallel to robot 0's over its length,
+/// and still qualify: user coordinates carry rounding, and the cells are built in a rotated
+/// frame. It is a hundredth of the clearance [`super::MIN_SLACK`] every cell meeting keeps, so
+/// the model error cannot turn a certified configuration into an outage.
 pub const STRAIGHT: f64 = 1e-9;
 
 /// Why a world is not an instance of the restricted problem.
@@ -193,14 +194,14 @@ impl Restricted {
             [d[0] / n, d[1] / n]
         };
         for (robot, path) in paths.iter().enumerate() {
-            let (a, length) = (first(robot), path.length());
+            let a = first(robot);
             let d = direction(robot);
             let mut along = f64::NEG_INFINITY;
             for (vertex, w) in path.vertices().iter().enumerate() {
                 let v = [w[0] - a[0], w[1] - a[1]];
                 let off_m = (d[0] * v[1] - d[1] * v[0]).abs();
                 let here = d[0] * v[0] + d[1] * v[1];
-                if off_m > STRAIGHT * length || here <= along {
+                if off_m > STRAIGHT || here <= along {
                     let off_m = if here <= along { 0.0 } else { off_m };
                     return Err(NotRestricted::Bent {
                         robot,
@@ -215,7 +216,7 @@ impl Restricted {
         for robot in 1..paths.len() {
             let d = direction(robot);
             let (sin, cos) = (u[0] * d[1] - u[1] * d[0], u[0] * d[0] + u[1] * d[1]);
-            if sin.abs() > STRAIGHT || cos < 0.0 {
+            if sin.abs() * paths[robot].length() > STRAIGHT || cos < 0.0 {
                 return Err(NotRestricted::NotParallel {
                     robot,
                     angle_deg: sin.atan2(cos).to_degrees().abs(),

@@ -255,6 +255,9 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         mask: u64,
         depth: usize,
     ) {
+        if self.failure.is_some() || self.stopped.is_some() {
+            return;
+        }
         let corridors = self.world.corridors();
         let slots = self.world.link(family.free).obstacles.len();
         let known = if depth == slots {
@@ -272,6 +275,11 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             for side in 0..2 {
                 self.descend(id, family, fixed, mask | side << depth, depth + 1);
             }
+            return;
+        }
+        // One expansion can take many programs: the time limit is honoured within it.
+        if let Some(budget) = self.exhausted() {
+            self.stopped = Some(budget);
             return;
         }
         let candidate = family.cell.with(family.free, mask, corridors);
@@ -366,8 +374,9 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
     /// A lower bound on the edges to a goal cell, consistent along edges. Changing the sides
     /// of a corridor's neighbour link means crossing an obstacle, so it takes a t-cell that
     /// drops that link, entered from and left to n-cells: two edges per corridor whose sides
-    /// differ from the goal's (the thesis' h, L1777-1779), one less when the goal itself may
-    /// be reached in a t-cell.
+    /// differ from the goal's. This is the thesis' h (L1777-1779) counted against the goal's
+    /// sides rather than "obstacles still to the right", and one less when the goal itself may
+    /// be reached in a t-cell, where the thesis' "+1" for t-cells would overestimate.
     fn heuristic(&self, id: usize) -> usize {
         if id == START {
             return 0;

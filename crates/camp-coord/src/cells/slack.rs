@@ -13,8 +13,9 @@ use super::restricted::Row;
 
 /// Cells meet when a configuration keeps every line of sight of their inequalities at least
 /// this far (horizontally, m) from every obstacle vertex. Narrower passages count as closed:
-/// the fine solve is accurate to about 1e-9 m, and a plan through a passage this narrow could
-/// not be told from an outage.
+/// the fine solve is accurate to 1e-8 of the problem's scale or better (or the planner stops
+/// with a [`SolverFailure`]), and a plan through a passage this narrow could not be told from an
+/// outage.
 pub const MIN_SLACK: f64 = 1e-7;
 
 /// A configuration inside a set of inequalities, with its certified slack.
@@ -39,21 +40,30 @@ pub struct SolverFailure {
 /// Accuracy of the first, quick solve (relative gap and feasibility). Most programs are far
 /// from the threshold either way; one that is not is solved again to [`FINE`].
 const COARSE: f64 = 1e-5;
-/// Accuracy of the second solve, well below [`MIN_SLACK`].
+/// Accuracy of the second solve, well below [`MIN_SLACK`]; the solver's "almost solved" must
+/// still reach [`ALMOST`].
 const FINE: f64 = 1e-10;
-/// A quick solve whose optimum is above this, yet whose certified slack is not above
-/// [`MIN_SLACK`], is too close to call and is solved again finely, m.
+/// The least accuracy of a fine solve the answer may rest on.
+const ALMOST: f64 = 1e-8;
+/// A quick solve whose optimum is above this fraction of the cap (the longest path), yet whose
+/// certified slack is not above [`MIN_SLACK`], is too close to call and is solved again finely.
 const BORDER: f64 = -1e-3;
 
 /// The most interior configuration of `rows` within `0 <= s <= length`, if its slack exceeds
 /// [`MIN_SLACK`]. The slack is capped at the longest path: beyond that, a larger clearance says
 /// nothing more.
 pub fn max_slack(rows: &[Row], length: &[f64]) -> Result<Option<Witness>, SolverFailure> {
-    let (witness, optimum) = solve(rows, length, COARSE)?;
-    if witness.is_some() || optimum <= BORDER {
+    if let Ok((witness, optimum)) = solve(rows, length, COARSE)
+        && (witness.is_some() || optimum <= BORDER * cap(length))
+    {
         return Ok(witness);
     }
     Ok(solve(rows, length, FINE)?.0)
+}
+
+/// The cap on the slack: the longest path, or 1 m.
+fn cap(length: &[f64]) -> f64 {
+    length.iter().fold(1.0_f64, |a, &b| a.max(b))
 }
 
 /// One solve to `accuracy`: the certified witness, if any, and the solver's optimum.
@@ -63,7 +73,7 @@ fn solve(
     accuracy: f64,
 ) -> Result<(Option<Witness>, f64), SolverFailure> {
     let n = length.len();
-    let cap = length.iter().fold(1.0_f64, |a, &b| a.max(b));
+    let cap = cap(length);
     let t = n;
     let m = rows.len() + 2 * n + 1;
     let (mut i, mut j, mut v) = (
@@ -98,11 +108,14 @@ fn solve(
     // The rows are already in metres of clearance, so equilibration only costs time.
     let settings = DefaultSettings {
         verbose: false,
-        max_iter: 200,
         tol_gap_abs: accuracy,
         tol_gap_rel: accuracy,
         tol_feas: accuracy,
         equilibrate_enable: false,
+        reduced_tol_gap_abs: accuracy.max(ALMOST),
+        reduced_tol_gap_rel: accuracy.max(ALMOST),
+        reduced_tol_feas: accuracy.max(ALMOST),
+        max_iter: 400,
         ..DefaultSettings::default()
     };
     let failure = |status: String| SolverFailure {
