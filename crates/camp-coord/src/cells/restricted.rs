@@ -213,10 +213,10 @@ impl Restricted {
             }
         }
         let u = direction(0);
-        for robot in 1..paths.len() {
+        for (robot, path) in paths.iter().enumerate().skip(1) {
             let d = direction(robot);
             let (sin, cos) = (u[0] * d[1] - u[1] * d[0], u[0] * d[0] + u[1] * d[1]);
-            if sin.abs() * paths[robot].length() > STRAIGHT || cos < 0.0 {
+            if sin.abs() * path.length() > STRAIGHT || cos < 0.0 {
                 return Err(NotRestricted::NotParallel {
                     robot,
                     angle_deg: sin.atan2(cos).to_degrees().abs(),
