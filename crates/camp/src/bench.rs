@@ -60,15 +60,8 @@ pub struct ExactBenchArgs {
     /// count contradictions (an RRT plan where the exact method says infeasible).
     #[arg(long)]
     pub crosscheck: Option<usize>,
-    /// Write one row per trial (CSV) here.
-    #[arg(long)]
-    pub csv: Option<PathBuf>,
-    /// Print the summaries and the trials as JSON.
-    #[arg(long)]
-    pub json: bool,
-    /// No progress bar.
-    #[arg(long)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub out: OutputArgs,
 }
 
 /// One exact trial.
@@ -150,10 +143,17 @@ pub struct PlanBenchArgs {
     /// Write a histogram of the solution times (SVG) here.
     #[arg(long)]
     pub histogram: Option<PathBuf>,
+    #[command(flatten)]
+    pub out: OutputArgs,
+}
+
+/// Where an experiment's results go.
+#[derive(Debug, Args)]
+pub struct OutputArgs {
     /// Write one row per trial (CSV) here.
     #[arg(long)]
     pub csv: Option<PathBuf>,
-    /// Print the summary and the trials as JSON.
+    /// Print the summaries and the trials as JSON.
     #[arg(long)]
     pub json: bool,
     /// No progress bar.
@@ -236,7 +236,7 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
     }
     .corridors()?;
     args.rrt.settings()?;
-    let bar = if args.quiet {
+    let bar = if args.out.quiet {
         ProgressBar::hidden()
     } else {
         ProgressBar::new(args.trials)
@@ -315,10 +315,10 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
         );
         histogram(path, &title, "solution time (s)", &seconds, 20)?;
     }
-    if let Some(path) = &args.csv {
+    if let Some(path) = &args.out.csv {
         write_output(Some(path), &csv_of(&rows)?)?;
     }
-    if args.json {
+    if args.out.json {
         return print_json(&Report { summary, rows });
     }
     emit(&format!(
@@ -368,7 +368,7 @@ fn exact(args: &ExactBenchArgs) -> Result<()> {
         .corridors()?;
         specs.push(corridors);
     }
-    let bar = if args.quiet {
+    let bar = if args.out.quiet {
         ProgressBar::hidden()
     } else {
         ProgressBar::new(args.trials * combinations.len() as u64)
@@ -475,10 +475,10 @@ fn exact(args: &ExactBenchArgs) -> Result<()> {
         });
     }
     bar.finish_and_clear();
-    if let Some(path) = &args.csv {
+    if let Some(path) = &args.out.csv {
         write_output(Some(path), &csv_of(&rows)?)?;
     }
-    if args.json {
+    if args.out.json {
         return print_json(&ExactReport { summaries, rows });
     }
     let mut text = String::from(
