@@ -487,7 +487,7 @@ fn exact(args: &ExactBenchArgs) -> Result<()> {
     );
     for s in &summaries {
         text += &format!(
-            "{:>5} {:>9} {:>6} {:>6} {:>10} {:>7} {:>9.4} {:>8.4} {:>8.3} {:>6.0} {:>8.0} ({:>3}) {:>5.1}\n",
+            "{:>5} {:>9} {:>6} {:>6} {:>10} {:>7} {:>9.4} {:>8.4} {:>8.3} {:>6.0} {:>8.0} ({:>3}) {:>5}\n",
             s.paths,
             s.obstacles,
             s.trials,
@@ -500,7 +500,11 @@ fn exact(args: &ExactBenchArgs) -> Result<()> {
             s.mean_cells_explored,
             s.mean_nearest_cells,
             s.max_nearest_cells,
-            s.mean_cells_on_path
+            if s.solved > 0 {
+                format!("{:.1}", s.mean_cells_on_path)
+            } else {
+                "-".into()
+            }
         );
         if let (Some(solved), Some(bad)) = (s.rrt_solved, s.contradictions) {
             text += &format!(
