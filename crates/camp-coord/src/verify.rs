@@ -137,7 +137,9 @@ impl<'w> Verifier<'w> {
     }
 }
 
-fn check_shape(world: &World, waypoints: &[Vec<f64>]) -> Result<(), PlanError> {
+/// Checks that `waypoints` is a plan for `world`: a waypoint per step, one entry per robot
+/// within its path, from the start to the goal. Says nothing of connectivity.
+pub fn check_shape(world: &World, waypoints: &[Vec<f64>]) -> Result<(), PlanError> {
     let robots = world.paths().len();
     let (first, last) = match (waypoints.first(), waypoints.last()) {
         (Some(f), Some(l)) => (f, l),

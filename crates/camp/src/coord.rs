@@ -21,16 +21,28 @@ use serde::Serialize;
 
 use crate::{BadInput, Unsolved, csv_of, emit, print_json, write_output};
 
-/// Reads and checks a scenario file; every complaint names the file.
-pub fn load_scenario(path: &Path) -> Result<World> {
+/// Reads a scenario file; every complaint names the file.
+pub fn read_scenario(path: &Path) -> Result<Scenario> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| BadInput(format!("{}: cannot read: {e}", path.display())))?;
     Scenario::parse(&text, Format::of(path))
-        .and_then(|s| s.world())
         .map_err(|e| BadInput(format!("{}: {e}", path.display())).into())
 }
 
-fn load_plan(path: &Path) -> Result<Plan> {
+/// The checked world of a scenario read from `path`.
+pub fn world_of(scenario: &Scenario, path: &Path) -> Result<World> {
+    scenario
+        .world()
+        .map_err(|e| BadInput(format!("{}: {e}", path.display())).into())
+}
+
+/// Reads and checks a scenario file.
+pub fn load_scenario(path: &Path) -> Result<World> {
+    world_of(&read_scenario(path)?, path)
+}
+
+/// Reads a solved plan; every complaint names the file.
+pub fn load_plan(path: &Path) -> Result<Plan> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| BadInput(format!("{}: cannot read: {e}", path.display())))?;
     let plan: Plan = serde_json::from_str(&text)
@@ -44,6 +56,35 @@ fn load_plan(path: &Path) -> Result<Plan> {
         .into());
     }
     Ok(plan)
+}
+
+/// The robots' top speeds.
+#[derive(Debug, Clone, Args)]
+pub struct SpeedArgs {
+    /// Every robot's top speed, m/s.
+    #[arg(long, default_value_t = 1.0, conflicts_with = "speeds")]
+    pub speed: f64,
+    /// Each robot's top speed, m/s, comma-separated.
+    #[arg(long, value_delimiter = ',')]
+    pub speeds: Option<Vec<f64>>,
+}
+
+impl SpeedArgs {
+    /// One positive speed per robot of `n`.
+    pub fn resolve(&self, n: usize) -> Result<Vec<f64>> {
+        let speeds = self.speeds.clone().unwrap_or_else(|| vec![self.speed; n]);
+        if speeds.len() != n {
+            return Err(BadInput(format!(
+                "--speeds has {} values for {n} robots",
+                speeds.len()
+            ))
+            .into());
+        }
+        if let Some(v) = speeds.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+            return Err(BadInput(format!("speeds must be positive m/s, got {v}")).into());
+        }
+        Ok(speeds)
+    }
 }
 
 /// The connectivity a plan must keep.
@@ -509,12 +550,8 @@ pub struct TrajectoryArgs {
     pub scenario: PathBuf,
     /// The plan.
     pub plan: PathBuf,
-    /// Every robot's top speed, m/s.
-    #[arg(long, default_value_t = 1.0, conflicts_with = "speeds")]
-    pub speed: f64,
-    /// Each robot's top speed, m/s, comma-separated.
-    #[arg(long, value_delimiter = ',')]
-    pub speeds: Option<Vec<f64>>,
+    #[command(flatten)]
+    pub speeds: SpeedArgs,
     /// Write robot_<i>.csv here (time_s, arc_length_m, x_m, y_m, speed_m_per_s).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -533,18 +570,7 @@ struct Timing {
 pub fn trajectory(args: &TrajectoryArgs) -> Result<()> {
     let world = load_scenario(&args.scenario)?;
     let plan = load_plan(&args.plan)?;
-    let n = world.paths().len();
-    let speeds = args.speeds.clone().unwrap_or_else(|| vec![args.speed; n]);
-    if speeds.len() != n {
-        return Err(BadInput(format!(
-            "--speeds has {} values for {n} robots",
-            speeds.len()
-        ))
-        .into());
-    }
-    if let Some(v) = speeds.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
-        return Err(BadInput(format!("speeds must be positive m/s, got {v}")).into());
-    }
+    let speeds = args.speeds.resolve(world.paths().len())?;
     Verifier::new(&world, Connectivity::General)
         .plan(&plan.waypoints)
         .map_err(|e| BadInput(format!("{}: {e}", args.plan.display())))?;

@@ -14,6 +14,7 @@ mod plot;
 mod radio;
 mod stopping;
 mod timed;
+mod view;
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -52,6 +53,8 @@ enum Command {
     /// Write scenario files (the random corridors of Figs 6.8-6.11).
     #[command(subcommand)]
     Scenario(coord::ScenarioCommand),
+    /// Write an animated viewer of a scenario and a plan: one HTML file.
+    View(view::ViewArgs),
     /// Whole experiments with timing statistics.
     #[command(subcommand)]
     Bench(bench::BenchCommand),
@@ -102,6 +105,7 @@ fn main() -> ExitCode {
         Command::Verify(args) => coord::verify(args),
         Command::Trajectory(args) => coord::trajectory(args),
         Command::Scenario(command) => coord::scenario(command),
+        Command::View(args) => view::run(args),
         Command::Bench(command) => bench::run(command),
         Command::Demo(args) => demo::run(args),
     };

@@ -468,3 +468,53 @@ fn scenarios_outside_the_restricted_problem_are_refused_with_what_breaks_it() {
         ],
     );
 }
+
+#[test]
+fn the_viewer_is_one_offline_file_and_refuses_plans_of_another_world() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let (fig4, fig14) = (scenario("fig6_4.toml"), scenario("fig6_14.toml"));
+    let out = camp(
+        &[
+            "plan",
+            path_str(&fig14),
+            "--method",
+            "exact",
+            "-o",
+            "p.json",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let out = camp(
+        &["view", path_str(&fig14), "p.json", "-o", "v.html"],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let html = std::fs::read_to_string(dir.path().join("v.html")).expect("the page");
+    // Self-contained: no scripts, styles or images fetched from anywhere.
+    for fetch in ["src=", "href=", "http://", "https://", "@import", "url("] {
+        let allowed = "http://www.w3.org/2000/svg";
+        assert!(
+            html.replace(allowed, "").matches(fetch).count() == 0,
+            "the page refers to {fetch}"
+        );
+    }
+    assert_bad_input(
+        dir.path(),
+        &[
+            (
+                &["view", path_str(&fig4), "p.json", "-o", "w.html"],
+                "p.json: waypoint 0 has 4 entries, but the world has 3 robots",
+            ),
+            (
+                &["view", path_str(&fig4), "-o", "w.html", "--grid", "1"],
+                "--grid must be 2 to 100 for 3 robots, got 1",
+            ),
+            (
+                &["view", path_str(&fig4), "-o", "w.html", "--speeds", "1,2"],
+                "--speeds has 2 values for 3 robots",
+            ),
+            (&["view", path_str(&fig4)], "--output"),
+        ],
+    );
+}
