@@ -17,7 +17,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use crate::coord::{CorridorArgs, RrtArgs, solve, time_limit};
+use crate::coord::{CorridorArgs, RrtArgs, VariantArg, solve, time_limit};
 use crate::plot::histogram;
 use crate::{BadInput, csv_of, emit, print_json, write_output};
 
@@ -140,9 +140,10 @@ pub struct PlanBenchArgs {
     pub margin: f64,
     #[command(flatten)]
     pub rrt: RrtArgs,
-    /// Write a histogram of the solution times (SVG) here.
+    /// Write a histogram of the solution times here (SVG, or PNG by the extension; repeat for
+    /// more files).
     #[arg(long)]
-    pub histogram: Option<PathBuf>,
+    pub plot: Vec<PathBuf>,
     #[command(flatten)]
     pub out: OutputArgs,
 }
@@ -308,10 +309,26 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
         outage_queries_per_second: queries as f64 / total_seconds,
         max_nodes: args.rrt.max_nodes,
     };
-    if let Some(path) = &args.histogram {
+    for path in &args.plot {
+        // What the thesis reports for the same experiment (Figs 6.8-6.11), its RRT variant.
+        let thesis = match (args.suite, args.same_scenario) {
+            (Suite::Small, false) => "; thesis: 100 % solved, mean 6.3 s",
+            (Suite::Large, false) => "; thesis: 89 % solved, mean 78 s",
+            (Suite::Small, true) => "; thesis: 97 % solved",
+            (Suite::Large, true) => "; thesis: 98 % solved",
+        };
         let title = format!(
-            "{} triangles, {} RRT: {} of {} solved, mean {:.3} s",
-            summary.suite, summary.variant, summary.solved, summary.trials, summary.mean_seconds
+            "{} triangles, {} RRT: {} of {} solved, mean {:.3} s{}",
+            summary.suite,
+            summary.variant,
+            summary.solved,
+            summary.trials,
+            summary.mean_seconds,
+            if args.rrt.variant == VariantArg::Thesis {
+                thesis
+            } else {
+                ""
+            }
         );
         histogram(path, &title, "solution time (s)", &seconds, 20)?;
     }

@@ -187,9 +187,9 @@ pub struct SolveArgs {
     /// Write N_k per iteration as CSV here.
     #[arg(long)]
     pub csv: Option<PathBuf>,
-    /// Draw N_k beside 2^k (Fig 5.2) to this SVG/PNG.
+    /// Draw N_k beside 2^k (Fig 5.2) to this SVG; repeat for more files/PNG.
     #[arg(long)]
-    pub plot: Option<PathBuf>,
+    pub plot: Vec<PathBuf>,
     /// Print JSON on stdout.
     #[arg(long)]
     pub json: bool,
@@ -306,7 +306,7 @@ fn solve(args: &SolveArgs) -> Result<()> {
     if let Some(path) = &args.csv {
         write_output(Some(path), &csv_of(&rows)?)?;
     }
-    if let Some(path) = &args.plot {
+    for path in &args.plot {
         plot_sizes(path, &rows)?;
     }
     let out = SolveOut {
@@ -468,12 +468,12 @@ pub struct SimulateArgs {
     /// Write the samples as CSV here.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
-    /// Draw Delta(t) and z(t) (Figs 5.5, 5.6) to this SVG/PNG.
+    /// Draw Delta(t) and z(t) (Figs 5.5, 5.6) to this SVG; repeat for more files/PNG.
     #[arg(long)]
-    pub plot: Option<PathBuf>,
-    /// Draw the robot and its buffer on the sinusoidal path (Fig 5.4) to this SVG.
+    pub plot: Vec<PathBuf>,
+    /// Draw the robot and its buffer on the sinusoidal path (Fig 5.4) to this SVG; repeat for more files.
     #[arg(long)]
-    pub path_plot: Option<PathBuf>,
+    pub path_plot: Vec<PathBuf>,
     /// Print JSON on stdout.
     #[arg(long)]
     pub json: bool,
@@ -535,7 +535,7 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
             .into());
         }
         Some(s) => Some((s[0], s[1])),
-        None => args.path_plot.as_ref().map(|_| (2.0, 20.0)),
+        None => (!args.path_plot.is_empty()).then_some((2.0, 20.0)),
     };
     let controller = args.source.load()?;
     let plant = Plant {
@@ -583,11 +583,13 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
     if let Some(path) = &args.output {
         write_output(Some(path), &csv_of(&rows)?)?;
     }
-    if let Some(p) = &args.plot {
+    for p in &args.plot {
         plot_run(p, &run, &args.impulse, args.stand_noise_std)?;
     }
-    if let (Some(p), Some(sine)) = (&args.path_plot, &sine) {
-        plot_plane(p, &rows, sine)?;
+    if let Some(sine) = &sine {
+        for p in &args.path_plot {
+            plot_plane(p, &rows, sine)?;
+        }
     }
     let out = SimulateOut {
         period_s: cycle.map(|c| c.period_s),
@@ -709,9 +711,9 @@ pub struct LawArgs {
     /// Write the grid as CSV here (default: stdout, unless --plot or --json).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
-    /// Draw the law (Fig 5.3) to this SVG.
+    /// Draw the law (Fig 5.3) to this SVG; repeat for more files.
     #[arg(long)]
-    pub plot: Option<PathBuf>,
+    pub plot: Vec<PathBuf>,
     /// Print a summary as JSON on stdout.
     #[arg(long)]
     pub json: bool,
@@ -768,7 +770,7 @@ fn law(args: &LawArgs) -> Result<()> {
             });
         }
     }
-    if let Some(path) = &args.plot {
+    for path in &args.plot {
         let (hx, hz) = (
             (d.1 - d.0) / (2 * (n - 1)) as f64,
             (z.1 - z.0) / (2 * (n - 1)) as f64,
@@ -796,7 +798,7 @@ fn law(args: &LawArgs) -> Result<()> {
             },
         )?;
     }
-    if args.output.is_some() || (args.plot.is_none() && !args.json) {
+    if args.output.is_some() || (args.plot.is_empty() && !args.json) {
         write_output(args.output.as_deref(), &csv_of(&rows)?)?;
     }
     if args.json {

@@ -12,6 +12,7 @@ mod hybrid;
 mod length;
 mod plot;
 mod radio;
+mod reproduce;
 mod stopping;
 mod timed;
 mod view;
@@ -20,7 +21,7 @@ use std::io::Write;
 use std::process::ExitCode;
 
 use anyhow::Result;
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 
 /// Communication-aware motion planning for mobile robots (Lindhé, KTH 2012), in Rust.
 #[derive(Debug, Parser)]
@@ -58,8 +59,15 @@ enum Command {
     /// Whole experiments with timing statistics.
     #[command(subcommand)]
     Bench(bench::BenchCommand),
+    /// Every reproduced table and figure of chapters 3-6, beside the thesis' numbers.
+    Reproduce(reproduce::ReproduceArgs),
     /// A short tour of what camp can do today, written to a folder.
     Demo(demo::DemoArgs),
+    /// Print a shell completion script, e.g. `camp completions bash > ~/.local/share/bash-completion/completions/camp`.
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
 }
 
 /// An error in what the user gave camp: a value, a file, a combination of flags (exit code 2).
@@ -107,7 +115,13 @@ fn main() -> ExitCode {
         Command::Scenario(command) => coord::scenario(command),
         Command::View(args) => view::run(args),
         Command::Bench(command) => bench::run(command),
+        Command::Reproduce(args) => reproduce::run(args),
         Command::Demo(args) => demo::run(args),
+        Command::Completions { shell } => {
+            let mut script = Vec::new();
+            clap_complete::generate(*shell, &mut Cli::command(), "camp", &mut script);
+            emit(&String::from_utf8_lossy(&script))
+        }
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
@@ -166,4 +180,51 @@ pub fn write_output(path: Option<&std::path::Path>, bytes: &[u8]) -> Result<()> 
 /// Prints `value` as pretty JSON on stdout.
 pub fn print_json(value: &impl serde::Serialize) -> Result<()> {
     emit(&(serde_json::to_string_pretty(value)? + "\n"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every subcommand and every flag of the tree, with its path.
+    fn walk(command: &clap::Command, path: &str, out: &mut Vec<(String, clap::Command)>) {
+        out.push((path.to_string(), command.clone()));
+        for sub in command.get_subcommands() {
+            walk(sub, &format!("{path} {}", sub.get_name()), out);
+        }
+    }
+
+    #[test]
+    fn every_command_and_flag_has_help() {
+        let cli = Cli::command();
+        cli.clone().debug_assert();
+        let mut all = Vec::new();
+        walk(&cli, "camp", &mut all);
+        assert!(all.len() > 25, "{} commands", all.len());
+        for (path, command) in &all {
+            assert!(command.get_about().is_some(), "`{path}` has no help");
+            for arg in command.get_arguments() {
+                let id = arg.get_id().as_str();
+                if matches!(id, "help" | "version") {
+                    continue;
+                }
+                assert!(arg.get_help().is_some(), "`{path}`: --{id} has no help");
+            }
+        }
+    }
+
+    #[test]
+    fn completions_cover_every_subcommand() {
+        let mut script = Vec::new();
+        clap_complete::generate(
+            clap_complete::Shell::Bash,
+            &mut Cli::command(),
+            "camp",
+            &mut script,
+        );
+        let script = String::from_utf8(script).expect("a bash script is text");
+        for sub in Cli::command().get_subcommands() {
+            assert!(script.contains(sub.get_name()), "{}", sub.get_name());
+        }
+    }
 }

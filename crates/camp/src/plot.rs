@@ -42,6 +42,8 @@ pub enum Style {
     Dashed,
     /// Markers only (simulation results).
     Markers,
+    /// Black crosses: a value the thesis reports.
+    Thesis,
 }
 
 /// One chart of a figure, with its own y axis; panels of a figure share the x axis.
@@ -51,6 +53,9 @@ pub struct Panel {
     /// The lines.
     pub series: Vec<Series>,
 }
+
+/// The colour of the thesis' values.
+pub const INK: RGBColor = RGBColor(0, 0, 0);
 
 /// Colours for a figure's lines, in order.
 pub const PALETTE: [RGBColor; 6] = [
@@ -62,26 +67,25 @@ pub const PALETTE: [RGBColor; 6] = [
     RGBColor(23, 190, 207),
 ];
 
+/// Draws with `$draw(area, args..)` into the file `$path`: PNG for a `.png` file, SVG otherwise.
+macro_rules! render {
+    ($path:expr, $size:expr, $draw:ident($($arg:expr),* $(,)?)) => {{
+        register_font();
+        let path: &Path = $path;
+        match path.extension().and_then(|e| e.to_str()) {
+            Some(e) if e.eq_ignore_ascii_case("png") => {
+                $draw(BitMapBackend::new(path, $size).into_drawing_area(), $($arg),*)
+            }
+            _ => $draw(SVGBackend::new(path, $size).into_drawing_area(), $($arg),*),
+        }
+        .with_context(|| format!("drawing {}", path.display()))
+    }};
+}
+
 /// Writes panels stacked vertically over a shared x axis, as SVG or PNG by `path`'s extension.
 pub fn stacked(path: &Path, title: &str, x_label: &str, panels: &[Panel]) -> Result<()> {
-    register_font();
     let height = 40 + 300 * panels.len() as u32;
-    let size = (900, height);
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("png") => draw_stacked(
-            BitMapBackend::new(path, size).into_drawing_area(),
-            title,
-            x_label,
-            panels,
-        ),
-        _ => draw_stacked(
-            SVGBackend::new(path, size).into_drawing_area(),
-            title,
-            x_label,
-            panels,
-        ),
-    }
-    .with_context(|| format!("drawing {}", path.display()))
+    render!(path, (900, height), draw_stacked(title, x_label, panels))
 }
 
 fn draw_stacked<DB: DrawingBackend>(
@@ -116,6 +120,9 @@ where
                 Style::Line => chart.draw_series(LineSeries::new(points, style)),
                 Style::Dashed => chart.draw_series(DashedLineSeries::new(points, 6, 4, style)),
                 Style::Markers => chart.draw_series(points.map(|p| Circle::new(p, 4, style))),
+                Style::Thesis => {
+                    chart.draw_series(points.map(|p| Cross::new(p, 7, INK.stroke_width(3))))
+                }
             }
             .map_err(err)?;
             if !s.label.is_empty() {
@@ -204,9 +211,18 @@ pub struct Heatmap {
 /// Writes a heat map: blue for the lowest value through white at zero to red for the highest,
 /// grey where there is no value.
 pub fn heatmap(path: &Path, title: &str, map: &Heatmap) -> Result<()> {
-    register_font();
-    let root = SVGBackend::new(path, (900, 700)).into_drawing_area();
-    let err = |e: DrawingAreaErrorKind<std::io::Error>| anyhow!("{e:?}");
+    render!(path, (900, 700), draw_heatmap(title, map))
+}
+
+fn draw_heatmap<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    map: &Heatmap,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
     root.fill(&WHITE).map_err(err)?;
     let title = format!("{title} (colour: {})", map.value_label);
     let root = root.titled(&title, (FONT, 20)).map_err(err)?;
@@ -250,9 +266,19 @@ pub fn plane(
     lines: &[Series],
     stems: &[((f64, f64), f64)],
 ) -> Result<()> {
-    register_font();
-    let root = SVGBackend::new(path, (1000, 500)).into_drawing_area();
-    let err = |e: DrawingAreaErrorKind<std::io::Error>| anyhow!("{e:?}");
+    render!(path, (1000, 500), draw_plane(title, lines, stems))
+}
+
+fn draw_plane<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    lines: &[Series],
+    stems: &[((f64, f64), f64)],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(title, (FONT, 20)).map_err(err)?;
     let xs = range(lines.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
@@ -299,9 +325,24 @@ pub fn histogram(
     values: &[f64],
     bins: usize,
 ) -> Result<()> {
-    register_font();
-    let root = SVGBackend::new(path, (900, 500)).into_drawing_area();
-    let err = |e: DrawingAreaErrorKind<std::io::Error>| anyhow!("{e:?}");
+    render!(
+        path,
+        (900, 500),
+        draw_histogram(title, x_label, values, bins)
+    )
+}
+
+fn draw_histogram<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    x_label: &str,
+    values: &[f64],
+    bins: usize,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(title, (FONT, 20)).map_err(err)?;
     let top = values.iter().copied().fold(0.0, f64::max).max(1e-9);

@@ -17,7 +17,7 @@ use serde::Serialize;
 use crate::BadInput;
 use crate::channel::{ChannelArgs, ChannelUtility, OmegaSweep};
 use crate::length::parse_length;
-use crate::plot::{PALETTE, Panel, Series, Style, stacked};
+use crate::plot::{INK, PALETTE, Panel, Series, Style, stacked};
 
 /// Commands of chapter 3.
 #[derive(Debug, Subcommand)]
@@ -118,9 +118,9 @@ pub struct ThresholdsArgs {
     /// Print JSON on stdout.
     #[arg(long)]
     pub json: bool,
-    /// Plot gamma_bar(N) against N (SVG, or PNG by the extension).
+    /// Plot gamma_bar(N) against N (SVG, or PNG by the extension; repeat for more files).
     #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
+    pub plot: Vec<PathBuf>,
 }
 
 fn parse_partial_case(text: &str) -> Result<Case, String> {
@@ -155,7 +155,7 @@ fn thresholds(args: &ThresholdsArgs) -> Result<()> {
         spacing_m: scenario.spacing(args.case),
         thresholds_db: t.as_slice()[1..].iter().map(|&g| units::to_db(g)).collect(),
     };
-    if let Some(path) = &args.plot {
+    for path in &args.plot {
         let finite = out
             .thresholds_db
             .iter()
@@ -236,10 +236,10 @@ pub struct CurveArgs {
     pub output: Option<PathBuf>,
     #[command(flatten)]
     pub sweep: OmegaSweep,
-    /// Plot analytic lines and simulated markers (SVG, or PNG by the extension), against the
+    /// Plot analytic lines and simulated markers (SVG, or PNG by the extension; repeat for more files), against the
     /// bound, or against Omega with --omegas-db.
     #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
+    pub plot: Vec<PathBuf>,
 }
 
 #[derive(Debug, Serialize)]
@@ -276,7 +276,7 @@ fn curve(args: &CurveArgs) -> Result<()> {
         seed: args.seed,
     };
     let omegas = args.sweep.values(&args.channel);
-    if args.plot.is_some() && bounds.len() > 1 && omegas.len() > 1 {
+    if !args.plot.is_empty() && bounds.len() > 1 && omegas.len() > 1 {
         return Err(BadInput(
             "--plot draws against the bound or against Omega: give one of them a single value"
                 .into(),
@@ -331,13 +331,15 @@ fn curve(args: &CurveArgs) -> Result<()> {
     if let Some(path) = &args.output {
         crate::write_output(Some(path), &crate::csv_of(&rows)?)?;
     }
-    if let Some(path) = &args.plot {
+    let thesis = thesis_marks(&args.channel, omegas.len() > 1);
+    for path in &args.plot {
         plot_curve(
             path,
             args.channel.utility,
             &args.cases,
             &rows,
             omegas.len() > 1,
+            &thesis,
         )?;
     }
     let out = CurveOut {
@@ -369,13 +371,35 @@ fn curve(args: &CurveArgs) -> Result<()> {
     crate::emit(&text)
 }
 
-/// Figs 3.10, 3.11 and 3.20: each case's analytic curve as a line, its simulation as markers.
+/// What the thesis reports on the figure these parameters draw: Fig 3.10's doubling at
+/// 4 lambda (capacity, Rayleigh, 0 dB), Fig 3.11's nominal 0.11 packets/s and its five-fold
+/// gain at 4 lambda (throughput, 3 dB, R0 = 1, under the BER its numbers follow, kappa = 2).
+fn thesis_marks(channel: &ChannelArgs, against_omega: bool) -> Vec<(f64, f64)> {
+    use crate::channel::UtilityKind::{Capacity, Throughput};
+    let rayleigh = channel.m == 1.0 && !against_omega;
+    match channel.utility {
+        Capacity if rayleigh && channel.omega_db == 0.0 => vec![(4.0, 2.0)],
+        Throughput
+            if rayleigh
+                && channel.omega_db == 3.0
+                && channel.packet_rate == 1.0
+                && channel.ber_scale == 2.0 =>
+        {
+            vec![(4.0, 0.11), (4.0, 0.55)]
+        }
+        _ => Vec::new(),
+    }
+}
+
+/// Figs 3.10, 3.11 and 3.20: each case's analytic curve as a line, its simulation as markers,
+/// and the thesis' values as crosses.
 fn plot_curve(
     path: &std::path::Path,
     utility: crate::channel::UtilityKind,
     cases: &[Case],
     rows: &[CurveRow],
     against_omega: bool,
+    thesis: &[(f64, f64)],
 ) -> Result<()> {
     let x = |r: &CurveRow| {
         if against_omega {
@@ -406,6 +430,14 @@ fn plot_curve(
                 style: Style::Markers,
             });
         }
+    }
+    if !thesis.is_empty() {
+        series.push(Series {
+            label: "thesis".into(),
+            points: thesis.to_vec(),
+            color: INK,
+            style: Style::Thesis,
+        });
     }
     let (y_label, title) = match utility {
         crate::channel::UtilityKind::Capacity => ("expected capacity (bit/s)", "Capacity"),
@@ -448,9 +480,9 @@ pub struct SimulateArgs {
     /// Write the decisions as CSV here instead of stdout.
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
-    /// Draw Delta(t) and the SNR as in Fig 3.9 (SVG, or PNG by the extension).
+    /// Draw Delta(t) and the SNR as in Fig 3.9 (SVG, or PNG by the extension; repeat for more files).
     #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
+    pub plot: Vec<PathBuf>,
 }
 
 #[derive(Debug, Serialize)]
@@ -502,7 +534,7 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
         })
         .collect();
     crate::write_output(args.output.as_deref(), &crate::csv_of(&rows)?)?;
-    if let Some(path) = &args.plot {
+    for path in &args.plot {
         plot_trajectory(path, args.case, &scenario, &steps)?;
     }
     Ok(())
@@ -587,9 +619,9 @@ pub struct PdfArgs {
     /// Write the table as CSV here instead of stdout.
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
-    /// Plot the densities (SVG, or PNG by the extension).
+    /// Plot the densities (SVG, or PNG by the extension; repeat for more files).
     #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
+    pub plot: Vec<PathBuf>,
 }
 
 fn pdf(args: &PdfArgs) -> Result<()> {
@@ -631,7 +663,7 @@ fn pdf(args: &PdfArgs) -> Result<()> {
     }
     let text = csv.into_inner().context("buffering the CSV")?;
     crate::write_output(args.output.as_deref(), &text)?;
-    if let Some(path) = &args.plot {
+    for path in &args.plot {
         let series = columns
             .iter()
             .zip(&table)

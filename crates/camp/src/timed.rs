@@ -250,9 +250,9 @@ pub struct StepArgs {
     /// Write the cycles as CSV here instead of stdout.
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
-    /// Plot Delta(t) and the SNR against the threshold (SVG, or PNG by the extension).
+    /// Plot Delta(t) and the SNR against the threshold (SVG, or PNG by the extension; repeat for more files).
     #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
+    pub plot: Vec<PathBuf>,
 }
 
 fn step(args: &StepArgs) -> Result<()> {
@@ -270,7 +270,7 @@ fn step(args: &StepArgs) -> Result<()> {
     let field = IidField::draw(fading, closed.estimator_spacing, &mut rng)?;
     let run = closed.run(&field, &utility, args.distance, args.start, true, &mut rng)?;
     crate::write_output(args.output.as_deref(), &crate::csv_of(&run.trace)?)?;
-    if let Some(path) = &args.plot {
+    for path in &args.plot {
         let delta = run.trace.iter().map(|c| (c.time_s, c.delta_m)).collect();
         let snr = run.trace.iter().map(|c| (c.time_s, c.snr_db)).collect();
         let threshold = run
@@ -333,9 +333,9 @@ pub struct PolicyArgs {
     #[arg(long)]
     pub json: bool,
     /// Plot the policies' shapes (one Omega, Fig 4.2) or their throughput against Omega (a sweep,
-    /// Fig 4.3), as SVG or PNG by the extension.
+    /// Fig 4.3), as SVG or PNG by the extension; repeat for more files.
     #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
+    pub plot: Vec<PathBuf>,
 }
 
 #[derive(Debug, Serialize)]
@@ -407,7 +407,7 @@ fn policy(args: &PolicyArgs) -> Result<()> {
             policy,
         });
     }
-    if let Some(path) = &args.plot {
+    for path in &args.plot {
         plot(path, args, &rows)?;
     }
     if args.json {

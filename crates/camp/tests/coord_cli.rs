@@ -281,7 +281,7 @@ fn corridor_scenarios_are_written_and_benchmarked() {
             "3",
             "--variant",
             "bidirectional",
-            "--histogram",
+            "--plot",
             "h.svg",
             "--json",
             "--quiet",

@@ -1,0 +1,1143 @@
+//! `camp reproduce`: every table and figure of chapters 3-6, with the thesis' numbers beside
+//! camp's.
+//!
+//! The report is built the way a reader would rebuild it: by running camp's own commands
+//! (child processes of this binary, two at a time) and reading their `--json` output, the
+//! contract of DESIGN.md. Every number in the report names the command that produced it, so
+//! each can be rerun and checked alone.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::{Condvar, Mutex};
+use std::time::Instant;
+
+use anyhow::{Context, Result, anyhow};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde_json::Value;
+
+use crate::{BadInput, emit};
+
+/// Run every reproduced table and figure of chapters 3-6 and write the report.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// The folder for `REPRODUCTION.md`, `index.html`, `figures/` and `data/` (created if
+    /// missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Smaller Monte Carlo runs and benchmarks (well under a minute on 2 cores); the default
+    /// run takes about two minutes.
+    #[arg(long)]
+    pub quick: bool,
+    /// Commands run at once [default: the number of cores].
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// One command of the reproduction.
+struct Step {
+    /// Its name, and the file name of its JSON output.
+    id: &'static str,
+    /// What it reproduces.
+    what: &'static str,
+    /// The arguments to `camp`.
+    args: Vec<String>,
+    /// Steps whose files it reads.
+    after: &'static [&'static str],
+}
+
+/// What a step produced.
+struct Done {
+    json: Option<Value>,
+    seconds: f64,
+    error: Option<String>,
+}
+
+/// The scenarios shipped with camp, found beside the binary's sources or in the working folder.
+fn scenario(name: &str) -> Result<String> {
+    let candidates = [
+        Path::new("scenarios").join(name),
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../scenarios")
+            .join(name),
+    ];
+    candidates
+        .iter()
+        .find(|p| p.is_file())
+        .map(|p| p.display().to_string())
+        .ok_or_else(|| {
+            BadInput(format!(
+                "scenarios/{name} not found: run camp reproduce from the camp repository"
+            ))
+            .into()
+        })
+}
+
+/// The commands, in the order the report lists them.
+fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
+    let fig = |name: &str| -> Vec<String> {
+        ["svg", "png"]
+            .iter()
+            .flat_map(|ext| {
+                [
+                    "--plot".to_string(),
+                    out.join(format!("figures/{name}.{ext}"))
+                        .display()
+                        .to_string(),
+                ]
+            })
+            .collect()
+    };
+    let data = |name: &str| out.join(format!("data/{name}")).display().to_string();
+    let words = |s: &str| s.split_whitespace().map(String::from).collect::<Vec<_>>();
+    let join = |parts: &[Vec<String>]| parts.concat();
+    let (trials, bench_trials, iterations) = if quick {
+        ("40", "20", "60")
+    } else {
+        ("200", "100", "100")
+    };
+    let step = |id, what, args: Vec<String>| Step {
+        id,
+        what,
+        args,
+        after: &[],
+    };
+    let plan_args = |file: &str, extra: &str, name: &str| -> Result<Vec<String>> {
+        Ok(join(&[
+            vec!["plan".into(), scenario(file)?],
+            words(extra),
+            words("--json --quiet -o"),
+            vec![data(name)],
+        ]))
+    };
+    let bench = |suite: &str, same: bool, name: &str| {
+        join(&[
+            words(&format!(
+                "bench plan --suite {suite} --trials {bench_trials} --time-limit 60 --seed 0 --json --quiet"
+            )),
+            if same {
+                words("--same-scenario")
+            } else {
+                vec![]
+            },
+            fig(name),
+        ])
+    };
+    let mut steps = vec![
+        step(
+            "thresholds_1a",
+            "Fig 3.3: stop thresholds, case 1A",
+            join(&[
+                words("stopping thresholds --case 1A --delta-max lambda --json"),
+                fig("fig3_3_thresholds_1a"),
+            ]),
+        ),
+        step(
+            "thresholds_1b",
+            "Figs 3.4, 3.5: stop thresholds, case 1B",
+            join(&[
+                words("stopping thresholds --case 1B --delta-max lambda --json"),
+                fig("fig3_5_thresholds_1b"),
+            ]),
+        ),
+        step(
+            "pdfs",
+            "Figs 3.7, 3.8: the SNR distributions",
+            join(&[words("stopping pdf"), fig("fig3_7_3_8_pdfs")]),
+        ),
+        step(
+            "trajectory",
+            "Fig 3.9: one trajectory, case 1A",
+            join(&[
+                words("stopping simulate --case 1A"),
+                fig("fig3_9_trajectory"),
+            ]),
+        ),
+        step(
+            "capacity",
+            "Table 3.2, Fig 3.10: capacity against the tracking bound",
+            join(&[
+                words(&format!("stopping curve --json --trials {trials} --seed 1")),
+                fig("fig3_10_capacity"),
+            ]),
+        ),
+        step(
+            "throughput",
+            "Fig 3.11: throughput against the tracking bound (kappa = 2)",
+            join(&[
+                words(&format!(
+                    "stopping curve --utility throughput --omega-db 3 --ber-scale 2 --json \
+                     --trials {trials} --seed 1"
+                )),
+                fig("fig3_11_throughput"),
+            ]),
+        ),
+        step(
+            "throughput_stated_ber",
+            "Fig 3.11 with the BER the text states (kappa = 1)",
+            words(&format!(
+                "stopping curve --utility throughput --omega-db 3 --ber-scale 1 --cases 0,1A \
+                 --bounds 4lambda --json --trials {trials} --seed 1"
+            )),
+        ),
+        step(
+            "throughput_vs_omega",
+            "Fig 3.20: throughput against Omega (m = 1.5)",
+            join(&[
+                words(&format!(
+                    "stopping curve --utility throughput --m 1.5 \
+                     --omegas-db=-5,-2.5,0,2.5,5,7.5,10,12.5,15,17.5,20 --bounds 2lambda \
+                     --cases 0,1A --json --trials {trials} --seed 1"
+                )),
+                fig("fig3_20_throughput_vs_omega"),
+            ]),
+        ),
+        step(
+            "policy_shapes",
+            "Fig 4.2: stop-length policies at 10 dB",
+            join(&[
+                words("timed policy --utility throughput --omega-db 10 --packet-bytes 21"),
+                fig("fig4_2_policies"),
+            ]),
+        ),
+        step(
+            "policies",
+            "Fig 4.3: average throughput of the stop-length policies",
+            join(&[
+                words(
+                    "timed policy --utility throughput --omegas-db=0,2,4,6,8,10,12,14,16,18,20 --json",
+                ),
+                fig("fig4_3_throughput"),
+            ]),
+        ),
+        step(
+            "table_4_1",
+            "Table 4.1: the closed-loop trade-off",
+            words("timed table --utility throughput --packet-rate 64 --ber-scale 4 --json"),
+        ),
+        step(
+            "step_response",
+            "Fig 4.13: a step response of the tracking loop",
+            join(&[words("timed step --tau-d 3"), fig("fig4_13_step")]),
+        ),
+        step(
+            "relaxed_dp",
+            "Fig 5.2: relaxed dynamic programming",
+            join(&[
+                words(&format!("hybrid solve --iterations {iterations} --json")),
+                fig("fig5_2_sizes"),
+            ]),
+        ),
+        step(
+            "law",
+            "Fig 5.3: the control law",
+            join(&[words("hybrid law"), fig("fig5_3_law")]),
+        ),
+        step(
+            "plane",
+            "Fig 5.4: the robot on a sinusoidal path",
+            join(&[
+                words("hybrid simulate --sine 2,20 --duration 30 --json"),
+                ["svg", "png"]
+                    .iter()
+                    .flat_map(|e| {
+                        [
+                            "--path-plot".to_string(),
+                            out.join(format!("figures/fig5_4_plane.{e}"))
+                                .display()
+                                .to_string(),
+                        ]
+                    })
+                    .collect(),
+            ]),
+        ),
+        step(
+            "limit_cycle",
+            "Fig 5.5: the limit cycle and an impulse of data",
+            join(&[
+                words("hybrid simulate --impulse 40:5 --json"),
+                fig("fig5_5_cycle"),
+            ]),
+        ),
+        step(
+            "noise",
+            "Fig 5.6: noisy stand throughput",
+            join(&[
+                words("hybrid simulate --stand-noise-std 2 --duration 120 --json"),
+                fig("fig5_6_noise"),
+            ]),
+        ),
+        step(
+            "fig6_4",
+            "Figs 6.4-6.6: three robots, two obstacles (RRT)",
+            plan_args("fig6_4.toml", "--seed 1 --shortcut", "fig6_4.plan.json")?,
+        ),
+        step(
+            "fig6_7",
+            "Fig 6.7: seven robots, 19 obstacles (RRT)",
+            plan_args("fig6_7.toml", "--seed 0", "fig6_7.plan.json")?,
+        ),
+        step(
+            "small",
+            "Fig 6.8: random scenarios, small triangles",
+            bench("small", false, "fig6_8_small"),
+        ),
+        step(
+            "large",
+            "Fig 6.9: random scenarios, large triangles",
+            bench("large", false, "fig6_9_large"),
+        ),
+        step(
+            "same_small",
+            "Fig 6.10: one scenario, small triangles",
+            bench("small", true, "fig6_10_same_small"),
+        ),
+        step(
+            "same_large",
+            "Fig 6.11: one scenario, large triangles",
+            bench("large", true, "fig6_11_same_large"),
+        ),
+        step(
+            "fig6_14",
+            "Fig 6.14: four robots, three obstacles (exact)",
+            plan_args("fig6_14.toml", "--method exact", "fig6_14.plan.json")?,
+        ),
+        step(
+            "fig6_15",
+            "Fig 6.15: six paths, ten obstacles (exact)",
+            plan_args("fig6_15.toml", "--method exact", "fig6_15.plan.json")?,
+        ),
+    ];
+    for (id, file) in [("fig6_4", "fig6_4.toml"), ("fig6_14", "fig6_14.toml")] {
+        let mut args = vec!["view".to_string(), scenario(file)?];
+        args.push(data(&format!("{id}.plan.json")));
+        args.extend([
+            "-o".to_string(),
+            out.join(format!("{id}.html")).display().to_string(),
+        ]);
+        steps.push(Step {
+            id: if id == "fig6_4" {
+                "view_fig6_4"
+            } else {
+                "view_fig6_14"
+            },
+            what: "the animated viewer of the plan",
+            args,
+            after: if id == "fig6_4" {
+                &["fig6_4"]
+            } else {
+                &["fig6_14"]
+            },
+        });
+    }
+    Ok(steps)
+}
+
+/// Runs the steps, `jobs` at a time, each as soon as the steps it reads are done.
+fn run_steps(steps: &[Step], jobs: usize, bar: &ProgressBar) -> Result<Vec<Done>> {
+    let exe = std::env::current_exe().context("finding the camp binary")?;
+    struct State {
+        started: Vec<bool>,
+        done: Vec<Option<Done>>,
+        running: Vec<&'static str>,
+    }
+    let state = Mutex::new(State {
+        started: vec![false; steps.len()],
+        done: (0..steps.len()).map(|_| None).collect(),
+        running: Vec::new(),
+    });
+    let wake = Condvar::new();
+    let index = |id: &str| steps.iter().position(|s| s.id == id);
+    std::thread::scope(|scope| {
+        for _ in 0..jobs {
+            scope.spawn(|| {
+                loop {
+                    let k = {
+                        let mut s = state.lock().expect("no worker panics while holding it");
+                        loop {
+                            if s.started.iter().all(|&b| b) {
+                                return;
+                            }
+                            let ready = (0..steps.len()).find(|&k| {
+                                !s.started[k]
+                                    && steps[k]
+                                        .after
+                                        .iter()
+                                        .all(|a| index(a).is_some_and(|i| s.done[i].is_some()))
+                            });
+                            if let Some(k) = ready {
+                                s.started[k] = true;
+                                s.running.push(steps[k].id);
+                                bar.set_message(s.running.join(", "));
+                                break k;
+                            }
+                            s = wake.wait(s).expect("no worker panics while holding it");
+                        }
+                    };
+                    let clock = Instant::now();
+                    let done = match Command::new(&exe).args(&steps[k].args).output() {
+                        Ok(out) if out.status.success() => Done {
+                            json: serde_json::from_slice(&out.stdout).ok(),
+                            seconds: clock.elapsed().as_secs_f64(),
+                            error: None,
+                        },
+                        Ok(out) => Done {
+                            json: None,
+                            seconds: clock.elapsed().as_secs_f64(),
+                            error: Some(
+                                String::from_utf8_lossy(&out.stderr)
+                                    .lines()
+                                    .last()
+                                    .unwrap_or("no message")
+                                    .to_string(),
+                            ),
+                        },
+                        Err(e) => Done {
+                            json: None,
+                            seconds: 0.0,
+                            error: Some(format!("cannot run {}: {e}", exe.display())),
+                        },
+                    };
+                    let mut s = state.lock().expect("no worker panics while holding it");
+                    s.running.retain(|id| *id != steps[k].id);
+                    s.done[k] = Some(done);
+                    bar.inc(1);
+                    bar.set_message(s.running.join(", "));
+                    wake.notify_all();
+                }
+            });
+        }
+    });
+    let state = state.into_inner().expect("no worker panicked");
+    Ok(state
+        .done
+        .into_iter()
+        .map(|d| d.expect("every step ran"))
+        .collect())
+}
+
+/// One reported number: the thesis' value, camp's, and why they differ.
+struct Row {
+    chapter: u8,
+    what: String,
+    thesis: String,
+    camp: String,
+    difference: String,
+    why: String,
+    step: &'static str,
+}
+
+/// The JSON outputs by step.
+struct Results<'a> {
+    steps: &'a [Step],
+    done: &'a [Done],
+}
+
+impl Results<'_> {
+    fn json(&self, id: &str) -> Option<&Value> {
+        let k = self.steps.iter().position(|s| s.id == id)?;
+        self.done[k].json.as_ref()
+    }
+
+    /// The number at `pointer` (a JSON pointer) in step `id`'s output.
+    fn num(&self, id: &str, pointer: &str) -> Option<f64> {
+        self.json(id)?.pointer(pointer)?.as_f64()
+    }
+
+    /// The curve row of `case` at the bound `over_lambda`.
+    fn curve(&self, id: &str, case: &str, over_lambda: f64) -> Option<&Value> {
+        self.json(id)?["rows"].as_array()?.iter().find(|r| {
+            r["case"] == case
+                && r["delta_max_over_lambda"]
+                    .as_f64()
+                    .is_some_and(|d| (d - over_lambda).abs() < 1e-9)
+        })
+    }
+}
+
+const BOUNDS: [f64; 7] = [0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0];
+
+fn fmt(v: Option<f64>, digits: usize) -> String {
+    v.map_or_else(|| "failed".to_string(), |v| format!("{v:.digits$}"))
+}
+
+fn list(values: &[Option<f64>], digits: usize) -> String {
+    values
+        .iter()
+        .map(|v| fmt(*v, digits))
+        .collect::<Vec<_>>()
+        .join(" / ")
+}
+
+/// `camp - thesis` for each pair, or "none" when all agree at the shown precision.
+fn differences(camp: &[Option<f64>], thesis: &[f64], digits: usize, unit: &str) -> String {
+    let d: Vec<Option<f64>> = camp
+        .iter()
+        .zip(thesis)
+        .map(|(c, t)| c.map(|c| c - t))
+        .collect();
+    let scale = 10f64.powi(digits as i32);
+    if d.iter()
+        .all(|x| x.is_some_and(|x| (x * scale).round() == 0.0))
+    {
+        return "none".to_string();
+    }
+    let shown: Vec<String> = d
+        .iter()
+        .map(|x| {
+            x.map_or("?".into(), |x| {
+                format!("{:+.digits$}", (x * scale).round() / scale + 0.0)
+            })
+        })
+        .collect();
+    format!("{}{unit}", shown.join(" / "))
+}
+
+fn ratio_text(camp: Option<f64>, thesis: f64) -> String {
+    camp.map_or("?".into(), |c| format!("{:.0} times faster", thesis / c))
+}
+
+/// Every thesis number beside camp's.
+fn rows(r: &Results) -> Vec<Row> {
+    let mut rows = Vec::new();
+    let mut push =
+        |chapter, what: &str, thesis: String, camp: String, difference: String, why: &str, step| {
+            rows.push(Row {
+                chapter,
+                what: what.to_string(),
+                thesis,
+                camp,
+                difference,
+                why: why.to_string(),
+                step,
+            });
+        };
+
+    // Chapter 3.
+    for (case, thesis, label) in [
+        ("1A", [1.0, 2.0, 5.0, 7.0, 10.0, 15.0, 20.0], "independent"),
+        (
+            "1B",
+            [7.0, 15.0, 30.0, 45.0, 60.0, 90.0, 120.0],
+            "correlated",
+        ),
+    ] {
+        let camp: Vec<Option<f64>> = BOUNDS
+            .iter()
+            .map(|&b| {
+                r.curve("capacity", case, b)
+                    .and_then(|row| row["n_max"].as_f64())
+            })
+            .collect();
+        push(
+            3,
+            &format!("Table 3.2: N_max, {label} samples, Delta_max = lambda/4 ... 4 lambda"),
+            list(&thesis.map(Some), 0),
+            list(&camp, 0),
+            differences(&camp, &thesis, 0, ""),
+            "N_max is a floor of the bound over the sample spacing; camp takes a quotient within \
+             1e-9 of an integer as that integer, as the thesis' table does.",
+            "capacity",
+        );
+    }
+    let t1b = r.num("thresholds_1b", "/thresholds_db/0");
+    push(
+        3,
+        "Fig 3.4: first threshold of case 1B, rho = 0.87 between neighbours",
+        "-1.7 dB".into(),
+        format!("{} dB", fmt(t1b, 2)),
+        t1b.map_or("?".into(), |t| format!("{:+.2} dB", t + 1.7)),
+        "camp reads rho in (2.8) as the power correlation, as the bivariate Nakagami density \
+         takes it; the thesis' value is matched (-1.66 dB) only if 0.87 is an amplitude \
+         correlation (see docs/stopping.md).",
+        "thresholds_1b",
+    );
+    let gain = |id: &str, case: &str| {
+        let at = r.curve(id, case, 4.0)?["analytic"].as_f64()?;
+        let nominal = r.curve(id, "0", 4.0)?["analytic"].as_f64()?;
+        Some(at / nominal)
+    };
+    let g = gain("capacity", "1A");
+    push(
+        3,
+        "Fig 3.10: capacity gain at Delta_max = 4 lambda, only the distribution known (1A)",
+        "about x2 (\"roughly doubles\")".into(),
+        format!("x{}", fmt(g, 3)),
+        g.map_or("?".into(), |g| format!("{:+.1} %", (g / 2.0 - 1.0) * 100.0)),
+        "The thesis reads the factor off its figure; camp's analysis is exact for independent \
+         samples and its simulation agrees within 0.1 %.",
+        "capacity",
+    );
+    let nominal2 = r
+        .curve("throughput", "0", 4.0)
+        .and_then(|row| row["analytic"].as_f64());
+    let nominal1 = r
+        .curve("throughput_stated_ber", "0", 4.0)
+        .and_then(|row| row["analytic"].as_f64());
+    push(
+        3,
+        "Fig 3.11: nominal throughput at Omega = 3 dB, R0 = 1 (packets/s)",
+        "0.11".into(),
+        format!(
+            "{} with Pb = Q(sqrt(2 gamma)); {} with Pb = Q(sqrt(gamma)) as the text states",
+            fmt(nominal2, 4),
+            fmt(nominal1, 4)
+        ),
+        nominal2.map_or("?".into(), |n| format!("{:+.4} (kappa = 2)", n - 0.11)),
+        "The thesis' throughput numbers follow a BER 3 dB better than the formula it states \
+         (DESIGN.md); with kappa = 2 they agree to the thesis' two digits.",
+        "throughput",
+    );
+    let g = gain("throughput", "1A");
+    push(
+        3,
+        "Fig 3.11: throughput gain at 4 lambda, case 1A (kappa = 2)",
+        "x5 or more".into(),
+        format!("x{}", fmt(g, 2)),
+        g.map_or("?".into(), |g| {
+            if g >= 5.0 {
+                "none: at least x5".into()
+            } else {
+                format!("{g:.2} < 5")
+            }
+        }),
+        "The claim is a lower bound, and camp's exact analysis of case 1A meets it.",
+        "throughput",
+    );
+    let (b, a) = (
+        r.curve("throughput", "1B", 4.0)
+            .and_then(|row| row["analytic"].as_f64()),
+        r.curve("throughput", "2A", 4.0)
+            .and_then(|row| row["analytic"].as_f64()),
+    );
+    push(
+        3,
+        "Fig 3.11: dense partial information (1B) beats sparse full information (2A), at 4 lambda",
+        "1B above 2A".into(),
+        format!("1B {} vs 2A {} (analysis)", fmt(b, 3), fmt(a, 3)),
+        match (b, a) {
+            (Some(b), Some(a)) if b > a => "none: 1B above 2A".into(),
+            (Some(_), Some(_)) => "1B not above 2A".into(),
+            _ => "?".into(),
+        },
+        "In simulation over the physical field the two are level at 4 lambda (docs/stopping.md): \
+         the thesis' 1B analysis overestimates by a few per cent.",
+        "throughput",
+    );
+
+    // Chapter 4.
+    let omegas = ["0", "3", "6", "10"];
+    let open: Vec<Option<f64>> = omegas
+        .iter()
+        .map(|o| r.num("table_4_1", &format!("/open_loop_improvement_percent/{o}")))
+        .collect();
+    push(
+        4,
+        "Table 4.1: open-loop improvement at Omega = 0 / 3 / 6 / 10 dB (%)",
+        "150 / 100 / 40 / 13".into(),
+        list(&open, 0),
+        differences(&open, &[150.0, 100.0, 40.0, 13.0], 0, " points"),
+        "Computed from (4.2) for the threshold policy with Pb = Q(sqrt(4 gamma)), the BER that \
+         matches the thesis' row (DESIGN.md); rounding explains the rest.",
+        "table_4_1",
+    );
+    let row_of = |a: f64| {
+        r.json("table_4_1")?["rows"]
+            .as_array()?
+            .iter()
+            .find(|row| row["a"].as_f64().is_some_and(|x| (x - a).abs() < 1e-9))
+    };
+    let rms = |a: f64| row_of(a).and_then(|row| row["rms_position_error_m"].as_f64());
+    let closed: Vec<Option<f64>> = omegas
+        .iter()
+        .map(|o| row_of(0.9).and_then(|row| row["improvement_percent"][o].as_f64()))
+        .collect();
+    push(
+        4,
+        "Table 4.1, a = 0.9: RMS position error (m)",
+        "1.5".into(),
+        fmt(rms(0.9), 2),
+        rms(0.9).map_or("?".into(), |v| format!("{:+.2} m", v - 1.5)),
+        "5 km runs over independent Rayleigh samples; the thesis does not give its run length \
+         or seed, and its value is rounded to two digits.",
+        "table_4_1",
+    );
+    push(
+        4,
+        "Table 4.1, a = 0.9: improvement at 0 / 3 / 6 / 10 dB (%)",
+        "133 / 83 / 39 / 13".into(),
+        list(&closed, 0),
+        differences(&closed, &[133.0, 83.0, 39.0, 13.0], 0, " points"),
+        "At low SNR the throughput rests on rare good samples, so the channel estimator's noise \
+         and the run's randomness move the closed-loop gain by several points.",
+        "table_4_1",
+    );
+    push(
+        4,
+        "Table 4.1, a = 0.5: RMS position error (m)",
+        "0.83".into(),
+        fmt(rms(0.5), 2),
+        rms(0.5).map_or("?".into(), |v| format!("{:+.2} m", v - 0.83)),
+        "As for a = 0.9: a different random channel; the fast loop's error is dominated by the \
+         stops themselves.",
+        "table_4_1",
+    );
+    let bar_db = r.num("table_4_1", "/omega_bar_db");
+    push(
+        4,
+        "Omega_bar, the SNR bound of the stability analysis (dB)",
+        "12".into(),
+        fmt(bar_db, 2),
+        bar_db.map_or("?".into(), |v| format!("{:+.2} dB", v - 12.0)),
+        "camp computes Omega_bar from the slope bound k_max of the loop's nonlinearity; the \
+         thesis rounds it.",
+        "table_4_1",
+    );
+    let stable = r.json("table_4_1").and_then(|t| {
+        let rows = t["rows"].as_array()?;
+        Some(
+            rows.iter()
+                .filter(|row| row["a"].as_f64().is_some_and(|a| a >= 0.5))
+                .all(|row| row["circle_criterion_holds"] == true),
+        )
+    });
+    push(
+        4,
+        "Circle criterion: stability guaranteed for a >= 0.5",
+        "holds for a >= 0.5".into(),
+        match stable {
+            Some(true) => "holds at every a of the table (0.5 to 0.99)".into(),
+            Some(false) => "fails for some a >= 0.5".into(),
+            None => "failed".into(),
+        },
+        if stable == Some(true) {
+            "none".into()
+        } else {
+            "see camp".into()
+        },
+        "camp's frequency sweep finds the criterion holding down to a = 0.3 (docs/timed.md), \
+         which contains the thesis' statement.",
+        "table_4_1",
+    );
+    let policy_at = |omega: f64, key: &str| {
+        r.json("policies")?["rows"]
+            .as_array()?
+            .iter()
+            .find(|row| row["omega_db"].as_f64() == Some(omega))?[key]
+            .as_f64()
+    };
+    let gain_pc =
+        |key: &str| Some((policy_at(0.0, key)? / policy_at(0.0, "driving")? - 1.0) * 100.0);
+    push(
+        4,
+        "Fig 4.3: optimal against threshold stop-length policy, Omega = 0 dB (gain over driving, %)",
+        "\"differ very little\"".into(),
+        format!(
+            "optimal +{} %, threshold +{} %",
+            fmt(gain_pc("optimal"), 0),
+            fmt(gain_pc("threshold"), 0)
+        ),
+        "large at low SNR; within 2 % above 8 dB".into(),
+        "camp solves the quantized QCQP globally (a cone program, checked against its KKT \
+         solution); the global optimum stands very long at rare good samples, which the \
+         thesis' local solutions presumably missed.",
+        "policies",
+    );
+
+    // Chapter 5.
+    let stopped = r.num("relaxed_dp", "/stopped_growing_at");
+    let kept = r.num("relaxed_dp", "/candidates");
+    push(
+        5,
+        "Fig 5.2: iteration after which N_k stops growing (alpha = 2, eta = 0.9)",
+        "about 50".into(),
+        format!("{} ({} matrices kept)", fmt(stopped, 0), fmt(kept, 0)),
+        stopped.map_or("?".into(), |s| format!("{:+.0} iterations", s - 50.0)),
+        "The thesis reads it off a plot; where N_k settles depends on the pruning test's \
+         tolerance, which it does not give.",
+        "relaxed_dp",
+    );
+    let period = r.num("limit_cycle", "/period_s");
+    let fraction = r.num("limit_cycle", "/stop_fraction");
+    push(
+        5,
+        "Fig 5.5: period of the limit cycle (s)",
+        "5.6".into(),
+        fmt(period, 1),
+        period.map_or("?".into(), |p| format!("{:+.1} s", p - 5.6)),
+        "The rates fix the duty, not the period: across camp's healthy controller tables it \
+         spans 1.7-4.0 s, and three details the thesis leaves open (the -v_ref term, the \
+         buffer guard, the gain in (5.4)) differ (docs/hybrid.md).",
+        "limit_cycle",
+    );
+    push(
+        5,
+        "Fig 5.5: fraction of the time standing",
+        "50 %".into(),
+        fraction.map_or("failed".into(), |f| format!("{:.1} %", f * 100.0)),
+        fraction.map_or("?".into(), |f| format!("{:+.1} points", f * 100.0 - 50.0)),
+        "Balance of the buffer forces it: R_in - U_hat = -1 and R_in - U_bar = 1 mean equal \
+         times in each mode over a cycle.",
+        "limit_cycle",
+    );
+
+    // Chapter 6.
+    let secs = |id: &str| r.num(id, "/stats/seconds");
+    push(
+        6,
+        "Fig 6.7: seven robots, 19 obstacles (RRT, seconds)",
+        "144 (2 min 24 s)".into(),
+        format!("{} s", fmt(secs("fig6_7"), 3)),
+        ratio_text(secs("fig6_7"), 144.0),
+        "Matlab on a 2.2 GHz Core 2 Duo in 2012 against compiled Rust with an exact outage \
+         detector; camp's scenario is modelled on the figure, not the thesis' own data.",
+        "fig6_7",
+    );
+    for (id, label, rate, mean, why) in [
+        (
+            "small",
+            "Fig 6.8: random scenarios, small triangles",
+            100.0,
+            6.3,
+            "Same experiment (5 paths, 2 triangles of base 20 % per corridor), camp's own random \
+             scenarios; the time ratio is language and hardware.",
+        ),
+        (
+            "large",
+            "Fig 6.9: random scenarios, large triangles (within 50 000 nodes)",
+            89.0,
+            78.0,
+            "Same experiment with base 50 %; the success rate depends on the random scenarios \
+             and on how close to the path ends triangles may lie, which the thesis does not give.",
+        ),
+        (
+            "same_small",
+            "Fig 6.10: one scenario, many RRT runs, small triangles",
+            97.0,
+            f64::NAN,
+            "The thesis aborted 3 of 100 trials; its scenario is not given, so camp runs its own.",
+        ),
+        (
+            "same_large",
+            "Fig 6.11: one scenario, many RRT runs, large triangles",
+            98.0,
+            f64::NAN,
+            "The thesis aborted 2 of 100 trials; its scenario is not given, so camp runs its own.",
+        ),
+    ] {
+        let solved = r.num(id, "/summary/success_rate").map(|s| s * 100.0);
+        let camp_mean = r.num(id, "/summary/mean_seconds");
+        let trials = r.num(id, "/summary/trials");
+        push(
+            6,
+            &format!("{label}: solved (%)"),
+            format!("{rate:.0}"),
+            format!("{} of {} trials", fmt(solved, 0), fmt(trials, 0)),
+            solved.map_or("?".into(), |s| format!("{:+.0} points", s - rate)),
+            why,
+            id,
+        );
+        if mean.is_finite() {
+            push(
+                6,
+                &format!("{label}: mean solution time (s)"),
+                format!("{mean}"),
+                fmt(camp_mean, 4),
+                ratio_text(camp_mean, mean),
+                "Matlab on 2012 hardware against compiled Rust; camp's detector answers a \
+                 query in microseconds.",
+                id,
+            );
+        }
+    }
+    push(
+        6,
+        "Fig 6.14: four robots, three obstacles (exact, seconds)",
+        "2.9".into(),
+        format!("{} s", fmt(secs("fig6_14"), 4)),
+        ratio_text(secs("fig6_14"), 2.9),
+        "Matlab on a 2.7 GHz i7 against Rust; camp's scenario is modelled on the figure.",
+        "fig6_14",
+    );
+    push(
+        6,
+        "Fig 6.15: six paths, ten obstacles (exact, seconds)",
+        "566 (9 min 26 s)".into(),
+        format!("{} s", fmt(secs("fig6_15"), 2)),
+        ratio_text(secs("fig6_15"), 566.0),
+        "Language and hardware, and camp prunes candidate cells by necessary conditions before \
+         each linear program (docs/coord.md).",
+        "fig6_15",
+    );
+    let nearest = r.num("fig6_15", "/stats/nearest_cells");
+    push(
+        6,
+        "Fig 6.15: T0 cells in the graph",
+        "381".into(),
+        fmt(nearest, 0),
+        nearest.map_or("?".into(), |n| format!("{:+.0}", n - 381.0)),
+        "A different random scenario of the same size: the count depends on where the ten \
+         triangles lie, and A* stops once it reaches the goal.",
+        "fig6_15",
+    );
+    let on_path = r.num("fig6_15", "/stats/cells_on_path");
+    push(
+        6,
+        "Fig 6.15: cells on the solution path",
+        "21".into(),
+        fmt(on_path, 0),
+        on_path.map_or("?".into(), |n| format!("{:+.0}", n - 21.0)),
+        "A different scenario; camp's A* minimises the number of cells passed.",
+        "fig6_15",
+    );
+    rows
+}
+
+/// The figures, by chapter, with captions.
+const FIGURES: [(u8, &str, &str); 19] = [
+    (
+        3,
+        "fig3_3_thresholds_1a",
+        "Fig 3.3: stop thresholds, case 1A",
+    ),
+    (
+        3,
+        "fig3_5_thresholds_1b",
+        "Fig 3.5: stop thresholds, case 1B",
+    ),
+    (3, "fig3_7_3_8_pdfs", "Figs 3.7, 3.8: SNR distributions"),
+    (3, "fig3_9_trajectory", "Fig 3.9: a trajectory"),
+    (
+        3,
+        "fig3_10_capacity",
+        "Fig 3.10: capacity against the bound",
+    ),
+    (
+        3,
+        "fig3_11_throughput",
+        "Fig 3.11: throughput against the bound",
+    ),
+    (
+        3,
+        "fig3_20_throughput_vs_omega",
+        "Fig 3.20: throughput against Omega",
+    ),
+    (4, "fig4_2_policies", "Fig 4.2: stop-length policies"),
+    (
+        4,
+        "fig4_3_throughput",
+        "Fig 4.3: throughput of the policies",
+    ),
+    (4, "fig4_13_step", "Fig 4.13: a step response"),
+    (5, "fig5_2_sizes", "Fig 5.2: matrices kept by relaxed DP"),
+    (5, "fig5_3_law", "Fig 5.3: the control law"),
+    (5, "fig5_4_plane", "Fig 5.4: the robot on a sinusoidal path"),
+    (5, "fig5_5_cycle", "Fig 5.5: the limit cycle"),
+    (5, "fig5_6_noise", "Fig 5.6: noisy stand throughput"),
+    (
+        6,
+        "fig6_8_small",
+        "Fig 6.8: solution times, small triangles",
+    ),
+    (
+        6,
+        "fig6_9_large",
+        "Fig 6.9: solution times, large triangles",
+    ),
+    (
+        6,
+        "fig6_10_same_small",
+        "Fig 6.10: one scenario, small triangles",
+    ),
+    (
+        6,
+        "fig6_11_same_large",
+        "Fig 6.11: one scenario, large triangles",
+    ),
+];
+
+const CHAPTERS: [(u8, &str); 4] = [
+    (3, "Chapter 3: channel-triggered stopping"),
+    (4, "Chapter 4: time-triggered stopping"),
+    (5, "Chapter 5: state-triggered stopping"),
+    (6, "Chapter 6: line-of-sight connectivity"),
+];
+
+fn command_line(step: &Step, out: &Path) -> String {
+    let out = out.display().to_string();
+    let args: Vec<String> = step.args.iter().map(|a| a.replace(&out, "OUT")).collect();
+    format!("camp {}", args.join(" "))
+}
+
+fn markdown(steps: &[Step], done: &[Done], rows: &[Row], out: &Path, header: &str) -> String {
+    let mut md = String::from("# camp against the thesis: the reproduction report\n\n");
+    md += header;
+    md += "\n\nEvery number below was computed by the command named in its row (listed at the \
+           end, with its time); the thesis' values are from its text and DESIGN.md. Times \
+           compare Matlab on 2012 laptops with Rust on a shared 2-core machine, so only their \
+           order of magnitude means anything.\n";
+    for (chapter, title) in CHAPTERS {
+        let _ = write!(
+            md,
+            "\n## {title}\n\n| what | thesis | camp | difference | why they differ | command |\n|---|---|---|---|---|---|\n"
+        );
+        for row in rows.iter().filter(|r| r.chapter == chapter) {
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} | {} | `{}` |",
+                row.what, row.thesis, row.camp, row.difference, row.why, row.step
+            );
+        }
+        md += "\n";
+        for (c, name, caption) in FIGURES {
+            if c == chapter {
+                let _ = writeln!(md, "![{caption}](figures/{name}.svg)\n");
+            }
+        }
+        if chapter == 6 {
+            md += "Animated plans: [Fig 6.4 (RRT)](fig6_4.html), [Fig 6.14 (exact)](fig6_14.html) \
+                   (open the HTML files in a browser).\n";
+        }
+    }
+    md += "\n## The commands\n\n| step | what | seconds | command |\n|---|---|---|---|\n";
+    for (step, d) in steps.iter().zip(done) {
+        let status = d
+            .error
+            .as_ref()
+            .map_or(String::new(), |e| format!(" (failed: {e})"));
+        let _ = writeln!(
+            md,
+            "| `{}` | {}{status} | {:.2} | `{}` |",
+            step.id,
+            step.what,
+            d.seconds,
+            command_line(step, out)
+        );
+    }
+    md
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+fn html(rows: &[Row], header: &str) -> String {
+    let mut h = String::from(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>camp: \
+         reproduction report</title><style>body{font-family:system-ui,sans-serif;max-width:1100px;\
+         margin:24px auto;padding:0 16px;color:#222}table{border-collapse:collapse;margin:12px 0}\
+         td,th{border:1px solid #ccd;padding:4px 8px;vertical-align:top;font-size:14px}\
+         th{background:#f0f2f6}img{max-width:100%;border:1px solid #ddd;margin:8px 0}\
+         </style></head><body>\n<h1>camp against the thesis</h1>\n",
+    );
+    let _ = writeln!(h, "<p>{}</p>", escape(header));
+    for (chapter, title) in CHAPTERS {
+        let _ = writeln!(
+            h,
+            "<h2>{}</h2>\n<table><tr><th>what</th><th>thesis</th><th>camp</th><th>difference</th><th>why</th></tr>",
+            escape(title)
+        );
+        for row in rows.iter().filter(|r| r.chapter == chapter) {
+            let _ = writeln!(
+                h,
+                "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                escape(&row.what),
+                escape(&row.thesis),
+                escape(&row.camp),
+                escape(&row.difference),
+                escape(&row.why)
+            );
+        }
+        h += "</table>\n";
+        for (c, name, caption) in FIGURES {
+            if c == chapter {
+                let _ = writeln!(
+                    h,
+                    "<figure><img src=\"figures/{name}.svg\" alt=\"{0}\"><figcaption>{0}</figcaption></figure>",
+                    escape(caption)
+                );
+            }
+        }
+        if chapter == 6 {
+            h += "<p>Animated plans: <a href=\"fig6_4.html\">Fig 6.4 (RRT)</a>, \
+                  <a href=\"fig6_14.html\">Fig 6.14 (exact)</a>.</p>\n";
+        }
+    }
+    h + "</body></html>\n"
+}
+
+/// `camp reproduce`.
+pub fn run(args: &ReproduceArgs) -> Result<()> {
+    for dir in ["figures", "data"] {
+        let path = args.out.join(dir);
+        std::fs::create_dir_all(&path)
+            .map_err(|e| BadInput(format!("{}: cannot create: {e}", path.display())))?;
+    }
+    let steps = steps(&args.out, args.quick)?;
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(2, |n| n.get()))
+        .max(1);
+    let bar = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(steps.len() as u64)
+    }
+    .with_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} commands [{elapsed}] {wide_msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let clock = Instant::now();
+    let done = run_steps(&steps, jobs, &bar)?;
+    bar.finish_and_clear();
+    for (step, d) in steps.iter().zip(&done) {
+        if let Some(json) = &d.json {
+            let path = args.out.join(format!("data/{}.json", step.id));
+            std::fs::write(&path, serde_json::to_string_pretty(json)? + "\n")
+                .with_context(|| format!("writing {}", path.display()))?;
+        }
+    }
+    let rows = rows(&Results {
+        steps: &steps,
+        done: &done,
+    });
+    let header = format!(
+        "Generated by `camp reproduce{}` (camp {}) in {:.0} s with {jobs} commands at a time.",
+        if args.quick { " --quick" } else { "" },
+        env!("CARGO_PKG_VERSION"),
+        clock.elapsed().as_secs_f64()
+    );
+    let md = markdown(&steps, &done, &rows, &args.out, &header);
+    std::fs::write(args.out.join("REPRODUCTION.md"), md)
+        .with_context(|| format!("writing {}", args.out.display()))?;
+    std::fs::write(args.out.join("index.html"), html(&rows, &header))
+        .with_context(|| format!("writing {}", args.out.display()))?;
+    let failed: Vec<String> = steps
+        .iter()
+        .zip(&done)
+        .filter_map(|(s, d)| d.error.as_ref().map(|e| format!("{}: {e}", s.id)))
+        .collect();
+    emit(&format!(
+        "wrote {}/REPRODUCTION.md and index.html: {} numbers, {} figures, {} commands in {:.0} s\n",
+        args.out.display(),
+        rows.len(),
+        FIGURES.len(),
+        steps.len(),
+        clock.elapsed().as_secs_f64()
+    ))?;
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(anyhow!(
+            "{} commands failed: {}",
+            failed.len(),
+            failed.join("; ")
+        ))
+    }
+}
