@@ -19,6 +19,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
+use crate::plot::scene::{self, Look, Snapshot};
 use crate::{BadInput, Unsolved, csv_of, emit, print_json, write_output};
 
 /// Reads a scenario file; every complaint names the file.
@@ -168,7 +169,7 @@ pub fn time_limit(seconds: Option<f64>) -> Result<Option<Duration>> {
 
 impl RrtArgs {
     /// The connectivity notion (general unless asked).
-    fn notion(&self) -> Connectivity {
+    pub fn notion(&self) -> Connectivity {
         self.connectivity
             .map_or(Connectivity::General, Connectivity::from)
     }
@@ -214,6 +215,19 @@ pub struct PlanArgs {
     /// Write the plan (JSON) here.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    /// Draw the plan as snapshots of the robots and their lines of sight (Figs 6.6, 6.14): at
+    /// every switch of topology for the exact method, at --snapshots instants for the RRT (SVG,
+    /// or PNG by the extension; repeat for more files).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Vec<PathBuf>,
+    /// RRT plans: how many evenly spaced instants --plot draws (1: the middle one), with every
+    /// robot at 1 m/s at most.
+    #[arg(long, default_value_t = 8, value_name = "N")]
+    pub snapshots: usize,
+    /// Draw the configuration space of 2 or 3 robots: the plan through the sampled C-obstacles
+    /// (Fig 6.5; SVG, or PNG by the extension; repeat for more files).
+    #[arg(long, value_name = "FILE")]
+    pub plot_cspace: Vec<PathBuf>,
     /// Print the plan as JSON on stdout instead of a summary.
     #[arg(long)]
     pub json: bool,
@@ -284,6 +298,9 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
         }
         MethodArg::Exact => plan_exact(&world, args)?,
     };
+    if plan.status == PlanStatus::Solved {
+        draw_plan(&world, &plan, args)?;
+    }
     let text = serde_json::to_string_pretty(&plan)? + "\n";
     if let Some(path) = &args.output {
         write_output(Some(path), text.as_bytes())?;
@@ -296,6 +313,135 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
         Ok(_) => Ok(()),
         Err(unsolved) => Err(unsolved.into()),
     }
+}
+
+/// The figures `camp plan --plot` and `--plot-cspace` ask for.
+fn draw_plan(world: &World, plan: &Plan, args: &PlanArgs) -> Result<()> {
+    let n = world.paths().len();
+    if !args.plot_cspace.is_empty() && !(2..=3).contains(&n) {
+        return Err(BadInput(format!(
+            "--plot-cspace draws 2 or 3 robots; this scenario has {n}"
+        ))
+        .into());
+    }
+    if args.snapshots == 0 {
+        return Err(BadInput("--snapshots must be at least 1".into()).into());
+    }
+    let name = args.scenario.file_name().map_or_else(
+        || args.scenario.display().to_string(),
+        |f| f.to_string_lossy().into(),
+    );
+    let shots = match plan.method {
+        Method::Exact => switch_snapshots(world, plan),
+        Method::Rrt => timed_snapshots(world, &plan.waypoints, args.snapshots),
+    };
+    for path in &args.plot {
+        let title = match plan.method {
+            Method::Exact => format!("{name}: the exact plan at each switch of topology"),
+            Method::Rrt => format!("{name}: the RRT's plan (red dashes: blocked lines of sight)"),
+        };
+        scene::snapshots(path, &title, world, &shots, 4)?;
+    }
+    let notion = match plan.method {
+        Method::Exact => Connectivity::Local,
+        Method::Rrt => args.rrt.notion(),
+    };
+    if !args.plot_cspace.is_empty() {
+        let grid = if n == 2 { 120 } else { 36 };
+        let blocked = crate::view::sample_cspace(world, notion, grid);
+        let figure = scene::CSpaceFigure {
+            lengths: &world.goal(),
+            grid,
+            blocked: &blocked,
+            waypoints: &plan.waypoints,
+        };
+        let axes = if n == 3 {
+            " (across: robot 0, depth: robot 1, up: robot 2)"
+        } else {
+            ""
+        };
+        for path in &args.plot_cspace {
+            scene::cspace(path, &format!("{name}: configuration space{axes}"), &figure)?;
+        }
+    }
+    Ok(())
+}
+
+/// Every pair's line of sight at `x`, open or blocked.
+fn looks(world: &World, x: &[f64]) -> Vec<([usize; 2], Look)> {
+    let links = world.links(x);
+    let n = world.paths().len();
+    (0..n)
+        .flat_map(|i| (i + 1..n).map(move |j| [i, j]))
+        .map(|[i, j]| {
+            let look = if links.has(i, j) {
+                Look::Open
+            } else {
+                Look::Blocked
+            };
+            ([i, j], look)
+        })
+        .collect()
+}
+
+/// `count` evenly spaced instants of a plan timed at 1 m/s (the middle one alone for 1).
+fn timed_snapshots(world: &World, waypoints: &[Vec<f64>], count: usize) -> Vec<Snapshot> {
+    let speeds = vec![1.0; world.paths().len()];
+    let (times, waypoint_times) = crate::view::frames(world, waypoints, &speeds);
+    let end = times.last().copied().unwrap_or(0.0);
+    (0..count)
+        .map(|k| {
+            let t = if count == 1 {
+                0.5 * end
+            } else {
+                end * k as f64 / (count - 1) as f64
+            };
+            let x = crate::view::configuration_at(waypoints, &waypoint_times, t);
+            Snapshot {
+                caption: format!("t = {t:.1} s"),
+                robots: world.positions(&x),
+                links: looks(world, &x),
+            }
+        })
+        .collect()
+}
+
+/// The start, every switch of topology of an exact plan (what is given up dashed, what is
+/// established wide, as in Fig 6.14), and the goal; lines of sight that are blocked are left out.
+fn switch_snapshots(world: &World, plan: &Plan) -> Vec<Snapshot> {
+    let sorted = |p: &[usize; 2]| [p[0].min(p[1]), p[0].max(p[1])];
+    let shot = |caption: String, x: &[f64], up: &[[usize; 2]], new: &[[usize; 2]]| {
+        let links = looks(world, x)
+            .into_iter()
+            .filter(|(_, look)| *look == Look::Open)
+            .map(|(pair, look)| {
+                if up.iter().any(|p| sorted(p) == pair) {
+                    (pair, Look::GivenUp)
+                } else if new.iter().any(|p| sorted(p) == pair) {
+                    (pair, Look::Established)
+                } else {
+                    (pair, look)
+                }
+            })
+            .collect();
+        Snapshot {
+            caption,
+            robots: world.positions(x),
+            links,
+        }
+    };
+    let w = &plan.waypoints;
+    let mut shots = vec![shot("start".into(), &w[0], &[], &[])];
+    shots.extend(plan.switches.iter().map(|s| {
+        shot(
+            format!("{} -> {}", s.from, s.to),
+            &w[s.waypoint],
+            &s.gives_up,
+            &s.establishes,
+        )
+    }));
+    shots.push(shot("goal".into(), &w[w.len() - 1], &[], &[]));
+    shots
 }
 
 /// A plan, and either the summary to print or why there is no plan.

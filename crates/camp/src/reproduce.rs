@@ -106,13 +106,26 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
         args,
         after: &[],
     };
-    let plan_args = |file: &str, extra: &str, name: &str| -> Result<Vec<String>> {
-        Ok(join(&[
+    let plan_args = |file: &str, extra: &str, name: &str, figures: &[Vec<String>]| {
+        Ok::<_, anyhow::Error>(join(&[
             vec!["plan".into(), scenario(file)?],
             words(extra),
             words("--json --quiet -o"),
             vec![data(name)],
+            figures.concat(),
         ]))
+    };
+    let cspace_fig = |name: &str| -> Vec<String> {
+        fig(name)
+            .into_iter()
+            .map(|a| {
+                if a == "--plot" {
+                    "--plot-cspace".into()
+                } else {
+                    a
+                }
+            })
+            .collect()
     };
     let bench = |suite: &str, same: bool, name: &str| {
         join(&[
@@ -274,12 +287,22 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
         step(
             "fig6_4",
             "Figs 6.4-6.6: three robots, two obstacles (RRT)",
-            plan_args("fig6_4.toml", "--seed 1 --shortcut", "fig6_4.plan.json")?,
+            plan_args(
+                "fig6_4.toml",
+                "--seed 1 --shortcut",
+                "fig6_4.plan.json",
+                &[fig("fig6_6_snapshots"), cspace_fig("fig6_5_cspace")],
+            )?,
         ),
         step(
             "fig6_7",
             "Fig 6.7: seven robots, 19 obstacles (RRT)",
-            plan_args("fig6_7.toml", "--seed 0", "fig6_7.plan.json")?,
+            plan_args(
+                "fig6_7.toml",
+                "--seed 0 --snapshots 1",
+                "fig6_7.plan.json",
+                &[fig("fig6_7_snapshot")],
+            )?,
         ),
         step(
             "small",
@@ -304,12 +327,22 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
         step(
             "fig6_14",
             "Fig 6.14: four robots, three obstacles (exact)",
-            plan_args("fig6_14.toml", "--method exact", "fig6_14.plan.json")?,
+            plan_args(
+                "fig6_14.toml",
+                "--method exact",
+                "fig6_14.plan.json",
+                &[fig("fig6_14_switches")],
+            )?,
         ),
         step(
             "fig6_15",
             "Fig 6.15: six paths, ten obstacles (exact)",
-            plan_args("fig6_15.toml", "--method exact", "fig6_15.plan.json")?,
+            plan_args(
+                "fig6_15.toml",
+                "--method exact",
+                "fig6_15.plan.json",
+                &[fig("fig6_15_switches")],
+            )?,
         ),
     ];
     for (id, file) in [("fig6_4", "fig6_4.toml"), ("fig6_14", "fig6_14.toml")] {
@@ -898,7 +931,7 @@ fn rows(r: &Results) -> Vec<Row> {
 }
 
 /// The figures, by chapter, with captions.
-const FIGURES: [(u8, &str, &str); 19] = [
+const FIGURES: [(u8, &str, &str); 24] = [
     (
         3,
         "fig3_3_thresholds_1a",
@@ -940,6 +973,21 @@ const FIGURES: [(u8, &str, &str); 19] = [
     (5, "fig5_6_noise", "Fig 5.6: noisy stand throughput"),
     (
         6,
+        "fig6_5_cspace",
+        "Fig 6.5: configuration space of Fig 6.4 and the plan (the thesis also draws the RRT)",
+    ),
+    (
+        6,
+        "fig6_6_snapshots",
+        "Fig 6.6: snapshots of the RRT's plan for Fig 6.4",
+    ),
+    (
+        6,
+        "fig6_7_snapshot",
+        "Fig 6.7: seven robots, 19 obstacles, mid-way",
+    ),
+    (
+        6,
         "fig6_8_small",
         "Fig 6.8: solution times, small triangles",
     ),
@@ -957,6 +1005,16 @@ const FIGURES: [(u8, &str, &str); 19] = [
         6,
         "fig6_11_same_large",
         "Fig 6.11: one scenario, large triangles",
+    ),
+    (
+        6,
+        "fig6_14_switches",
+        "Fig 6.14: the exact plan at each switch of topology",
+    ),
+    (
+        6,
+        "fig6_15_switches",
+        "Fig 6.15: six paths, ten obstacles: the exact plan's switches",
     ),
 ];
 

@@ -206,8 +206,9 @@ pub fn link_tracks(
     tracks
 }
 
-/// The C-obstacles of `notion` sampled at cell centres of a `grid`-per-axis box.
-pub fn sample_cspace(world: &World, notion: Connectivity, grid: usize) -> String {
+/// The C-obstacles of `notion` sampled at cell centres of a `grid`-per-axis box: whether each
+/// cell's centre is not connected, cell `(i, j, k)` at `i + grid * (j + grid * k)`.
+pub fn sample_cspace(world: &World, notion: Connectivity, grid: usize) -> Vec<bool> {
     let lengths = world.goal();
     let cells = grid.pow(lengths.len() as u32);
     let mut x = vec![0.0; lengths.len()];
@@ -218,7 +219,7 @@ pub fn sample_cspace(world: &World, notion: Connectivity, grid: usize) -> String
                 *xi = ((rest % grid) as f64 + 0.5) / grid as f64 * l;
                 rest /= grid;
             }
-            if world.free(&x, notion) { '0' } else { '1' }
+            !world.free(&x, notion)
         })
         .collect()
 }
@@ -244,7 +245,10 @@ pub fn plan_movie(
             Connectivity::General => "general",
             Connectivity::Local => "local",
         },
-        blocked: sample_cspace(world, notion, grid),
+        blocked: sample_cspace(world, notion, grid)
+            .iter()
+            .map(|&b| if b { '1' } else { '0' })
+            .collect(),
         waypoints: waypoints.to_vec(),
         waypoint_times,
     });
@@ -405,14 +409,14 @@ mod tests {
         let grid = 8;
         let blocked = sample_cspace(&w, Connectivity::General, grid);
         assert_eq!(blocked.len(), grid * grid);
-        for (c, b) in blocked.chars().enumerate() {
+        for (c, &b) in blocked.iter().enumerate() {
             let x = [
                 ((c % grid) as f64 + 0.5) * 0.5,
                 ((c / grid) as f64 + 0.5) * 0.5,
             ];
-            assert_eq!(b == '1', !w.free(&x, Connectivity::General), "cell {c}");
+            assert_eq!(b, !w.free(&x, Connectivity::General), "cell {c}");
         }
-        assert!(blocked.contains('1') && blocked.contains('0'));
+        assert!(blocked.contains(&true) && blocked.contains(&false));
     }
 
     #[test]

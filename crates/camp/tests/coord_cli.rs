@@ -518,3 +518,61 @@ fn the_viewer_is_one_offline_file_and_refuses_plans_of_another_world() {
         ],
     );
 }
+
+#[test]
+fn plans_are_drawn_as_snapshots_and_in_configuration_space() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let (fig4, fig14) = (scenario("fig6_4.toml"), scenario("fig6_14.toml"));
+    let out = camp(
+        &[
+            "plan",
+            path_str(&fig4),
+            "--seed",
+            "1",
+            "--quiet",
+            "--plot",
+            "shots.svg",
+            "--plot",
+            "shots.png",
+            "--plot-cspace",
+            "c.png",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let svg = std::fs::read_to_string(dir.path().join("shots.svg")).expect("the SVG");
+    // Eight panels, one caption each, from t = 0 to the end.
+    assert_eq!(svg.matches("t = ").count(), 8, "{}", &svg[..200]);
+    assert!(svg.contains("t = 0.0 s"));
+    for png in ["shots.png", "c.png"] {
+        let bytes = std::fs::read(dir.path().join(png)).expect("the PNG");
+        assert_eq!(&bytes[1..4], b"PNG", "{png}");
+    }
+    let out = camp(
+        &[
+            "plan",
+            path_str(&fig14),
+            "--method",
+            "exact",
+            "--plot",
+            "x.svg",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let svg = std::fs::read_to_string(dir.path().join("x.svg")).expect("the SVG");
+    // The start, one panel per switch (four for Fig 6.14's plan), the goal.
+    let texts: Vec<&str> = svg.lines().map(str::trim).collect();
+    assert!(texts.contains(&"start") && texts.contains(&"goal"));
+    let switches = texts
+        .iter()
+        .filter(|t| t.contains(" -&gt; ") || t.contains(" -> "));
+    assert_eq!(switches.count(), 4);
+    assert_bad_input(
+        dir.path(),
+        &[(
+            &["plan", path_str(&fig14), "--plot-cspace", "c.svg"],
+            "--plot-cspace draws 2 or 3 robots; this scenario has 4",
+        )],
+    );
+}

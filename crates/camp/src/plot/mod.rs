@@ -16,7 +16,7 @@ static REGISTER: Once = Once::new();
 fn register_font() {
     REGISTER.call_once(|| {
         // The bytes are a valid TrueType font, vendored with the binary.
-        let font = include_bytes!("../assets/DejaVuSans.ttf");
+        let font = include_bytes!("../../assets/DejaVuSans.ttf");
         let _ = plotters::style::register_font(FONT, FontStyle::Normal, font);
     });
 }
@@ -81,6 +81,8 @@ macro_rules! render {
         .with_context(|| format!("drawing {}", path.display()))
     }};
 }
+
+pub mod scene;
 
 /// Writes panels stacked vertically over a shared x axis, as SVG or PNG by `path`'s extension.
 pub fn stacked(path: &Path, title: &str, x_label: &str, panels: &[Panel]) -> Result<()> {
