@@ -12,7 +12,6 @@ use camp_coord::outage::ExactDetector;
 use camp_coord::rrt::{self, Budget, Status};
 use camp_coord::verify::verify;
 use clap::{Args, Subcommand, ValueEnum};
-use indicatif::{ProgressBar, ProgressStyle};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -157,9 +156,6 @@ pub struct OutputArgs {
     /// Print the summaries and the trials as JSON.
     #[arg(long)]
     pub json: bool,
-    /// No progress bar.
-    #[arg(long)]
-    pub quiet: bool,
 }
 
 /// One trial.
@@ -237,14 +233,9 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
     }
     .corridors()?;
     args.rrt.settings()?;
-    let bar = if args.out.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(args.trials)
-    }
-    .with_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} trials, {msg} [{elapsed}]")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    let bar = crate::progress::bar(
+        Some(args.trials),
+        "{bar:30} {pos}/{len} trials, {msg} [{elapsed}]",
     );
     let mut rows = Vec::new();
     for trial in 0..args.trials {
@@ -256,7 +247,7 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
         let world = corridors.generate(&mut rng).world()?;
         let mut rrt = args.rrt.clone();
         rrt.seed = args.rrt.seed.wrapping_add(trial);
-        let outcome = solve(&world, &rrt, true)?;
+        let outcome = solve(&world, &rrt, false)?;
         let s = outcome.stats;
         rows.push(Trial {
             trial,
@@ -385,14 +376,9 @@ fn exact(args: &ExactBenchArgs) -> Result<()> {
         .corridors()?;
         specs.push(corridors);
     }
-    let bar = if args.out.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(args.trials * combinations.len() as u64)
-    }
-    .with_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} trials, {msg} [{elapsed}]")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    let bar = crate::progress::bar(
+        Some(args.trials * combinations.len() as u64),
+        "{bar:30} {pos}/{len} trials, {msg} [{elapsed}]",
     );
     let settings = cells::Settings {
         time_limit,

@@ -14,7 +14,6 @@ use camp_coord::scenario::{Corridors, Format, Scenario};
 use camp_coord::verify::{PlanError, Verifier};
 use camp_coord::world::World;
 use clap::{Args, Subcommand, ValueEnum};
-use indicatif::{ProgressBar, ProgressStyle};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -231,26 +230,20 @@ pub struct PlanArgs {
     /// Print the plan as JSON on stdout instead of a summary.
     #[arg(long)]
     pub json: bool,
-    /// No progress bar.
-    #[arg(long)]
-    pub quiet: bool,
 }
 
-/// Runs the RRT on `world` with a progress bar, and checks any plan it returns with the
+/// Runs the RRT on `world`, with a progress bar if `progress`, and checks any plan it returns with the
 /// independent verifier (a failure there is a bug, not bad input).
-pub fn solve(world: &World, args: &RrtArgs, quiet: bool) -> Result<Outcome> {
+pub fn solve(world: &World, args: &RrtArgs, progress: bool) -> Result<Outcome> {
     let settings = args.settings()?;
     let notion = args.notion();
     let verifier = checked_ends(world, notion)?;
-    let bar = if quiet {
-        ProgressBar::hidden()
+    let template = "{bar:30} {pos}/{len} nodes, {msg} [{elapsed}]";
+    let bar = if progress {
+        crate::progress::bar(Some(settings.max_nodes as u64), template)
     } else {
-        ProgressBar::new(settings.max_nodes as u64)
-    }
-    .with_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} nodes, {msg} [{elapsed}]")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+        indicatif::ProgressBar::hidden()
+    };
     let mut detector = ExactDetector::new(world, notion);
     let outcome = rrt::plan(&mut detector, &world.goal(), &settings, |p| {
         bar.set_position(p.nodes as u64);
@@ -294,7 +287,7 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
                     BadInput("--explain and --max-cells belong to --method exact".into()).into(),
                 );
             }
-            plan_rrt(&world, &args.rrt, args.quiet)?
+            plan_rrt(&world, &args.rrt)?
         }
         MethodArg::Exact => plan_exact(&world, args)?,
     };
@@ -447,8 +440,8 @@ fn switch_snapshots(world: &World, plan: &Plan) -> Vec<Snapshot> {
 /// A plan, and either the summary to print or why there is no plan.
 type Answer = (Plan, std::result::Result<String, Unsolved>);
 
-fn plan_rrt(world: &World, args: &RrtArgs, quiet: bool) -> Result<Answer> {
-    let outcome = solve(world, args, quiet)?;
+fn plan_rrt(world: &World, args: &RrtArgs) -> Result<Answer> {
+    let outcome = solve(world, args, true)?;
     let s = &outcome.stats;
     let plan = Plan {
         status: match outcome.status {
@@ -506,15 +499,7 @@ fn plan_exact(world: &World, args: &PlanArgs) -> Result<Answer> {
         time_limit: time_limit(args.rrt.time_limit)?,
         max_cells: args.max_cells,
     };
-    let bar = if args.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new_spinner()
-    }
-    .with_style(
-        ProgressStyle::with_template("{spinner} {msg} [{elapsed}]")
-            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
-    );
+    let bar = crate::progress::bar(None, "{spinner} {msg} [{elapsed}]");
     let outcome = cells::plan(world, &settings, |p| {
         bar.set_message(format!(
             "{} cells explored, {} found, {} adjacency tests",

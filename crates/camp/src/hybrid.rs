@@ -10,7 +10,6 @@ use camp_motion::hybrid::{
     State, Trajectory,
 };
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use indicatif::{ProgressBar, ProgressStyle};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -224,9 +223,9 @@ const HEALTH_RUN_S: f64 = 120.0;
 
 /// Relaxed DP with a progress bar, keeping every iteration's table.
 fn iterate(dp: &RelaxedDp, iterations: usize) -> (Vec<Vec<Candidate>>, Vec<PruneCounts>) {
-    let bar = ProgressBar::new(iterations as u64).with_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed}]")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    let bar = crate::progress::bar(
+        Some(iterations as u64),
+        "{bar:30} {pos}/{len} {msg} [{elapsed}]",
     );
     let mut tables = Vec::with_capacity(iterations);
     let solution = dp.solve(iterations, |k, candidates| {

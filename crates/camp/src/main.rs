@@ -11,6 +11,7 @@ mod demo;
 mod hybrid;
 mod length;
 mod plot;
+mod progress;
 mod radio;
 mod reproduce;
 mod stopping;
@@ -27,6 +28,9 @@ use clap::{CommandFactory, Parser, Subcommand};
 #[derive(Debug, Parser)]
 #[command(name = "camp", version, propagate_version = true)]
 struct Cli {
+    /// No progress bars (they are drawn only when stderr is a terminal anyway).
+    #[arg(long, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -104,6 +108,7 @@ impl BadInput {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    progress::set_quiet(cli.quiet);
     let outcome = match &cli.command {
         Command::Radio(command) => radio::run(command),
         Command::Stopping(command) => stopping::run(command),

@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow};
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use serde_json::Value;
 
 use crate::{BadInput, emit};
@@ -33,9 +33,6 @@ pub struct ReproduceArgs {
     /// Commands run at once [default: the number of cores].
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
-    /// No progress bar.
-    #[arg(long)]
-    pub quiet: bool,
 }
 
 /// One command of the reproduction.
@@ -1142,14 +1139,9 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(2, |n| n.get()))
         .max(1);
-    let bar = if args.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(steps.len() as u64)
-    }
-    .with_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} commands [{elapsed}] {wide_msg}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    let bar = crate::progress::bar(
+        Some(steps.len() as u64),
+        "{bar:30} {pos}/{len} commands [{elapsed}] {wide_msg}",
     );
     let clock = Instant::now();
     let done = run_steps(&steps, jobs, &bar)?;

@@ -9,7 +9,6 @@ use camp_motion::stopping::{
 use camp_radio::utility::Utility;
 use camp_radio::{SnrDistribution, units};
 use clap::{Args, Subcommand, ValueEnum};
-use indicatif::{ProgressBar, ProgressStyle};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -283,9 +282,9 @@ fn curve(args: &CurveArgs) -> Result<()> {
         )
         .into());
     }
-    let bar = ProgressBar::new((bounds.len() * args.cases.len() * omegas.len()) as u64).with_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed}]")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    let bar = crate::progress::bar(
+        Some((bounds.len() * args.cases.len() * omegas.len()) as u64),
+        "{bar:30} {pos}/{len} {msg} [{elapsed}]",
     );
     let mut rows = Vec::new();
     for &case in &args.cases {

@@ -72,6 +72,10 @@ macro_rules! render {
     ($path:expr, $size:expr, $draw:ident($($arg:expr),* $(,)?)) => {{
         register_font();
         let path: &Path = $path;
+        // An unwritable path is the user's to fix: say so before plotters fails obscurely.
+        std::fs::File::create(path).map_err(|e| {
+            $crate::BadInput(format!("{}: cannot write: {e}", path.display()))
+        })?;
         match path.extension().and_then(|e| e.to_str()) {
             Some(e) if e.eq_ignore_ascii_case("png") => {
                 $draw(BitMapBackend::new(path, $size).into_drawing_area(), $($arg),*)
