@@ -771,7 +771,26 @@ fn rows(r: &Results) -> Vec<Row> {
             fmt(gain_pc("optimal"), 0),
             fmt(gain_pc("threshold"), 0)
         ),
-        "large at low SNR; within 2 % above 8 dB".into(),
+        {
+            // How far apart the two policies' throughputs are from 8 dB up.
+            let apart = r.json("policies").and_then(|p| {
+                p["rows"]
+                    .as_array()?
+                    .iter()
+                    .filter(|row| row["omega_db"].as_f64().is_some_and(|o| o >= 8.0))
+                    .map(|row| {
+                        Some((row["optimal"].as_f64()? / row["threshold"].as_f64()? - 1.0) * 100.0)
+                    })
+                    .try_fold(0.0_f64, |m, d| Some(m.max(d?)))
+            });
+            match (gain_pc("optimal"), gain_pc("threshold"), apart) {
+                (Some(o), Some(t), Some(a)) => format!(
+                    "{:+.0} points at 0 dB; at most {a:.1} % apart from 8 dB up",
+                    o - t
+                ),
+                _ => "?".into(),
+            }
+        },
         "camp solves the quantized QCQP globally (a cone program, checked against its KKT \
          solution); the global optimum stands very long at rare good samples, which the \
          thesis' local solutions presumably missed.",
