@@ -280,6 +280,7 @@ fn checked_ends(world: &World, notion: Connectivity) -> Result<Verifier<'_>> {
 /// `camp plan`.
 pub fn plan(args: &PlanArgs) -> Result<()> {
     let world = load_scenario(&args.scenario)?;
+    check_figures(&world, args)?;
     let (plan, verdict) = match args.method {
         MethodArg::Rrt => {
             if args.explain.is_some() || args.max_cells.is_some() {
@@ -291,15 +292,15 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
         }
         MethodArg::Exact => plan_exact(&world, args)?,
     };
-    if plan.status == PlanStatus::Solved {
-        draw_plan(&world, &plan, args)?;
-    }
     let text = serde_json::to_string_pretty(&plan)? + "\n";
     if let Some(path) = &args.output {
         write_output(Some(path), text.as_bytes())?;
     }
     if args.json {
         emit(&text)?;
+    }
+    if plan.status == PlanStatus::Solved {
+        draw_plan(&world, &plan, args)?;
     }
     match verdict {
         Ok(summary) if !args.json => emit(&summary),
@@ -308,8 +309,8 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
     }
 }
 
-/// The figures `camp plan --plot` and `--plot-cspace` ask for.
-fn draw_plan(world: &World, plan: &Plan, args: &PlanArgs) -> Result<()> {
+/// The figure flags, checked before a search that may be long: counts, and folders to write in.
+fn check_figures(world: &World, args: &PlanArgs) -> Result<()> {
     let n = world.paths().len();
     if !args.plot_cspace.is_empty() && !(2..=3).contains(&n) {
         return Err(BadInput(format!(
@@ -320,6 +321,24 @@ fn draw_plan(world: &World, plan: &Plan, args: &PlanArgs) -> Result<()> {
     if args.snapshots == 0 {
         return Err(BadInput("--snapshots must be at least 1".into()).into());
     }
+    for path in args.plot.iter().chain(&args.plot_cspace) {
+        if let Some(folder) = path.parent().filter(|p| !p.as_os_str().is_empty())
+            && !folder.is_dir()
+        {
+            return Err(BadInput(format!(
+                "{}: cannot write: there is no folder {}",
+                path.display(),
+                folder.display()
+            ))
+            .into());
+        }
+    }
+    Ok(())
+}
+
+/// The figures `camp plan --plot` and `--plot-cspace` ask for.
+fn draw_plan(world: &World, plan: &Plan, args: &PlanArgs) -> Result<()> {
+    let n = world.paths().len();
     let name = args.scenario.file_name().map_or_else(
         || args.scenario.display().to_string(),
         |f| f.to_string_lossy().into(),

@@ -2,7 +2,7 @@
 //! camp's.
 //!
 //! The report is built the way a reader would rebuild it: by running camp's own commands
-//! (child processes of this binary, two at a time) and reading their `--json` output, the
+//! (child processes of this binary, one per core at a time) and reading their `--json` output, the
 //! contract of DESIGN.md. Every number in the report names the command that produced it, so
 //! each can be rerun and checked alone.
 
@@ -364,10 +364,54 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
             },
         });
     }
+    for step in &steps {
+        for dep in step.after {
+            assert!(
+                steps.iter().any(|s| s.id == *dep),
+                "step {} waits for {dep}, which is not a step",
+                step.id
+            );
+        }
+    }
     Ok(steps)
 }
 
-/// Runs the steps, `jobs` at a time, each as soon as the steps it reads are done.
+/// Runs one step's command; a step that passes `--json` must print JSON.
+fn run_step(exe: &Path, step: &Step) -> Done {
+    let clock = Instant::now();
+    let seconds = || clock.elapsed().as_secs_f64();
+    match Command::new(exe).args(&step.args).output() {
+        Ok(out) if out.status.success() => {
+            let json = serde_json::from_slice(&out.stdout).ok();
+            let error = (json.is_none() && step.args.iter().any(|a| a == "--json"))
+                .then(|| "printed no JSON".to_string());
+            Done {
+                json,
+                seconds: seconds(),
+                error,
+            }
+        }
+        Ok(out) => Done {
+            json: None,
+            seconds: seconds(),
+            error: Some(
+                String::from_utf8_lossy(&out.stderr)
+                    .lines()
+                    .last()
+                    .unwrap_or("no message")
+                    .to_string(),
+            ),
+        },
+        Err(e) => Done {
+            json: None,
+            seconds: 0.0,
+            error: Some(format!("cannot run {}: {e}", exe.display())),
+        },
+    }
+}
+
+/// Runs the steps, `jobs` at a time, each as soon as the steps it reads are done; a step
+/// whose input failed is skipped, so no step reads a stale file.
 fn run_steps(steps: &[Step], jobs: usize, bar: &ProgressBar) -> Result<Vec<Done>> {
     let exe = std::env::current_exe().context("finding the camp binary")?;
     struct State {
@@ -408,29 +452,21 @@ fn run_steps(steps: &[Step], jobs: usize, bar: &ProgressBar) -> Result<Vec<Done>
                             s = wake.wait(s).expect("no worker panics while holding it");
                         }
                     };
-                    let clock = Instant::now();
-                    let done = match Command::new(&exe).args(&steps[k].args).output() {
-                        Ok(out) if out.status.success() => Done {
-                            json: serde_json::from_slice(&out.stdout).ok(),
-                            seconds: clock.elapsed().as_secs_f64(),
-                            error: None,
-                        },
-                        Ok(out) => Done {
-                            json: None,
-                            seconds: clock.elapsed().as_secs_f64(),
-                            error: Some(
-                                String::from_utf8_lossy(&out.stderr)
-                                    .lines()
-                                    .last()
-                                    .unwrap_or("no message")
-                                    .to_string(),
-                            ),
-                        },
-                        Err(e) => Done {
+                    let failed = {
+                        let s = state.lock().expect("no worker panics while holding it");
+                        steps[k].after.iter().find(|a| {
+                            index(a).is_some_and(|i| {
+                                s.done[i].as_ref().is_some_and(|d| d.error.is_some())
+                            })
+                        })
+                    };
+                    let done = match failed {
+                        Some(dep) => Done {
                             json: None,
                             seconds: 0.0,
-                            error: Some(format!("cannot run {}: {e}", exe.display())),
+                            error: Some(format!("skipped: `{dep}` failed")),
                         },
+                        None => run_step(&exe, &steps[k]),
                     };
                     let mut s = state.lock().expect("no worker panics while holding it");
                     s.running.retain(|id| *id != steps[k].id);
@@ -592,14 +628,25 @@ fn rows(r: &Results) -> Vec<Row> {
         Some(at / nominal)
     };
     let g = gain("capacity", "1A");
+    // How far the simulation of case 1A is from its analysis, at worst over the bounds.
+    let sim_gap = BOUNDS
+        .iter()
+        .map(|&b| {
+            let row = r.curve("capacity", "1A", b)?;
+            Some((row["simulated"].as_f64()? / row["analytic"].as_f64()? - 1.0).abs() * 100.0)
+        })
+        .try_fold(0.0_f64, |m, d| Some(m.max(d?)));
     push(
         3,
         "Fig 3.10: capacity gain at Delta_max = 4 lambda, only the distribution known (1A)",
         "about x2 (\"roughly doubles\")".into(),
         format!("x{}", fmt(g, 3)),
         g.map_or("?".into(), |g| format!("{:+.1} %", (g / 2.0 - 1.0) * 100.0)),
-        "The thesis reads the factor off its figure; camp's analysis is exact for independent \
-         samples and its simulation agrees within 0.1 %.",
+        &format!(
+            "The thesis reads the factor off its figure; camp's analysis is exact for \
+             independent samples, and its simulation is within {} % of it at every bound.",
+            fmt(sim_gap, 2)
+        ),
         "capacity",
     );
     let nominal2 = r
@@ -671,8 +718,9 @@ fn rows(r: &Results) -> Vec<Row> {
         "150 / 100 / 40 / 13".into(),
         list(&open, 0),
         differences(&open, &[150.0, 100.0, 40.0, 13.0], 0, " points"),
-        "Computed from (4.2) for the threshold policy with Pb = Q(sqrt(4 gamma)), the BER that \
-         matches the thesis' row (DESIGN.md); rounding explains the rest.",
+        "camp evaluates (4.2) exactly for the threshold policy with Pb = Q(sqrt(4 gamma)), \
+         the BER that matches the thesis' row (DESIGN.md); the point left at 6 dB (39.5 \
+         against 40) is not traced, as the thesis does not say how it computed the row.",
         "table_4_1",
     );
     let row_of = |a: f64| {
@@ -702,8 +750,9 @@ fn rows(r: &Results) -> Vec<Row> {
         "133 / 83 / 39 / 13".into(),
         list(&closed, 0),
         differences(&closed, &[133.0, 83.0, 39.0, 13.0], 0, " points"),
-        "At low SNR the throughput rests on rare good samples, so the channel estimator's noise \
-         and the run's randomness move the closed-loop gain by several points.",
+        "camp's closed-loop gains are lower at 0 dB by 7-15 points, more as the loop gets \
+         faster (docs/timed.md): there the throughput rests on rare good samples, and the \
+         thesis does not give its estimator's start-up or its run length.",
         "table_4_1",
     );
     push(
@@ -723,8 +772,9 @@ fn rows(r: &Results) -> Vec<Row> {
         "12".into(),
         fmt(bar_db, 2),
         bar_db.map_or("?".into(), |v| format!("{:+.2} dB", v - 12.0)),
-        "camp computes Omega_bar from the slope bound k_max of the loop's nonlinearity; the \
-         thesis rounds it.",
+        "camp computes Omega_bar from the slope bound k_max of the loop's nonlinearity for \
+         Table 4.1's parameters (docs/timed.md); the thesis gives 12 dB without its \
+         computation, so the 0.5 dB gap is not traced. The stability conclusion is the same.",
         "table_4_1",
     );
     let stable = r.json("table_4_1").and_then(|t| {
@@ -806,8 +856,9 @@ fn rows(r: &Results) -> Vec<Row> {
         "about 50".into(),
         format!("{} ({} matrices kept)", fmt(stopped, 0), fmt(kept, 0)),
         stopped.map_or("?".into(), |s| format!("{:+.0} iterations", s - 50.0)),
-        "The thesis reads it off a plot; where N_k settles depends on the pruning test's \
-         tolerance, which it does not give.",
+        "Both read the plateau off the count: camp's N_k first reaches 90 % of its maximum \
+         near k = 48 and then wanders, as the thesis describes; the wandering is not the \
+         pruning tolerance's (1e-6 to 1e-12 keep the same sets, docs/hybrid.md).",
         "relaxed_dp",
     );
     let period = r.num("limit_cycle", "/period_s");
@@ -818,9 +869,10 @@ fn rows(r: &Results) -> Vec<Row> {
         "5.6".into(),
         fmt(period, 1),
         period.map_or("?".into(), |p| format!("{:+.1} s", p - 5.6)),
-        "The rates fix the duty, not the period: across camp's healthy controller tables it \
-         spans 1.7-4.0 s, and three details the thesis leaves open (the -v_ref term, the \
-         buffer guard, the gain in (5.4)) differ (docs/hybrid.md).",
+        "The rates fix the duty, not the period: across camp's healthy controller tables \
+         (lookahead rule, the one shipped) it spans 1.9-3.8 s, and three details the thesis \
+         leaves open (the -v_ref term, the buffer guard, the gain in (5.4)) differ \
+         (docs/hybrid.md).",
         "limit_cycle",
     );
     push(
@@ -1041,9 +1093,16 @@ const CHAPTERS: [(u8, &str); 4] = [
     (6, "Chapter 6: line-of-sight connectivity"),
 ];
 
+/// The step's command, with the output folder written `OUT`.
 fn command_line(step: &Step, out: &Path) -> String {
-    let out = out.display().to_string();
-    let args: Vec<String> = step.args.iter().map(|a| a.replace(&out, "OUT")).collect();
+    let args: Vec<String> = step
+        .args
+        .iter()
+        .map(|a| match Path::new(a).strip_prefix(out) {
+            Ok(rest) => format!("OUT/{}", rest.display()),
+            Err(_) => a.clone(),
+        })
+        .collect();
     format!("camp {}", args.join(" "))
 }
 

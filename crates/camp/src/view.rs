@@ -5,8 +5,10 @@
 //! The geometry is decided here, by `camp-coord`'s exact predicates, and handed to the page as
 //! data: robots move in straight lines at constant speed between frames (the frames include
 //! every waypoint and every path vertex a robot passes, so the page's linear interpolation is
-//! exact), and each link carries the times at which it opens or closes, found by bisection to
-//! 1e-12 of a frame. The page only looks things up; it computes no geometry of its own.
+//! exact), and each link carries the times at which it opens or closes, found by sampling and
+//! bisection to 1e-12 of a frame. A link that closes and opens again between two samples (a
+//! line of sight grazing a corner for less than a thousandth of the scene's size of motion) is
+//! not shown. The page only looks things up; it computes no geometry of its own.
 
 use std::path::PathBuf;
 
@@ -101,8 +103,12 @@ pub struct CSpace {
 impl Movie {
     /// The page: the template with this movie inlined as JSON.
     pub fn html(&self) -> Result<String> {
-        // `</` inside a script element would end it; JSON allows `<\/` for it.
-        let json = serde_json::to_string(self)?.replace("</", "<\\/");
+        // No `<` may reach the script element (`</script>`, `<!--` change how it parses):
+        // JSON strings may spell it, and `>` and `&`, as \u escapes.
+        let json = serde_json::to_string(self)?
+            .replace('<', "\\u003c")
+            .replace('>', "\\u003e")
+            .replace('&', "\\u0026");
         Ok(TEMPLATE.replacen(SLOT, &json, 1))
     }
 }
@@ -142,7 +148,8 @@ pub fn configuration_at(waypoints: &[Vec<f64>], waypoint_times: &[f64], t: f64) 
 }
 
 /// Each pair's line of sight along frames of straight moves: sampled so that no robot moves
-/// more than `step` m between samples, and every change located by bisection.
+/// more than `step` m between samples, and each change between two samples located by
+/// bisection.
 pub fn link_tracks(
     times: &[f64],
     positions: &[Vec<Point>],
@@ -304,6 +311,12 @@ pub fn run(args: &ViewArgs) -> Result<()> {
         ),
     };
     let notion = args.connectivity.map_or(notion, Connectivity::from);
+    if args.grid.is_some() && !(2..=3).contains(&n) {
+        return Err(BadInput(format!(
+            "--grid sets the configuration-space view of 2 or 3 robots; this scenario has {n}"
+        ))
+        .into());
+    }
     let grid = match (args.grid, n) {
         (Some(g), 2 | 3) if !(2..=if n == 2 { 1000 } else { 100 }).contains(&g) => {
             return Err(BadInput(format!(
@@ -429,7 +442,7 @@ mod tests {
             Some((Connectivity::General, 4)),
         );
         let movie = Movie {
-            title: "</script><b>".into(),
+            title: "<!--<script></script><b>&amp;".into(),
             subtitle: String::new(),
             paths: vec![],
             obstacles: vec![],
@@ -441,9 +454,18 @@ mod tests {
         let html = movie.html().expect("serialisable");
         assert!(!html.contains(SLOT));
         assert_eq!(TEMPLATE.matches(SLOT).count(), 1);
-        assert_eq!(
-            html.matches("</script>").count(),
-            TEMPLATE.matches("</script>").count()
-        );
+        for tag in ["</script>", "<script", "<!--", "<b>"] {
+            assert_eq!(
+                html.matches(tag).count(),
+                TEMPLATE.matches(tag).count(),
+                "{tag}"
+            );
+        }
+        // The data still reads back as the movie's JSON.
+        let open = "type=\"application/json\">";
+        let start = html.find(open).expect("the data element") + open.len();
+        let end = start + html[start..].find("</script>").expect("its end");
+        let back: serde_json::Value = serde_json::from_str(&html[start..end]).expect("JSON");
+        assert_eq!(back["title"], "<!--<script></script><b>&amp;");
     }
 }

@@ -570,9 +570,15 @@ fn plans_are_drawn_as_snapshots_and_in_configuration_space() {
     assert_eq!(switches.count(), 4);
     assert_bad_input(
         dir.path(),
-        &[(
-            &["plan", path_str(&fig14), "--plot-cspace", "c.svg"],
-            "--plot-cspace draws 2 or 3 robots; this scenario has 4",
-        )],
+        &[
+            (
+                &["plan", path_str(&fig14), "--plot-cspace", "c.svg"],
+                "--plot-cspace draws 2 or 3 robots; this scenario has 4",
+            ),
+            (
+                &["plan", path_str(&fig4), "--plot", "no/such/folder/x.svg"],
+                "no/such/folder/x.svg: cannot write: there is no folder no/such/folder",
+            ),
+        ],
     );
 }

@@ -120,6 +120,8 @@ struct Seen {
     flips: usize,
     /// Whether the page ever said the group is disconnected.
     disconnected: bool,
+    /// Link changes in the page's data checked on both sides.
+    located: usize,
 }
 
 /// Drives the page of `world` and `waypoints` through `probes` and checks what it draws
@@ -168,6 +170,7 @@ fn check_page(browser: &mut Browser, world: &World, waypoints: Vec<Vec<f64>>, pa
     let mut seen = Seen {
         flips: 0,
         disconnected: shown.iter().any(|s| !s.connected),
+        located: 0,
     };
     for [a, b] in changes {
         let (before, after) = (show(browser, a), show(browser, b));
@@ -175,6 +178,27 @@ fn check_page(browser: &mut Browser, world: &World, waypoints: Vec<Vec<f64>>, pa
         expect(&after, b);
         seen.flips += usize::from(before.open != after.open);
         seen.disconnected |= !before.connected || !after.connected;
+    }
+    // The page's own change times, found by bisection: the library agrees that the link
+    // changes within a microsecond of each, and the page shows both sides.
+    let located = browser.eval(
+        "JSON.parse(document.getElementById('movie').textContent).links
+            .flatMap(l => l.changes.slice(1).map(c => [l.robots[0], l.robots[1], c[0]]))
+            .slice(0, 8)",
+    );
+    for change in located.as_array().expect("a list") {
+        let (i, j) = (
+            change[0].as_u64().expect("i") as usize,
+            change[1].as_u64().expect("j") as usize,
+        );
+        let t = change[2].as_f64().expect("a time");
+        let (a, b) = ((t - 1e-6).max(0.0), (t + 1e-6).min(end));
+        let at = |t: f64| world.links(&configuration(&waypoints, &times, t)).has(i, j);
+        assert_ne!(at(a), at(b), "link {i}-{j} does not change at {t}");
+        let (before, after) = (show(browser, a), show(browser, b));
+        expect(&before, a);
+        expect(&after, b);
+        seen.located += 1;
     }
     assert!(browser.errors().is_empty(), "{:?}", browser.errors());
     let page_url = format!("file://{}", page.display());
@@ -235,6 +259,10 @@ fn the_viewer_animates_plans_of_both_planners_in_chromium() {
         let robots = world.paths().len();
         if robots > 2 {
             assert!(seen.flips > 0, "{name}: no link changed state on the page");
+            assert!(
+                seen.located > 0,
+                "{name}: the page's data has no link changes"
+            );
         }
         // Plans keep the group connected; the unplanned motion of Fig 6.4 does not.
         assert_eq!(seen.disconnected, flags.is_none(), "{name}");

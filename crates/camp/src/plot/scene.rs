@@ -60,7 +60,8 @@ fn bounds(world: &World) -> (f64, f64, f64, f64) {
     (x0 - pad, x1 + pad, y0 - pad, y1 + pad)
 }
 
-/// Writes `shots` in a grid of `columns`, each panel at the world's aspect ratio.
+/// Writes `shots` in a grid of `columns`, each panel near the world's aspect ratio (within
+/// limits, so that long corridors stay readable).
 pub fn snapshots(
     path: &Path,
     title: &str,

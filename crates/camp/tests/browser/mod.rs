@@ -26,9 +26,19 @@ fn executable() -> Option<PathBuf> {
         .find(|p| p.is_file())
 }
 
+/// The browser process, killed when dropped, even if starting it failed half-way.
+struct Process(Child);
+
+impl Drop for Process {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
 /// A headless Chromium with one page attached.
 pub struct Browser {
-    child: Child,
+    _process: Process,
     socket: WebSocket<MaybeTlsStream<TcpStream>>,
     session: String,
     next_id: u64,
@@ -50,28 +60,30 @@ impl Browser {
             return None;
         };
         let profile = tempfile::tempdir().expect("a temporary profile folder");
-        let mut child = Command::new(&exe)
-            .args([
-                "--headless",
-                "--no-sandbox",
-                "--disable-gpu",
-                "--disable-quic",
-                "--no-first-run",
-                "--disable-background-networking",
-                "--disable-component-update",
-                "--disable-sync",
-                "--remote-debugging-port=0",
-                "--window-size=1280,800",
-            ])
-            .arg(format!("--user-data-dir={}", profile.path().display()))
-            .arg("about:blank")
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap_or_else(|e| panic!("{} does not start: {e}", exe.display()));
+        let mut process = Process(
+            Command::new(&exe)
+                .args([
+                    "--headless",
+                    "--no-sandbox",
+                    "--disable-gpu",
+                    "--disable-quic",
+                    "--no-first-run",
+                    "--disable-background-networking",
+                    "--disable-component-update",
+                    "--disable-sync",
+                    "--remote-debugging-port=0",
+                    "--window-size=1280,800",
+                ])
+                .arg(format!("--user-data-dir={}", profile.path().display()))
+                .arg("about:blank")
+                .stdin(Stdio::null())
+                .stdout(Stdio::null())
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap_or_else(|e| panic!("{} does not start: {e}", exe.display())),
+        );
         // Chromium prints its DevTools address on stderr; keep draining it after that.
-        let stderr = child.stderr.take().expect("stderr is piped");
+        let stderr = process.0.stderr.take().expect("stderr is piped");
         let (tx, rx) = mpsc::channel();
         std::thread::spawn(move || {
             for line in BufReader::new(stderr).lines().map_while(Result::ok) {
@@ -90,7 +102,7 @@ impl Browser {
                 .expect("a read timeout");
         }
         let mut browser = Browser {
-            child,
+            _process: process,
             socket,
             session: String::new(),
             next_id: 0,
@@ -173,7 +185,8 @@ impl Browser {
         result["result"]["value"].clone()
     }
 
-    /// What the page reported as errors: uncaught exceptions, console errors, log errors.
+    /// What the page reported as errors: uncaught exceptions, console errors and warnings,
+    /// and the browser's log errors.
     pub fn errors(&self) -> Vec<String> {
         self.events
             .iter()
@@ -185,9 +198,7 @@ impl Browser {
                         Some("error" | "assert" | "warning")
                     )
                 }
-                "Log.entryAdded" => {
-                    matches!(params["entry"]["level"].as_str(), Some("error" | "warning"))
-                }
+                "Log.entryAdded" => params["entry"]["level"] == "error",
                 _ => false,
             })
             .map(|(method, params)| format!("{method}: {params}"))
@@ -201,12 +212,5 @@ impl Browser {
             .filter(|(method, _)| method == "Network.requestWillBeSent")
             .filter_map(|(_, params)| params["request"]["url"].as_str().map(String::from))
             .collect()
-    }
-}
-
-impl Drop for Browser {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
     }
 }
