@@ -104,8 +104,7 @@ where
     DB::ErrorType: 'static,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
-    root.fill(&WHITE).map_err(err)?;
-    let root = root.titled(title, (FONT, 22)).map_err(err)?;
+    let root = titled(root, title, 22)?;
     let x_range = range(
         panels
             .iter()
@@ -138,20 +137,44 @@ where
                 });
             }
         }
-        chart
-            .configure_series_labels()
-            .label_font((FONT, 14))
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
+        legend(&mut chart)?;
     }
     root.present().map_err(err)?;
     Ok(())
 }
 
+/// `root` filled white under a title of `size` points.
+pub(super) fn titled<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    size: u32,
+) -> Result<DrawingArea<DB, Shift>>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
+    root.fill(&WHITE).map_err(err)?;
+    root.titled(title, (FONT, size)).map_err(err)
+}
+
+/// The legend of `chart`'s labelled series, in the house style.
+pub(super) fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .configure_series_labels()
+        .label_font((FONT, 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| anyhow!("{e:?}"))
+}
+
 /// A chart on `area` with the house style: labelled axes with tidy ticks.
-fn axes<'a, DB: DrawingBackend>(
+pub(super) fn axes<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     xs: std::ops::Range<f64>,
     ys: std::ops::Range<f64>,
@@ -229,9 +252,8 @@ where
     DB::ErrorType: 'static,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
-    root.fill(&WHITE).map_err(err)?;
     let title = format!("{title} (colour: {})", map.value_label);
-    let root = root.titled(&title, (FONT, 20)).map_err(err)?;
+    let root = titled(root, &title, 20)?;
     let xs = range(map.cells.iter().flat_map(|c| [c.0, c.1]));
     let ys = range(map.cells.iter().flat_map(|c| [c.2, c.3]));
     let extreme = map
@@ -285,8 +307,7 @@ where
     DB::ErrorType: 'static,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
-    root.fill(&WHITE).map_err(err)?;
-    let root = root.titled(title, (FONT, 20)).map_err(err)?;
+    let root = titled(root, title, 20)?;
     let xs = range(lines.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
     let ys = range(
         lines
@@ -349,8 +370,7 @@ where
     DB::ErrorType: 'static,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
-    root.fill(&WHITE).map_err(err)?;
-    let root = root.titled(title, (FONT, 20)).map_err(err)?;
+    let root = titled(root, title, 20)?;
     let top = values.iter().copied().fold(0.0, f64::max).max(1e-9);
     let width = top / bins as f64;
     let mut counts = vec![0usize; bins];

@@ -10,7 +10,7 @@ use camp_coord::world::World;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{FONT, PALETTE, register_font};
+use super::{FONT, PALETTE, axes, legend, register_font, titled};
 
 /// How a line of sight is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -93,8 +93,7 @@ where
     DB::ErrorType: 'static,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
-    root.fill(&WHITE).map_err(err)?;
-    let root = root.titled(title, (FONT, 22)).map_err(err)?;
+    let root = titled(root, title, 22)?;
     let (x0, x1, y0, y1) = bounds(world);
     for (shot, area) in shots.iter().zip(root.split_evenly(grid)) {
         let mut chart = ChartBuilder::on(&area)
@@ -181,24 +180,15 @@ where
     DB::ErrorType: 'static,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
-    root.fill(&WHITE).map_err(err)?;
-    let root = root.titled(title, (FONT, 20)).map_err(err)?;
+    let root = titled(root, title, 20)?;
     let (l0, l1, g) = (f.lengths[0], f.lengths[1], f.grid);
-    let mut chart = ChartBuilder::on(&root)
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..l0, 0.0..l1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .light_line_style(TRANSPARENT)
-        .x_desc("robot 0 along its path (m)")
-        .y_desc("robot 1 along its path (m)")
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 16))
-        .draw()
-        .map_err(err)?;
+    let mut chart = axes(
+        &root,
+        0.0..l0,
+        0.0..l1,
+        "robot 0 along its path (m)",
+        "robot 1 along its path (m)",
+    )?;
     let (w0, w1) = (l0 / g as f64, l1 / g as f64);
     chart
         .draw_series((0..g * g).filter(|&c| f.blocked[c]).map(|c| {
@@ -219,13 +209,7 @@ where
         .map_err(err)?
         .label("plan")
         .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], PALETTE[0].stroke_width(3)));
-    chart
-        .configure_series_labels()
-        .label_font((FONT, 14))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart)?;
     root.present().map_err(err)?;
     Ok(())
 }
@@ -239,8 +223,7 @@ where
     DB::ErrorType: 'static,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
-    root.fill(&WHITE).map_err(err)?;
-    let root = root.titled(title, (FONT, 20)).map_err(err)?;
+    let root = titled(root, title, 20)?;
     let (l, g) = (f.lengths, f.grid);
     let mut chart = ChartBuilder::on(&root)
         .margin(20)
@@ -295,13 +278,7 @@ where
         .map_err(err)?
         .label("plan")
         .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], PALETTE[0].stroke_width(3)));
-    chart
-        .configure_series_labels()
-        .label_font((FONT, 14))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart)?;
     root.present().map_err(err)?;
     Ok(())
 }
