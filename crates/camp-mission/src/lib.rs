@@ -3,7 +3,11 @@
 //! trajectories that keep the team connected, and the motion-control layer ([`camp_motion`])
 //! tracks them while the robot that talks to the base station exploits multipath fading.
 //!
-//! This crate is being built; the office-patrol mission of Fig. 1.5 will live here.
+//! This crate is being built; the office-patrol mission of Fig. 1.5 will live here. What is
+//! here: [`robot`], the differential-drive robot driven through its offset point (L255-276)
+//! and the tracker that makes it follow a reference.
+
+pub mod robot;
 
 pub use camp_coord as coord;
 pub use camp_motion as motion;
