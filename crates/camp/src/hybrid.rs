@@ -14,7 +14,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use crate::plot::{Heatmap, PALETTE, Panel, Series, Style, heatmap, plane, stacked};
+use crate::plot::{Heatmap, INK, PALETTE, Panel, Series, Style, heatmap, plane, stacked};
 use crate::{BadInput, csv_of, emit, print_json, write_output};
 
 /// Commands of chapter 5.
@@ -305,8 +305,10 @@ fn solve(args: &SolveArgs) -> Result<()> {
     if let Some(path) = &args.csv {
         write_output(Some(path), &csv_of(&rows)?)?;
     }
+    // Fig 5.2's parameters, where the thesis reports N_k levelling off near k = 50.
+    let thesis = args.solver.alpha == 2.0 && args.model.eta == 0.9;
     for path in &args.plot {
-        plot_sizes(path, &rows)?;
+        plot_sizes(path, &rows, (args.solver.alpha, args.model.eta), thesis)?;
     }
     let out = SolveOut {
         iterations: args.solver.iterations,
@@ -350,7 +352,7 @@ fn solve(args: &SolveArgs) -> Result<()> {
     ))
 }
 
-fn plot_sizes(path: &Path, rows: &[SizeRow]) -> Result<()> {
+fn plot_sizes(path: &Path, rows: &[SizeRow], (alpha, eta): (f64, f64), thesis: bool) -> Result<()> {
     let n: Vec<(f64, f64)> = rows
         .iter()
         .map(|r| (r.iteration as f64, (r.candidates as f64).log10()))
@@ -359,26 +361,36 @@ fn plot_sizes(path: &Path, rows: &[SizeRow]) -> Result<()> {
         .iter()
         .map(|r| (r.iteration as f64, r.log10_full_enumeration))
         .collect();
+    let top = n.iter().map(|p| p.1).fold(0.0, f64::max);
+    let mut series = vec![
+        Series {
+            label: "N_k (kept)".into(),
+            points: n,
+            color: PALETTE[0],
+            style: Style::Line,
+        },
+        Series {
+            label: "M_k = 2^k (all switching sequences)".into(),
+            points: m,
+            color: PALETTE[2],
+            style: Style::Dashed,
+        },
+    ];
+    if thesis {
+        series.push(Series {
+            label: "thesis: N_k stops growing near k = 50".into(),
+            points: vec![(50.0, 0.0), (50.0, top)],
+            color: INK,
+            style: Style::Dashed,
+        });
+    }
     stacked(
         path,
-        "Fig 5.2: matrices kept by relaxed DP (alpha = 2, eta = 0.9)",
+        &format!("Fig 5.2: matrices kept by relaxed DP (alpha = {alpha}, eta = {eta})"),
         "iteration k",
         &[Panel {
             y_label: "log10 of the count".into(),
-            series: vec![
-                Series {
-                    label: "N_k (kept)".into(),
-                    points: n,
-                    color: PALETTE[0],
-                    style: Style::Line,
-                },
-                Series {
-                    label: "M_k = 2^k (all switching sequences)".into(),
-                    points: m,
-                    color: PALETTE[2],
-                    style: Style::Dashed,
-                },
-            ],
+            series,
         }],
     )
 }
