@@ -1,0 +1,272 @@
+//! The office of Fig 1.5 as a mission file (TOML): the robots' paths among the walls, which
+//! block lines of sight, the base station outside, and the radio map of the link to it.
+//!
+//! A mission file is a scenario file of `camp-coord` (the same `robots[i].path` and
+//! `obstacles[i].polygon`, checked by the same code, so errors read the same) with what the
+//! mission adds: the base station, the radio, each robot's top speed, and which robot talks to
+//! the base station.
+
+use camp_coord::geometry::Point;
+use camp_coord::scenario::{Obstacle, Robot, Scenario, ScenarioError};
+use camp_coord::world::World;
+use camp_radio::RadioError;
+use camp_radio::field::{Composite, PlaneWaves, Shadowing};
+use camp_radio::link::{LinkBudget, Transceiver};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Deserialize;
+
+/// Why a mission file cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum MissionError {
+    /// Not TOML of the right shape.
+    #[error("{0}")]
+    Syntax(String),
+    /// The paths and walls are not a scenario camp can plan.
+    #[error("{0}")]
+    Scenario(#[from] ScenarioError),
+    /// A field holds a value outside its range.
+    #[error("{field} must be {expected}, got {value}")]
+    Value {
+        /// The field, as written in the file.
+        field: String,
+        /// What it must be.
+        expected: &'static str,
+        /// What it is.
+        value: f64,
+    },
+    /// Not exactly one robot talks to the base station.
+    #[error("exactly one robot must have base_link = true, but {0} do")]
+    BaseLinks(usize),
+    /// The radio parameters do not make a link.
+    #[error("radio: {0}")]
+    Radio(#[from] RadioError),
+}
+
+/// A mission file as written.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MissionFile {
+    /// What it shows.
+    #[serde(default)]
+    pub name: String,
+    /// Where the base station stands, m.
+    pub base_station: Point,
+    /// The radio link to it.
+    #[serde(default)]
+    pub radio: RadioFile,
+    /// The robots.
+    pub robots: Vec<MissionRobot>,
+    /// The walls: their interiors block sight.
+    #[serde(default)]
+    pub obstacles: Vec<Obstacle>,
+}
+
+/// One robot of a mission file.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MissionRobot {
+    /// Its path, polyline vertices in m: the route through the rooms it patrols.
+    pub path: Vec<Point>,
+    /// Whether it carries the link to the base station (exactly one robot does).
+    #[serde(default)]
+    pub base_link: bool,
+    /// Its top speed along the path, m/s.
+    #[serde(default = "default_speed")]
+    pub speed_m_per_s: f64,
+}
+
+fn default_speed() -> f64 {
+    0.3
+}
+
+/// The radio of the base-station link: a Tmote Sky (CC2420) at 2.4 GHz, log-distance path loss,
+/// lognormal shadowing and Rayleigh fading from plane waves in the plane.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RadioFile {
+    /// Path-loss exponent n.
+    pub path_loss_exponent: f64,
+    /// Spread of the shadowing, dB.
+    pub shadowing_db: f64,
+    /// Distance over which the shadowing decorrelates (to 1/e), m.
+    pub shadowing_decorrelation_m: f64,
+    /// Plane waves summed for the fading.
+    pub waves: usize,
+    /// The seed the shadowing and fading are drawn from.
+    pub seed: u64,
+}
+
+impl Default for RadioFile {
+    fn default() -> Self {
+        RadioFile {
+            path_loss_exponent: 3.0,
+            shadowing_db: 4.0,
+            shadowing_decorrelation_m: 5.0,
+            waves: 100,
+            seed: 1,
+        }
+    }
+}
+
+/// A checked mission: the world the coordination layer plans in, and what the motion layer
+/// of the base-station robot needs.
+#[derive(Debug, Clone)]
+pub struct Office {
+    /// What it shows.
+    pub name: String,
+    /// The robots' paths and the walls.
+    pub world: World,
+    /// Where the base station stands, m.
+    pub base_station: Point,
+    /// The robot that talks to it.
+    pub base_robot: usize,
+    /// Each robot's top speed, m/s.
+    pub speeds: Vec<f64>,
+    /// The radio link.
+    pub radio: RadioFile,
+}
+
+/// The radio map of the link to the base station, SNR at every point of the plane.
+pub type RadioMap = Composite<[f64; 2], PlaneWaves>;
+
+impl MissionFile {
+    /// Reads a mission file (TOML).
+    pub fn parse(text: &str) -> Result<MissionFile, MissionError> {
+        toml::from_str(text).map_err(|e| MissionError::Syntax(e.to_string()))
+    }
+
+    /// The checked mission.
+    pub fn office(&self) -> Result<Office, MissionError> {
+        let scenario = Scenario {
+            name: self.name.clone(),
+            robots: self
+                .robots
+                .iter()
+                .map(|r| Robot {
+                    path: r.path.clone(),
+                })
+                .collect(),
+            obstacles: self.obstacles.clone(),
+        };
+        let world = scenario.world()?;
+        let finite = |field: String, value: f64, ok: bool, expected| {
+            if value.is_finite() && ok {
+                Ok(())
+            } else {
+                Err(MissionError::Value {
+                    field,
+                    expected,
+                    value,
+                })
+            }
+        };
+        for (i, r) in self.robots.iter().enumerate() {
+            let v = r.speed_m_per_s;
+            finite(
+                format!("robots[{i}].speed_m_per_s"),
+                v,
+                v > 0.0,
+                "a positive speed",
+            )?;
+        }
+        for (d, value) in self.base_station.iter().enumerate() {
+            finite(
+                format!("base_station[{d}]"),
+                *value,
+                true,
+                "a finite coordinate",
+            )?;
+        }
+        let links: Vec<usize> = (0..self.robots.len())
+            .filter(|&i| self.robots[i].base_link)
+            .collect();
+        let [base_robot] = links[..] else {
+            return Err(MissionError::BaseLinks(links.len()));
+        };
+        let office = Office {
+            name: self.name.clone(),
+            world,
+            base_station: self.base_station,
+            base_robot,
+            speeds: self.robots.iter().map(|r| r.speed_m_per_s).collect(),
+            radio: self.radio.clone(),
+        };
+        office.radio_map()?;
+        Ok(office)
+    }
+}
+
+impl Office {
+    /// The radio map drawn from the radio's seed: the same file always gives the same map.
+    pub fn radio_map(&self) -> Result<RadioMap, MissionError> {
+        let r = &self.radio;
+        let radio = Transceiver::TMOTE_SKY;
+        let budget = LinkBudget::new(&radio, r.path_loss_exponent)?;
+        let mut rng = ChaCha8Rng::seed_from_u64(r.seed);
+        let shadowing = Shadowing::draw(r.shadowing_db, r.shadowing_decorrelation_m, &mut rng)?;
+        let fading = PlaneWaves::draw(1.0, radio.wavelength(), r.waves, &mut rng)?;
+        Ok(Composite::new(budget, self.base_station, shadowing, fading))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use camp_radio::field::Field;
+
+    const OFFICE: &str = include_str!("../../../scenarios/office.toml");
+
+    #[test]
+    fn the_shipped_office_is_a_mission_with_one_base_link() {
+        let office = MissionFile::parse(OFFICE)
+            .expect("TOML")
+            .office()
+            .expect("a valid mission");
+        assert_eq!(office.world.paths().len(), 3);
+        assert_eq!(office.base_robot, 0);
+        // The link weakens with distance: the local mean SNR falls by 10 n log10(d2/d1) dB
+        // plus the shadowing difference.
+        let map = office.radio_map().expect("a map");
+        let near = map.mean_snr_db([office.base_station[0] + 2.0, office.base_station[1]]);
+        let far = map.mean_snr_db([office.base_station[0] + 20.0, office.base_station[1]]);
+        assert!(near > far, "{near} dB near, {far} dB far");
+        let p = office.world.paths()[0].at(1.0);
+        assert!(map.snr(p) > 0.0 && map.snr(p).is_finite());
+        // The same seed, the same map.
+        let again = office.radio_map().expect("a map");
+        assert_eq!(map.snr(p), again.snr(p));
+    }
+
+    #[test]
+    fn bad_missions_are_refused_naming_the_field() {
+        let cases = [
+            (
+                OFFICE.replacen("base_link = true", "base_link = false", 1),
+                "exactly one robot must have base_link = true, but 0 do",
+            ),
+            (
+                OFFICE.replacen("speed_m_per_s = 0.3", "speed_m_per_s = -1.0", 1),
+                "robots[0].speed_m_per_s must be a positive speed, got -1",
+            ),
+            (
+                OFFICE.replacen("shadowing_db = 4.0", "shadowing_db = -4.0", 1),
+                "radio: ",
+            ),
+            (
+                OFFICE.replacen("[radio]", "[radio]\nwaves = 0", 1),
+                "radio: ",
+            ),
+            (
+                OFFICE.replacen("base_station = ", "base_statoin = ", 1),
+                "unknown field `base_statoin`",
+            ),
+        ];
+        for (text, message) in cases {
+            let error = MissionFile::parse(&text)
+                .and_then(|m| m.office())
+                .expect_err("refused");
+            assert!(error.to_string().contains(message), "{error}");
+        }
+    }
+}
