@@ -171,6 +171,29 @@ pub fn timed(world: &World, waypoints: &[Vec<f64>], speeds: &[f64]) -> (Vec<f64>
     (times, trajectories)
 }
 
+/// Where a timed plan is at time `t`, and how fast each robot moves along its path then:
+/// the straight move between the waypoints around `t`, reached at `times` (as [`timed`]
+/// returns them). Before the start it is at the start, after the end at the goal, standing.
+pub fn state_at(waypoints: &[Vec<f64>], times: &[f64], t: f64) -> (Vec<f64>, Vec<f64>) {
+    let n = waypoints[0].len();
+    if waypoints.len() < 2 || t >= times[times.len() - 1] {
+        return (waypoints[waypoints.len() - 1].clone(), vec![0.0; n]);
+    }
+    if t <= times[0] {
+        return (waypoints[0].clone(), vec![0.0; n]);
+    }
+    let k = times
+        .partition_point(|&w| w <= t)
+        .clamp(1, waypoints.len() - 1);
+    let (t0, t1) = (times[k - 1], times[k]);
+    let g = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
+    let (a, b) = (&waypoints[k - 1], &waypoints[k]);
+    (
+        a.iter().zip(b).map(|(a, b)| a + g * (b - a)).collect(),
+        a.iter().zip(b).map(|(a, b)| (b - a) / (t1 - t0)).collect(),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -190,6 +213,34 @@ mod tests {
         assert!((robots[1].samples[0].speed_m_per_s - 2.0 / 7.0).abs() < 1e-15);
         assert_eq!(robots[1].samples[1].speed_m_per_s, 2.0);
         assert_eq!(robots[1].samples.last().unwrap().x_m, 10.0);
+    }
+
+    #[test]
+    fn timed_plans_give_positions_and_speeds_between_waypoints() {
+        let plan = vec![vec![0.0, 0.0], vec![2.0, 1.0], vec![2.0, 3.0]];
+        let times = [0.0, 2.0, 4.0];
+        assert_eq!(
+            state_at(&plan, &times, 1.0),
+            (vec![1.0, 0.5], vec![1.0, 0.5])
+        );
+        assert_eq!(
+            state_at(&plan, &times, 3.0),
+            (vec![2.0, 2.0], vec![0.0, 1.0])
+        );
+        assert_eq!(
+            state_at(&plan, &times, 9.0),
+            (vec![2.0, 3.0], vec![0.0, 0.0])
+        );
+        assert_eq!(
+            state_at(&plan, &times, -1.0),
+            (vec![0.0, 0.0], vec![0.0, 0.0])
+        );
+        // A waypoint reached twice at once (a zero-length move) is passed over.
+        let stutter = vec![vec![0.0], vec![1.0], vec![1.0], vec![3.0]];
+        assert_eq!(
+            state_at(&stutter, &[0.0, 1.0, 1.0, 2.0], 1.5),
+            (vec![2.0], vec![2.0])
+        );
     }
 
     #[test]

@@ -4,10 +4,13 @@
 //! tracks them while the robot that talks to the base station exploits multipath fading.
 //!
 //! This crate is being built; the office-patrol mission of Fig. 1.5 will live here. What is
-//! here: [`office`], the mission file (a scenario with a base station, a radio and speeds) and
+//! here: [`layers`], the three layers as traits (mission planner, coordinator, motion
+//! controller) with the file's routes, the RRT coordinator and a reference follower;
+//! [`office`], the mission file (a scenario with a base station, a radio and speeds) and
 //! its radio map; [`robot`], the differential-drive robot driven through its offset point
 //! (L255-276) and the tracker that makes it follow a reference.
 
+pub mod layers;
 pub mod office;
 pub mod robot;
 

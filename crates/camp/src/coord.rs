@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use camp_coord::cells;
 use camp_coord::connectivity::Connectivity;
 use camp_coord::outage::ExactDetector;
-use camp_coord::plan::{Method, Plan, PlanStats, PlanStatus, timed};
+use camp_coord::plan::{Method, Plan, PlanStats, PlanStatus, state_at, timed};
 use camp_coord::rrt::{self, Outcome, Settings, Status, Variant};
 use camp_coord::scenario::{Corridors, Format, Scenario};
 use camp_coord::verify::{PlanError, Verifier};
@@ -408,7 +408,7 @@ fn timed_snapshots(world: &World, waypoints: &[Vec<f64>], count: usize) -> Vec<S
             } else {
                 end * k as f64 / (count - 1) as f64
             };
-            let x = crate::view::configuration_at(waypoints, &waypoint_times, t);
+            let x = state_at(waypoints, &waypoint_times, t).0;
             Snapshot {
                 caption: format!("t = {t:.1} s"),
                 robots: world.positions(&x),

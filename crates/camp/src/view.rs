@@ -15,7 +15,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use camp_coord::connectivity::{Connectivity, Links};
 use camp_coord::geometry::{Point, Polygon};
-use camp_coord::plan::{Method, timed};
+use camp_coord::plan::{Method, state_at, timed};
 use camp_coord::verify::check_shape;
 use camp_coord::world::World;
 use clap::Args;
@@ -126,27 +126,6 @@ pub fn frames(world: &World, waypoints: &[Vec<f64>], speeds: &[f64]) -> (Vec<f64
     (times, waypoint_times)
 }
 
-/// The configuration at time `t` on the plan's curve, given when each waypoint is reached.
-pub fn configuration_at(waypoints: &[Vec<f64>], waypoint_times: &[f64], t: f64) -> Vec<f64> {
-    if waypoints.len() < 2 {
-        return waypoints[0].clone();
-    }
-    let k = waypoint_times
-        .partition_point(|&w| w <= t)
-        .clamp(1, waypoints.len() - 1);
-    let (t0, t1) = (waypoint_times[k - 1], waypoint_times[k]);
-    let g = if t1 > t0 {
-        ((t - t0) / (t1 - t0)).clamp(0.0, 1.0)
-    } else {
-        1.0
-    };
-    waypoints[k - 1]
-        .iter()
-        .zip(&waypoints[k])
-        .map(|(a, b)| a + g * (b - a))
-        .collect()
-}
-
 /// Each pair's line of sight along frames of straight moves: sampled so that no robot moves
 /// more than `step` m between samples, and each change between two samples located by
 /// bisection.
@@ -241,7 +220,7 @@ pub fn plan_movie(
     let (times, waypoint_times) = frames(world, waypoints, speeds);
     let positions: Vec<Vec<Point>> = times
         .iter()
-        .map(|&t| world.positions(&configuration_at(waypoints, &waypoint_times, t)))
+        .map(|&t| world.positions(&state_at(waypoints, &waypoint_times, t).0))
         .collect();
     let step = scene_size(world) / 1000.0;
     let links = link_tracks(&times, &positions, world.obstacles(), step);
@@ -404,16 +383,6 @@ mod tests {
         );
         assert_eq!(track.changes.len(), 3);
         assert_eq!(positions.last(), Some(&vec![[4.0, 0.0], [4.0, 2.0]]));
-    }
-
-    #[test]
-    fn configurations_follow_the_waypoint_times() {
-        let plan = vec![vec![0.0, 0.0], vec![2.0, 1.0], vec![2.0, 3.0]];
-        let times = [0.0, 2.0, 4.0];
-        assert_eq!(configuration_at(&plan, &times, 1.0), vec![1.0, 0.5]);
-        assert_eq!(configuration_at(&plan, &times, 3.0), vec![2.0, 2.0]);
-        assert_eq!(configuration_at(&plan, &times, 9.0), vec![2.0, 3.0]);
-        assert_eq!(configuration_at(&plan, &times, -1.0), vec![0.0, 0.0]);
     }
 
     #[test]
