@@ -179,7 +179,7 @@ pub fn state_at(waypoints: &[Vec<f64>], times: &[f64], t: f64) -> (Vec<f64>, Vec
     if waypoints.len() < 2 || t >= times[times.len() - 1] {
         return (waypoints[waypoints.len() - 1].clone(), vec![0.0; n]);
     }
-    if t <= times[0] {
+    if t < times[0] {
         return (waypoints[0].clone(), vec![0.0; n]);
     }
     let k = times
@@ -234,6 +234,11 @@ mod tests {
         assert_eq!(
             state_at(&plan, &times, -1.0),
             (vec![0.0, 0.0], vec![0.0, 0.0])
+        );
+        // At the start the robots already move.
+        assert_eq!(
+            state_at(&plan, &times, 0.0),
+            (vec![0.0, 0.0], vec![1.0, 0.5])
         );
         // A waypoint reached twice at once (a zero-length move) is passed over.
         let stutter = vec![vec![0.0], vec![1.0], vec![1.0], vec![3.0]];

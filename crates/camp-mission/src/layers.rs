@@ -177,7 +177,7 @@ pub struct Sense {
     pub position_m: f64,
     /// Where its reference is, m.
     pub reference_m: f64,
-    /// How fast its reference moves, m/s.
+    /// How fast its reference moves along the path, m/s (negative: backwards).
     pub reference_speed: f64,
     /// Its top speed, m/s.
     pub max_speed: f64,
@@ -186,13 +186,15 @@ pub struct Sense {
 }
 
 /// The motion-control layer of one robot: its speed along its path until the next sample.
+/// Coordinated plans may send a robot back along its path for a while, so speeds are signed.
 pub trait MotionController {
-    /// The speed to hold until the next sample, m/s, in `[0, sense.max_speed]`.
+    /// The speed to hold until the next sample, m/s (negative: backwards along the path),
+    /// within `sense.max_speed` either way.
     fn speed(&mut self, sense: &Sense) -> f64;
 }
 
 /// Tracks the reference: its speed plus a correction of the position error, within the top
-/// speed. With `gain * dt <= 1` it closes a lag in one sample when it can.
+/// speed either way. With `gain * dt <= 1` it closes a lag in one sample when it can.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Follow {
     /// The feedback gain on the position error, 1/s.
@@ -201,7 +203,8 @@ pub struct Follow {
 
 impl MotionController for Follow {
     fn speed(&mut self, s: &Sense) -> f64 {
-        (s.reference_speed + self.gain * (s.reference_m - s.position_m)).clamp(0.0, s.max_speed)
+        (s.reference_speed + self.gain * (s.reference_m - s.position_m))
+            .clamp(-s.max_speed, s.max_speed)
     }
 }
 
@@ -277,6 +280,6 @@ mod tests {
             position_m: 2.0,
             ..sense
         };
-        assert_eq!(follow.speed(&ahead), 0.0);
+        assert_eq!(follow.speed(&ahead), -0.6);
     }
 }

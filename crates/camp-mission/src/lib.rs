@@ -8,11 +8,13 @@
 //! controller) with the file's routes, the RRT coordinator and a reference follower;
 //! [`office`], the mission file (a scenario with a base station, a radio and speeds) and
 //! its radio map; [`robot`], the differential-drive robot driven through its offset point
-//! (L255-276) and the tracker that makes it follow a reference.
+//! (L255-276) and the tracker that makes it follow a reference; [`sim`], the team in closed
+//! loop with connectivity checked exactly on every step.
 
 pub mod layers;
 pub mod office;
 pub mod robot;
+pub mod sim;
 
 pub use camp_coord as coord;
 pub use camp_motion as motion;
