@@ -2,7 +2,7 @@
 //! `x` holds each robot's arc length along its own path, `x in [0, L_1] x ... x [0, L_N]`.
 
 use crate::connectivity::{Connectivity, Links, MAX_ROBOTS};
-use crate::geometry::{Point, Polygon, Polyline};
+use crate::geometry::{Aabb, Point, Polygon, Polyline};
 
 /// Paths and obstacles.
 #[derive(Debug, Clone, PartialEq)]
@@ -88,6 +88,20 @@ impl World {
     /// The obstacles.
     pub fn obstacles(&self) -> &[Polygon] {
         &self.obstacles
+    }
+
+    /// The box around every path and obstacle.
+    pub fn bounds(&self) -> Aabb {
+        Aabb::around(
+            self.paths
+                .iter()
+                .flat_map(|p| p.vertices().iter().copied())
+                .chain(
+                    self.obstacles
+                        .iter()
+                        .flat_map(|o| o.vertices().iter().copied()),
+                ),
+        )
     }
 
     /// The goal configuration: every robot at the end of its path.

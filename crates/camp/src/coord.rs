@@ -343,16 +343,20 @@ fn draw_plan(world: &World, plan: &Plan, args: &PlanArgs) -> Result<()> {
         || args.scenario.display().to_string(),
         |f| f.to_string_lossy().into(),
     );
-    let shots = match plan.method {
-        Method::Exact => switch_snapshots(world, plan),
-        Method::Rrt => timed_snapshots(world, &plan.waypoints, args.snapshots),
-    };
-    for path in &args.plot {
-        let title = match plan.method {
-            Method::Exact => format!("{name}: the exact plan at each switch of topology"),
-            Method::Rrt => format!("{name}: the RRT's plan (red dashes: blocked lines of sight)"),
+    if !args.plot.is_empty() {
+        let (shots, title) = match plan.method {
+            Method::Exact => (
+                switch_snapshots(world, plan),
+                format!("{name}: the exact plan at each switch of topology"),
+            ),
+            Method::Rrt => (
+                timed_snapshots(world, &plan.waypoints, args.snapshots),
+                format!("{name}: the RRT's plan (red dashes: blocked lines of sight)"),
+            ),
         };
-        scene::snapshots(path, &title, world, &shots, 4)?;
+        for path in &args.plot {
+            scene::snapshots(path, &title, world, &shots, 4)?;
+        }
     }
     let notion = match plan.method {
         Method::Exact => Connectivity::Local,

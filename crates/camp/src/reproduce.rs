@@ -76,12 +76,13 @@ fn scenario(name: &str) -> Result<String> {
 
 /// The commands, in the order the report lists them.
 fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
-    let fig = |name: &str| -> Vec<String> {
+    // The flags that write figure `name` as SVG and PNG, with `flag` (`--plot` and kin).
+    let figure = |flag: &str, name: &str| -> Vec<String> {
         ["svg", "png"]
             .iter()
             .flat_map(|ext| {
                 [
-                    "--plot".to_string(),
+                    flag.to_string(),
                     out.join(format!("figures/{name}.{ext}"))
                         .display()
                         .to_string(),
@@ -89,6 +90,7 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
             })
             .collect()
     };
+    let fig = |name: &str| figure("--plot", name);
     let data = |name: &str| out.join(format!("data/{name}")).display().to_string();
     let words = |s: &str| s.split_whitespace().map(String::from).collect::<Vec<_>>();
     let join = |parts: &[Vec<String>]| parts.concat();
@@ -111,18 +113,6 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
             vec![data(name)],
             figures.concat(),
         ]))
-    };
-    let cspace_fig = |name: &str| -> Vec<String> {
-        fig(name)
-            .into_iter()
-            .map(|a| {
-                if a == "--plot" {
-                    "--plot-cspace".into()
-                } else {
-                    a
-                }
-            })
-            .collect()
     };
     let bench = |suite: &str, same: bool, name: &str| {
         join(&[
@@ -252,17 +242,7 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
             "Fig 5.4: the robot on a sinusoidal path",
             join(&[
                 words("hybrid simulate --sine 2,20 --duration 30 --json"),
-                ["svg", "png"]
-                    .iter()
-                    .flat_map(|e| {
-                        [
-                            "--path-plot".to_string(),
-                            out.join(format!("figures/fig5_4_plane.{e}"))
-                                .display()
-                                .to_string(),
-                        ]
-                    })
-                    .collect(),
+                figure("--path-plot", "fig5_4_plane"),
             ]),
         ),
         step(
@@ -288,7 +268,10 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
                 "fig6_4.toml",
                 "--seed 1 --shortcut",
                 "fig6_4.plan.json",
-                &[fig("fig6_6_snapshots"), cspace_fig("fig6_5_cspace")],
+                &[
+                    fig("fig6_6_snapshots"),
+                    figure("--plot-cspace", "fig6_5_cspace"),
+                ],
             )?,
         ),
         step(

@@ -222,7 +222,9 @@ pub fn plan_movie(
         .iter()
         .map(|&t| world.positions(&state_at(waypoints, &waypoint_times, t).0))
         .collect();
-    let step = scene_size(world) / 1000.0;
+    // A thousandth of the scene's diagonal.
+    let b = world.bounds();
+    let step = (b.max[0] - b.min[0]).hypot(b.max[1] - b.min[1]) / 1000.0;
     let links = link_tracks(&times, &positions, world.obstacles(), step);
     let cspace = cspace.map(|(notion, grid)| CSpace {
         lengths: world.goal(),
@@ -239,23 +241,6 @@ pub fn plan_movie(
         waypoint_times,
     });
     (times, positions, links, cspace)
-}
-
-/// The diagonal of the box around every path and obstacle, m.
-fn scene_size(world: &World) -> f64 {
-    let points = world
-        .paths()
-        .iter()
-        .flat_map(|p| p.vertices().iter())
-        .chain(world.obstacles().iter().flat_map(|o| o.vertices().iter()));
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in points {
-        for d in 0..2 {
-            lo[d] = lo[d].min(p[d]);
-            hi[d] = hi[d].max(p[d]);
-        }
-    }
-    (hi[0] - lo[0]).hypot(hi[1] - lo[1])
 }
 
 /// `camp view`.

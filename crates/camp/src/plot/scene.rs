@@ -42,22 +42,14 @@ const OBSTACLE: RGBColor = RGBColor(91, 98, 112);
 
 /// The box around every path and obstacle, with a margin: `(x0, x1, y0, y1)`.
 fn bounds(world: &World) -> (f64, f64, f64, f64) {
-    let points = world
-        .paths()
-        .iter()
-        .flat_map(|p| p.vertices().iter())
-        .chain(world.obstacles().iter().flat_map(|o| o.vertices().iter()));
-    let (mut x0, mut x1, mut y0, mut y1) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for p in points {
-        (x0, x1, y0, y1) = (x0.min(p[0]), x1.max(p[0]), y0.min(p[1]), y1.max(p[1]));
-    }
-    let pad = 0.05 * (x1 - x0).max(y1 - y0).max(1e-9);
-    (x0 - pad, x1 + pad, y0 - pad, y1 + pad)
+    let b = world.bounds();
+    let pad = 0.05 * (b.max[0] - b.min[0]).max(b.max[1] - b.min[1]).max(1e-9);
+    (
+        b.min[0] - pad,
+        b.max[0] + pad,
+        b.min[1] - pad,
+        b.max[1] + pad,
+    )
 }
 
 /// Writes `shots` in a grid of `columns`, each panel near the world's aspect ratio (within
