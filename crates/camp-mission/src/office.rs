@@ -12,6 +12,7 @@ use camp_coord::world::World;
 use camp_radio::RadioError;
 use camp_radio::field::{Composite, PlaneWaves, Shadowing};
 use camp_radio::link::{LinkBudget, Transceiver};
+use camp_radio::utility::Throughput;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
@@ -55,6 +56,10 @@ pub struct MissionFile {
     /// The radio link to it.
     #[serde(default)]
     pub radio: RadioFile,
+    /// How far the base-station robot may lead or lag its reference, m: the slack the
+    /// coordination layer grants its motion controller.
+    #[serde(default = "default_tracking_bound")]
+    pub tracking_bound_m: f64,
     /// The robots.
     pub robots: Vec<MissionRobot>,
     /// The walls: their interiors block sight.
@@ -71,13 +76,20 @@ pub struct MissionRobot {
     /// Whether it carries the link to the base station (exactly one robot does).
     #[serde(default)]
     pub base_link: bool,
-    /// Its top speed along the path, m/s.
+    /// The speed its reference keeps to along the path, m/s.
     #[serde(default = "default_speed")]
     pub speed_m_per_s: f64,
+    /// The fastest it can drive, to catch up with its reference, m/s (default: twice
+    /// `speed_m_per_s`).
+    pub max_speed_m_per_s: Option<f64>,
 }
 
 fn default_speed() -> f64 {
     0.3
+}
+
+fn default_tracking_bound() -> f64 {
+    1.0
 }
 
 /// The radio of the base-station link: a Tmote Sky (CC2420) at 2.4 GHz, log-distance path loss,
@@ -95,6 +107,8 @@ pub struct RadioFile {
     pub waves: usize,
     /// The seed the shadowing and fading are drawn from.
     pub seed: u64,
+    /// The transmit power, dBm: one of the CC2420's settings, -25 to 0.
+    pub tx_power_dbm: f64,
 }
 
 impl Default for RadioFile {
@@ -105,6 +119,7 @@ impl Default for RadioFile {
             shadowing_decorrelation_m: 5.0,
             waves: 100,
             seed: 1,
+            tx_power_dbm: 0.0,
         }
     }
 }
@@ -121,8 +136,13 @@ pub struct Office {
     pub base_station: Point,
     /// The robot that talks to it.
     pub base_robot: usize,
-    /// Each robot's top speed, m/s.
+    /// Each robot's reference speed: the coordinator times its plan so that no robot's
+    /// reference is faster, m/s.
     pub speeds: Vec<f64>,
+    /// Each robot's top speed, above its reference speed so that it can catch up, m/s.
+    pub top_speeds: Vec<f64>,
+    /// How far the base robot may lead or lag its reference, m.
+    pub tracking_bound_m: f64,
     /// The radio link.
     pub radio: RadioFile,
 }
@@ -161,6 +181,7 @@ impl MissionFile {
                 })
             }
         };
+        let mut top_speeds = Vec::with_capacity(self.robots.len());
         for (i, r) in self.robots.iter().enumerate() {
             let v = r.speed_m_per_s;
             finite(
@@ -169,7 +190,28 @@ impl MissionFile {
                 v > 0.0,
                 "a positive speed",
             )?;
+            let top = r.max_speed_m_per_s.unwrap_or(2.0 * v);
+            finite(
+                format!("robots[{i}].max_speed_m_per_s"),
+                top,
+                top > v,
+                "a speed above speed_m_per_s, to catch up with",
+            )?;
+            top_speeds.push(top);
         }
+        finite(
+            "tracking_bound_m".into(),
+            self.tracking_bound_m,
+            self.tracking_bound_m >= 0.0,
+            "a distance >= 0",
+        )?;
+        let tx = self.radio.tx_power_dbm;
+        finite(
+            "radio.tx_power_dbm".into(),
+            tx,
+            (-25.0..=0.0).contains(&tx),
+            "a CC2420 power from -25 to 0 dBm",
+        )?;
         for (d, value) in self.base_station.iter().enumerate() {
             finite(
                 format!("base_station[{d}]"),
@@ -190,6 +232,8 @@ impl MissionFile {
             base_station: self.base_station,
             base_robot,
             speeds: self.robots.iter().map(|r| r.speed_m_per_s).collect(),
+            top_speeds,
+            tracking_bound_m: self.tracking_bound_m,
             radio: self.radio.clone(),
         };
         office.radio_map()?;
@@ -201,12 +245,23 @@ impl Office {
     /// The radio map drawn from the radio's seed: the same file always gives the same map.
     pub fn radio_map(&self) -> Result<RadioMap, MissionError> {
         let r = &self.radio;
-        let radio = Transceiver::TMOTE_SKY;
+        let radio = Transceiver {
+            tx_power_dbm: r.tx_power_dbm,
+            ..Transceiver::TMOTE_SKY
+        };
         let budget = LinkBudget::new(&radio, r.path_loss_exponent)?;
         let mut rng = ChaCha8Rng::seed_from_u64(r.seed);
         let shadowing = Shadowing::draw(r.shadowing_db, r.shadowing_decorrelation_m, &mut rng)?;
         let fading = PlaneWaves::draw(1.0, radio.wavelength(), r.waves, &mut rng)?;
         Ok(Composite::new(budget, self.base_station, shadowing, fading))
+    }
+
+    /// The utility of the link: the Tmote Sky's packet stream (64 packets/s of 65 bytes,
+    /// QPSK), packets/s received at an SNR.
+    pub fn throughput(&self) -> Throughput {
+        Transceiver::TMOTE_SKY
+            .throughput(1.0)
+            .expect("the Tmote Sky's packet stream is a valid utility")
     }
 }
 
@@ -256,6 +311,22 @@ mod tests {
             (
                 OFFICE.replacen("[radio]", "[radio]\nwaves = 0", 1),
                 "radio: ",
+            ),
+            (
+                OFFICE.replacen(
+                    "speed_m_per_s = 0.3",
+                    "speed_m_per_s = 0.3\nmax_speed_m_per_s = 0.2",
+                    1,
+                ),
+                "robots[0].max_speed_m_per_s must be a speed above speed_m_per_s",
+            ),
+            (
+                OFFICE.replacen("[radio]", "[radio]\ntx_power_dbm = 3.0", 1),
+                "radio.tx_power_dbm must be a CC2420 power from -25 to 0 dBm, got 3",
+            ),
+            (
+                OFFICE.replacen("[radio]", "tracking_bound_m = -1.0\n[radio]", 1),
+                "tracking_bound_m must be a distance >= 0, got -1",
             ),
             (
                 OFFICE.replacen("base_station = ", "base_statoin = ", 1),

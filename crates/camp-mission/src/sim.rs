@@ -1,18 +1,30 @@
 //! The team in closed loop: every robot's motion controller picks a speed along its path at
-//! each sample, the differential-drive bodies track the points at those distances, and the
-//! group's connectivity is checked exactly on every step.
+//! each sample, a guard keeps the group connected, the differential-drive bodies track the
+//! points at those distances, and every step is checked exactly.
 //!
 //! Between samples each robot holds its speed, so the team moves on a straight piece of
 //! configuration space, which [`Verifier::segment`] checks exactly (the verifier's own code
 //! path, not a sample). Steps end at the reference's waypoint times, so a robot that follows
 //! its reference exactly traces the coordinator's verified plan.
+//!
+//! **The guard.** A controller may stand where the channel is good and catch up later, but
+//! the group must stay connected meanwhile. The guard keeps one promise at every sample:
+//! from the team's configuration, every robot following its reference with [`Follow`]
+//! (closing its error at its top speed's margin) is connected at every step until all are
+//! back on their references, and from there on the plan is verified. A proposed step is taken
+//! only if it keeps the promise (the step, and the escape from where it ends, pass
+//! [`Verifier::segment`], and the base robot stays within its tracking bound); otherwise the
+//! team takes the first step of the escape, which the promise already covers. The promise
+//! holds at the start (everyone on the plan), so by induction the group is connected at every
+//! step, with no waiting: the escape always exists.
 
 use camp_coord::connectivity::Connectivity;
 use camp_coord::geometry::Point;
 use camp_coord::verify::Verifier;
 use camp_radio::field::Field;
+use camp_radio::utility::Utility;
 
-use crate::layers::{MotionController, Reference, Sense};
+use crate::layers::{Follow, MotionController, Reference, Sense};
 use crate::office::{Office, RadioMap};
 use crate::robot::{Chassis, DifferentialDrive, Tracker};
 
@@ -23,12 +35,17 @@ pub struct Frame {
     pub time_s: f64,
     /// Each robot's distance along its path, m.
     pub positions_m: Vec<f64>,
+    /// Each robot's reference at this time, m.
+    pub references_m: Vec<f64>,
     /// Where each robot's body is (its offset point), m.
     pub bodies: Vec<Point>,
     /// The SNR of the base-station link at the base robot (linear).
     pub snr: f64,
-    /// Whether the step that ended here kept the group connected throughout.
+    /// Whether the step that ended here kept the group connected throughout (the verifier's
+    /// exact test, independent of the guard's).
     pub connected: bool,
+    /// Whether the guard refused the controllers' step that ended here.
+    pub vetoed: bool,
 }
 
 /// What a run did.
@@ -36,10 +53,10 @@ pub struct Frame {
 pub struct Run {
     /// Every sample, the start included.
     pub frames: Vec<Frame>,
-    /// Each robot's largest distance between its body and the point of its path it was
-    /// driving to, m.
+    /// Each robot's largest distance between its body and the point of its path it should be
+    /// at, at the same instant, m.
     pub max_body_error_m: Vec<f64>,
-    /// Each robot's largest lag behind or lead ahead of its reference, m.
+    /// Each robot's largest lead on or lag behind its reference at a sample, m.
     pub max_tracking_error_m: Vec<f64>,
 }
 
@@ -48,6 +65,30 @@ impl Run {
     pub fn connected_fraction(&self) -> f64 {
         let steps = self.frames.len().saturating_sub(1).max(1);
         self.frames[1..].iter().filter(|f| f.connected).count() as f64 / steps as f64
+    }
+
+    /// How many of the controllers' steps the guard refused.
+    pub fn vetoes(&self) -> usize {
+        self.frames.iter().filter(|f| f.vetoed).count()
+    }
+
+    /// How long the mission took, s.
+    pub fn duration_s(&self) -> f64 {
+        self.frames.last().map_or(0.0, |f| f.time_s)
+    }
+
+    /// The base robot's `utility` averaged over the run's time, each step by the mean of its
+    /// two ends (exact while standing, unbiased while driving over a continuous field).
+    pub fn average(&self, utility: &impl Utility) -> f64 {
+        let total: f64 = self
+            .frames
+            .windows(2)
+            .map(|w| {
+                0.5 * (utility.value(w[0].snr) + utility.value(w[1].snr))
+                    * (w[1].time_s - w[0].time_s)
+            })
+            .sum();
+        total / self.duration_s()
     }
 }
 
@@ -75,7 +116,96 @@ impl Default for Stepping {
     }
 }
 
-/// Runs the team of `office` along `reference`, robot `i` driven by `controllers[i]`.
+/// The guard's view of the team: the reference, the verifier, the speeds and the bounds.
+struct Guard<'a> {
+    reference: &'a Reference,
+    verifier: Verifier<'a>,
+    goal: Vec<f64>,
+    nominal: &'a [f64],
+    top: &'a [f64],
+    /// How far each robot may stray from its reference, m.
+    slack: Vec<f64>,
+    dt: f64,
+    end: f64,
+}
+
+/// Errors below this are rounding: a robot this close is on its reference, m.
+const ON_REFERENCE_M: f64 = 1e-9;
+
+impl Guard<'_> {
+    /// When the step from `t` ends: after `dt`, or at the next waypoint time.
+    fn step_end(&self, t: f64) -> f64 {
+        let next = self
+            .reference
+            .times
+            .iter()
+            .find(|&&w| w > t + 1e-12)
+            .copied()
+            .unwrap_or(f64::INFINITY);
+        (t + self.dt).min(next)
+    }
+
+    /// What robot `r` senses at `t` before a step of `dt`.
+    fn sense(&self, r: usize, t: f64, dt: f64, x: &[f64], speed: f64, snr: f64) -> Sense {
+        let (target, speeds) = self.reference.at(t);
+        Sense {
+            time_s: t,
+            dt_s: dt,
+            position_m: x[r],
+            speed,
+            reference_m: target[r],
+            reference_speed: speeds[r],
+            nominal_speed: self.nominal[r],
+            max_speed: self.top[r],
+            snr,
+        }
+    }
+
+    /// Where `speeds` held from `t` to `end` take the team from `x`, within the paths.
+    fn advance(&self, x: &[f64], speeds: &[f64], dt: f64) -> Vec<f64> {
+        (0..x.len())
+            .map(|r| (x[r] + speeds[r] * dt).clamp(0.0, self.goal[r]))
+            .collect()
+    }
+
+    /// The escape's speeds at `t`: every robot following its reference.
+    fn escape_speeds(&self, t: f64, dt: f64, x: &[f64]) -> Vec<f64> {
+        (0..x.len())
+            .map(|r| Follow.speed(&self.sense(r, t, dt, x, 0.0, 0.0)))
+            .collect()
+    }
+
+    /// Whether `x` at `t` keeps the promise: every robot within its slack, and the escape
+    /// connected at every step until all are on their references.
+    fn promise(&self, mut t: f64, mut x: Vec<f64>) -> bool {
+        loop {
+            let (target, _) = self.reference.at(t);
+            let errors = x.iter().zip(&target).map(|(x, r)| (x - r).abs());
+            if errors
+                .clone()
+                .zip(&self.slack)
+                .any(|(e, s)| e > s + ON_REFERENCE_M)
+            {
+                return false;
+            }
+            if errors.clone().all(|e| e <= ON_REFERENCE_M) {
+                return true;
+            }
+            if t >= self.end {
+                return false;
+            }
+            let end = self.step_end(t);
+            let y = self.advance(&x, &self.escape_speeds(t, end - t, &x), end - t);
+            if self.verifier.segment(&x, &y).is_err() {
+                return false;
+            }
+            (t, x) = (end, y);
+        }
+    }
+}
+
+/// Runs the team of `office` along `reference`, robot `i` driven by `controllers[i]`, under
+/// the connectivity guard.
 pub fn run(
     office: &Office,
     reference: &Reference,
@@ -85,14 +215,30 @@ pub fn run(
 ) -> Run {
     let world = &reference.world;
     let paths = world.paths();
-    let goal = world.goal();
-    let verifier = Verifier::new(world, Connectivity::General);
-    let mut x = vec![0.0; paths.len()];
+    let n = paths.len();
+    let guard = Guard {
+        reference,
+        verifier: Verifier::new(world, Connectivity::General),
+        goal: world.goal(),
+        nominal: &office.speeds,
+        top: &office.top_speeds,
+        slack: (0..n)
+            .map(|r| {
+                if r == office.base_robot {
+                    office.tracking_bound_m
+                } else {
+                    0.0
+                }
+            })
+            .collect(),
+        dt: stepping.dt_s,
+        end: reference.duration() + stepping.overtime_s,
+    };
     let heading = |r: usize, s: f64| {
-        let (a, b) = (paths[r].at(s), paths[r].at((s + 1e-3).min(goal[r])));
+        let (a, b) = (paths[r].at(s), paths[r].at((s + 1e-3).min(guard.goal[r])));
         (b[1] - a[1]).atan2(b[0] - a[0])
     };
-    let mut bodies: Vec<DifferentialDrive> = (0..paths.len())
+    let mut bodies: Vec<DifferentialDrive> = (0..n)
         .map(|r| {
             DifferentialDrive::with_offset_point_at(
                 paths[r].at(0.0),
@@ -103,56 +249,60 @@ pub fn run(
         .collect();
     let base = office.base_robot;
     let snr_at = |x: &[f64]| map.snr(paths[base].at(x[base]));
-    let frame = |t: f64, x: &[f64], bodies: &[DifferentialDrive], connected| Frame {
+    let frame = |t: f64, x: &[f64], bodies: &[DifferentialDrive], connected, vetoed| Frame {
         time_s: t,
         positions_m: x.to_vec(),
+        references_m: reference.at(t).0,
         bodies: bodies.iter().map(DifferentialDrive::offset_point).collect(),
         snr: snr_at(x),
         connected,
+        vetoed,
     };
-    let mut frames = vec![frame(0.0, &x, &bodies, verifier.free(&x))];
-    let mut max_body = vec![0.0_f64; paths.len()];
-    let mut max_tracking = vec![0.0_f64; paths.len()];
-    let end = reference.duration() + stepping.overtime_s;
+    let mut x = vec![0.0; n];
+    let mut frames = vec![frame(0.0, &x, &bodies, guard.verifier.free(&x), false)];
+    let mut max_body = vec![0.0_f64; n];
+    let mut max_tracking = vec![0.0_f64; n];
+    let mut held = vec![0.0; n];
     let mut t = 0.0;
-    while t < end && x != goal {
-        // End the step at the next waypoint time, so that following the reference traces it.
-        let next = reference
-            .times
-            .iter()
-            .find(|&&w| w > t + 1e-12)
-            .copied()
-            .unwrap_or(f64::INFINITY);
-        let dt = stepping.dt_s.min(next - t).max(1e-9);
-        let (target, speeds) = reference.at(t);
+    while t < guard.end && x != guard.goal {
+        let end = guard.step_end(t);
+        let dt = end - t;
         let snr = snr_at(&x);
-        let mut y = x.clone();
-        for (r, controller) in controllers.iter_mut().enumerate() {
-            let sense = Sense {
-                time_s: t,
-                dt_s: dt,
-                position_m: x[r],
-                reference_m: target[r],
-                reference_speed: speeds[r],
-                max_speed: office.speeds[r],
-                snr,
-            };
-            let top = office.speeds[r];
-            let v = controller.speed(&sense).clamp(-top, top);
-            y[r] = (x[r] + v * dt).clamp(0.0, goal[r]);
-            max_tracking[r] = max_tracking[r].max((x[r] - target[r]).abs());
-        }
-        let connected = verifier.segment(&x, &y).is_ok();
+        let proposed: Vec<f64> = controllers
+            .iter_mut()
+            .enumerate()
+            .map(|(r, c)| {
+                let top = office.top_speeds[r];
+                c.speed(&guard.sense(r, t, dt, &x, held[r], snr))
+                    .clamp(-top, top)
+            })
+            .collect();
+        let escape = guard.escape_speeds(t, dt, &x);
+        let wanted = guard.advance(&x, &proposed, dt);
+        let fallback = guard.advance(&x, &escape, dt);
+        let keeps = wanted == fallback
+            || (guard.verifier.segment(&x, &wanted).is_ok() && guard.promise(end, wanted.clone()));
+        let (y, speeds) = if keeps {
+            (wanted, proposed)
+        } else {
+            (fallback, escape)
+        };
+        let connected = guard.verifier.segment(&x, &y).is_ok();
         for (r, body) in bodies.iter_mut().enumerate() {
             let (from, to) = (paths[r].at(x[r]), paths[r].at(y[r]));
             let velocity = [(to[0] - from[0]) / dt, (to[1] - from[1]) / dt];
-            stepping.tracker.step(body, to, velocity, dt);
+            stepping.tracker.step(body, from, velocity, dt);
             let q = body.offset_point();
             max_body[r] = max_body[r].max((q[0] - to[0]).hypot(q[1] - to[1]));
         }
-        t += dt;
+        held = speeds;
+        t = end;
         x = y;
-        frames.push(frame(t, &x, &bodies, connected));
+        let (target, _) = reference.at(t);
+        for r in 0..n {
+            max_tracking[r] = max_tracking[r].max((x[r] - target[r]).abs());
+        }
+        frames.push(frame(t, &x, &bodies, connected, !keeps));
     }
     Run {
         frames,
@@ -164,30 +314,26 @@ pub fn run(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::layers::{Coordinator, FileRoutes, Follow, MissionPlanner, RrtCoordinator};
+    use crate::layers::{Coordinator, FileRoutes, MissionPlanner, RrtCoordinator};
     use crate::office::MissionFile;
 
-    #[test]
-    fn a_team_that_follows_its_references_stays_connected_at_every_step() {
-        let office = MissionFile::parse(include_str!("../../../scenarios/office.toml"))
+    fn office() -> Office {
+        MissionFile::parse(include_str!("../../../scenarios/office.toml"))
             .expect("TOML")
             .office()
-            .expect("a valid mission");
-        let waypoints = FileRoutes.waypoints(&office);
-        let reference = RrtCoordinator::default()
-            .coordinate(&office, &waypoints)
-            .expect("a plan");
-        let stepping = Stepping::default();
-        // Gain 1 / dt: each step lands on the reference, so the team traces the plan.
-        let mut controllers: Vec<Box<dyn MotionController>> = (0..3)
-            .map(|_| {
-                Box::new(Follow {
-                    gain: 1.0 / stepping.dt_s,
-                }) as Box<dyn MotionController>
-            })
-            .collect();
-        let map = office.radio_map().expect("a map");
-        let run = run(&office, &reference, &mut controllers, &map, &stepping);
+            .expect("a valid mission")
+    }
+
+    /// Stands whenever it may: the guard must do all the work.
+    struct Lazy;
+
+    impl MotionController for Lazy {
+        fn speed(&mut self, _: &Sense) -> f64 {
+            0.0
+        }
+    }
+
+    fn check(run: &Run, reference: &Reference, bound: f64, base: usize) {
         let last = run.frames.last().expect("frames");
         assert_eq!(last.positions_m, reference.world.goal(), "the team arrives");
         assert_eq!(run.connected_fraction(), 1.0);
@@ -198,18 +344,58 @@ mod tests {
                 .segment(&pair[0].positions_m, &pair[1].positions_m)
                 .expect("connected throughout the step");
         }
-        for r in 0..3 {
-            let lag = run.max_tracking_error_m[r];
-            assert!(lag < 1e-9, "robot {r} strays {lag} m from its reference");
-            // Bodies turn on the spot at corners of the paths, where the point they follow
-            // changes direction within one 0.1 s step at up to 0.6 m/s.
+        for (r, &e) in run.max_tracking_error_m.iter().enumerate() {
+            let allowed = if r == base { bound } else { 0.0 };
             assert!(
-                run.max_body_error_m[r] < 0.09,
-                "robot {r}: {}",
-                run.max_body_error_m[r]
+                e <= allowed + 1e-9,
+                "robot {r} strays {e} m from its reference"
             );
         }
-        assert!(last.time_s <= reference.duration() + 1e-9);
+    }
+
+    #[test]
+    fn a_team_that_follows_its_references_traces_the_plan() {
+        let office = office();
+        let reference = RrtCoordinator::default()
+            .coordinate(&office, &FileRoutes.waypoints(&office))
+            .expect("a plan");
+        let stepping = Stepping::default();
+        let mut controllers: Vec<Box<dyn MotionController>> =
+            (0..3).map(|_| Box::new(Follow) as _).collect();
+        let map = office.radio_map().expect("a map");
+        let run = run(&office, &reference, &mut controllers, &map, &stepping);
+        check(&run, &reference, 0.0, office.base_robot);
+        assert_eq!(run.vetoes(), 0);
+        assert!(run.duration_s() <= reference.duration() + 1e-9);
+        // The bodies track their path points at the same instant; they turn on the spot at
+        // the paths' corners, where the point changes direction within one step.
+        for (r, e) in run.max_body_error_m.iter().enumerate() {
+            assert!(*e < 0.05, "robot {r}'s body strays {e} m");
+        }
         assert!(run.frames.iter().all(|f| f.snr > 0.0 && f.snr.is_finite()));
+    }
+
+    #[test]
+    fn the_guard_keeps_a_robot_that_would_stand_forever_connected_and_within_its_bound() {
+        let office = office();
+        let reference = RrtCoordinator::default()
+            .coordinate(&office, &FileRoutes.waypoints(&office))
+            .expect("a plan");
+        let mut controllers: Vec<Box<dyn MotionController>> =
+            (0..3).map(|_| Box::new(Follow) as _).collect();
+        controllers[office.base_robot] = Box::new(Lazy);
+        let map = office.radio_map().expect("a map");
+        let run = run(
+            &office,
+            &reference,
+            &mut controllers,
+            &map,
+            &Stepping::default(),
+        );
+        check(&run, &reference, office.tracking_bound_m, office.base_robot);
+        assert!(run.vetoes() > 0, "the guard had to act");
+        // Standing is allowed as far as the bound: the lag reaches it.
+        let lag = run.max_tracking_error_m[office.base_robot];
+        assert!(lag > 0.5 * office.tracking_bound_m, "lag {lag} m");
     }
 }

@@ -102,7 +102,7 @@ impl ClosedLoop {
         record: bool,
         rng: &mut R,
     ) -> Result<LoopRun, MotionError> {
-        self.validate()?;
+        let mut stopper = Stopper::new(*self)?;
         MotionError::check(
             distance_m > 0.0 && distance_m.is_finite(),
             "distance",
@@ -114,64 +114,40 @@ impl ClosedLoop {
             self.tracking.v_drive,
             self.tracking.v_ref,
         );
-        let (kp, ki) = self.tracking.gains();
-        let ln_alpha = self.tracking.alpha.ln();
-        let heard = |g: f64| self.detection_snr.is_none_or(|d| g >= d);
         // The estimator starts full, from the stretch the robot drove before the run.
-        let mut window: VecDeque<f64> = (1..=self.estimator_window)
-            .map(|i| field.snr(start_delta_m - i as f64 * self.estimator_spacing))
-            .filter(|&g| heard(g))
-            .collect();
-        let (mut x, mut t, mut integral) = (start_delta_m, 0.0, 0.0);
+        for i in 1..=self.estimator_window {
+            stopper.observe(field.snr(start_delta_m - i as f64 * self.estimator_spacing));
+        }
+        let (mut x, mut t) = (start_delta_m, 0.0);
         let (mut utility_time, mut squares, mut cycles) = (0.0, 0.0, 0usize);
         let (mut driving_sum, mut driving_count) = (0.0, 0usize);
         let mut trace = Vec::new();
         while x < start_delta_m + distance_m {
             let delta = x - v_ref * t;
-            let offset = self.initial_offset_db - (kp * delta + ki * integral);
-            integral += delta;
             squares += delta * delta;
             cycles += 1;
-            let omega_hat = if window.is_empty() {
-                f64::MIN_POSITIVE
-            } else {
-                window.iter().sum::<f64>() / window.len() as f64
-            };
-            let threshold = units::from_db(offset) * omega_hat * ln_alpha;
             let truth = field.snr(x);
-            let seen = match self.detection_snr {
-                Some(d) if truth < d => d / units::from_db(5.0 * -(1.0 - rng.random::<f64>()).ln()),
-                _ => truth,
-            };
-            let stand = if seen > threshold {
-                self.tracking.alpha * tau
-            } else {
-                0.0
-            };
+            let seen = stopper.seen(truth, rng);
+            let decision = stopper.decide(delta, seen);
             if record {
                 trace.push(Cycle {
                     time_s: t,
                     delta_m: delta,
-                    offset_db: offset,
+                    offset_db: decision.offset_db,
                     snr_db: units::to_db(seen),
-                    threshold_db: units::to_db(threshold),
-                    stand_s: stand,
+                    threshold_db: units::to_db(decision.threshold),
+                    stand_s: decision.stand_s,
                 });
             }
-            utility_time += utility.value(truth) * stand;
-            t += stand;
+            utility_time += utility.value(truth) * decision.stand_s;
+            t += decision.stand_s;
             // Drive tau_d at v_d, sampling every estimator_spacing.
             let samples = ((v_d * tau) / self.estimator_spacing).round().max(1.0) as usize;
             let mut drive_sum = 0.0;
             for i in 0..samples {
                 let g = field.snr(x + (i as f64 + 0.5) * v_d * tau / samples as f64);
                 drive_sum += utility.value(g);
-                if heard(g) {
-                    window.push_back(g);
-                    if window.len() > self.estimator_window {
-                        window.pop_front();
-                    }
-                }
+                stopper.observe(g);
             }
             driving_sum += drive_sum;
             driving_count += samples;
@@ -186,5 +162,96 @@ impl ClosedLoop {
             cycles,
             trace,
         })
+    }
+}
+
+/// The controller of Fig 4.1 between its cycles, for a robot that someone else moves (the
+/// mission simulator; [`ClosedLoop::run`] is one such mover): the estimator's window and the PI
+/// loop's integral.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stopper {
+    closed_loop: ClosedLoop,
+    window: VecDeque<f64>,
+    integral: f64,
+}
+
+/// What the controller decides at the start of a cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StopDecision {
+    /// The loop's offset `u[k]`, dB.
+    pub offset_db: f64,
+    /// The threshold `gamma_th` (linear SNR).
+    pub threshold: f64,
+    /// How long to stand before driving `tau_d`, s: `alpha tau_d` or 0.
+    pub stand_s: f64,
+}
+
+impl Stopper {
+    /// A controller with an empty estimator window and no integral yet.
+    pub fn new(closed_loop: ClosedLoop) -> Result<Self, MotionError> {
+        closed_loop.validate()?;
+        Ok(Stopper {
+            closed_loop,
+            window: VecDeque::with_capacity(closed_loop.estimator_window + 1),
+            integral: 0.0,
+        })
+    }
+
+    /// The parameters.
+    pub fn closed_loop(&self) -> &ClosedLoop {
+        &self.closed_loop
+    }
+
+    /// Whether a packet at `snr` is received.
+    fn heard(&self, snr: f64) -> bool {
+        self.closed_loop.detection_snr.is_none_or(|d| snr >= d)
+    }
+
+    /// A sample taken while driving: into the estimator's window, unless its packet was lost.
+    pub fn observe(&mut self, snr: f64) {
+        if self.heard(snr) {
+            self.window.push_back(snr);
+            if self.window.len() > self.closed_loop.estimator_window {
+                self.window.pop_front();
+            }
+        }
+    }
+
+    /// What the stop decision sees of a true `snr`: itself, or for a lost packet the
+    /// replacement `gamma_det / 10^(mu/10)` with `mu` exponential of mean 5 dB (L1244-1250).
+    pub fn seen<R: Rng + ?Sized>(&self, snr: f64, rng: &mut R) -> f64 {
+        match self.closed_loop.detection_snr {
+            Some(d) if snr < d => d / units::from_db(5.0 * -(1.0 - rng.random::<f64>()).ln()),
+            _ => snr,
+        }
+    }
+
+    /// The estimate `Omega_hat`: the mean of the window (tiny while it is empty).
+    pub fn estimate(&self) -> f64 {
+        if self.window.is_empty() {
+            f64::MIN_POSITIVE
+        } else {
+            self.window.iter().sum::<f64>() / self.window.len() as f64
+        }
+    }
+
+    /// The decision at the start of a cycle, at tracking error `delta` (m, negative: behind)
+    /// with the SNR `seen` where the robot stands: the PI offset, the threshold, the stand.
+    pub fn decide(&mut self, delta: f64, seen: f64) -> StopDecision {
+        let (kp, ki) = self.closed_loop.tracking.gains();
+        let offset_db = self.closed_loop.initial_offset_db - (kp * delta + ki * self.integral);
+        self.integral += delta;
+        let alpha = self.closed_loop.tracking.alpha;
+        let threshold = units::from_db(offset_db) * self.estimate() * alpha.ln();
+        let stand_s = if seen > threshold {
+            alpha * self.closed_loop.budget.drive_s
+        } else {
+            0.0
+        };
+        StopDecision {
+            offset_db,
+            threshold,
+            stand_s,
+        }
     }
 }

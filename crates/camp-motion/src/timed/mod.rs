@@ -10,7 +10,7 @@ mod closed_loop;
 mod policy;
 mod tracking;
 
-pub use closed_loop::{ClosedLoop, Cycle, LoopRun};
+pub use closed_loop::{ClosedLoop, Cycle, LoopRun, StopDecision, Stopper};
 pub use policy::{
     AffinePolicy, BIN_DB, BIN_RANGE_DB, FINE_BIN_DB, OptimalPolicy, PolicyPerformance, SnrBins,
     StopBudget, ThresholdPolicy, driving_utility,
