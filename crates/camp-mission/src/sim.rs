@@ -44,8 +44,17 @@ pub struct Frame {
     /// Whether the step that ended here kept the group connected throughout (the verifier's
     /// exact test, independent of the guard's).
     pub connected: bool,
-    /// Whether the guard refused the controllers' step that ended here.
-    pub vetoed: bool,
+    /// Why the guard refused the controllers' step that ended here, if it did.
+    pub veto: Option<Veto>,
+}
+
+/// Why the guard refused a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Veto {
+    /// It would take the base robot beyond its tracking bound.
+    Bound,
+    /// The step, or the escape from where it ends, would break the group's connectivity.
+    Connectivity,
 }
 
 /// What a run did.
@@ -67,9 +76,9 @@ impl Run {
         self.frames[1..].iter().filter(|f| f.connected).count() as f64 / steps as f64
     }
 
-    /// How many of the controllers' steps the guard refused.
-    pub fn vetoes(&self) -> usize {
-        self.frames.iter().filter(|f| f.vetoed).count()
+    /// How many of the controllers' steps the guard refused for `why`.
+    pub fn vetoes(&self, why: Veto) -> usize {
+        self.frames.iter().filter(|f| f.veto == Some(why)).count()
     }
 
     /// How long the mission took, s.
@@ -97,7 +106,8 @@ impl Run {
 pub struct Stepping {
     /// The longest step, s.
     pub dt_s: f64,
-    /// Extra time after the reference ends, for robots that lag to arrive, s.
+    /// The longest a run may go on after the reference ends, while lagging robots arrive
+    /// (they drive straight to their goals then), s.
     pub overtime_s: f64,
     /// The bodies' chassis.
     pub chassis: Chassis,
@@ -175,31 +185,32 @@ impl Guard<'_> {
             .collect()
     }
 
-    /// Whether `x` at `t` keeps the promise: every robot within its slack, and the escape
-    /// connected at every step until all are on their references.
-    fn promise(&self, mut t: f64, mut x: Vec<f64>) -> bool {
+    /// Whether the step from `x` to `y` ending at `t` keeps the promise: every robot within
+    /// its slack at `y`, the step connected, and the escape from `y` connected at every step
+    /// until all are on their references. (The escape only shrinks errors, so the slack needs
+    /// checking once.)
+    fn promise(&self, x: &[f64], mut t: f64, mut y: Vec<f64>) -> Result<(), Veto> {
+        let (target, _) = self.reference.at(t);
+        if (0..y.len()).any(|r| (y[r] - target[r]).abs() > self.slack[r] + ON_REFERENCE_M) {
+            return Err(Veto::Bound);
+        }
+        self.verifier
+            .segment(x, &y)
+            .map_err(|_| Veto::Connectivity)?;
         loop {
             let (target, _) = self.reference.at(t);
-            let errors = x.iter().zip(&target).map(|(x, r)| (x - r).abs());
-            if errors
-                .clone()
-                .zip(&self.slack)
-                .any(|(e, s)| e > s + ON_REFERENCE_M)
+            if y.iter()
+                .zip(&target)
+                .all(|(y, r)| (y - r).abs() <= ON_REFERENCE_M)
             {
-                return false;
-            }
-            if errors.clone().all(|e| e <= ON_REFERENCE_M) {
-                return true;
-            }
-            if t >= self.end {
-                return false;
+                return Ok(());
             }
             let end = self.step_end(t);
-            let y = self.advance(&x, &self.escape_speeds(t, end - t, &x), end - t);
-            if self.verifier.segment(&x, &y).is_err() {
-                return false;
+            let z = self.advance(&y, &self.escape_speeds(t, end - t, &y), end - t);
+            if t >= self.end || self.verifier.segment(&y, &z).is_err() {
+                return Err(Veto::Connectivity);
             }
-            (t, x) = (end, y);
+            (t, y) = (end, z);
         }
     }
 }
@@ -249,17 +260,17 @@ pub fn run(
         .collect();
     let base = office.base_robot;
     let snr_at = |x: &[f64]| map.snr(paths[base].at(x[base]));
-    let frame = |t: f64, x: &[f64], bodies: &[DifferentialDrive], connected, vetoed| Frame {
+    let frame = |t: f64, x: &[f64], bodies: &[DifferentialDrive], connected, veto| Frame {
         time_s: t,
         positions_m: x.to_vec(),
         references_m: reference.at(t).0,
         bodies: bodies.iter().map(DifferentialDrive::offset_point).collect(),
         snr: snr_at(x),
         connected,
-        vetoed,
+        veto,
     };
     let mut x = vec![0.0; n];
-    let mut frames = vec![frame(0.0, &x, &bodies, guard.verifier.free(&x), false)];
+    let mut frames = vec![frame(0.0, &x, &bodies, guard.verifier.free(&x), None)];
     let mut max_body = vec![0.0_f64; n];
     let mut max_tracking = vec![0.0_f64; n];
     let mut held = vec![0.0; n];
@@ -268,24 +279,31 @@ pub fn run(
         let end = guard.step_end(t);
         let dt = end - t;
         let snr = snr_at(&x);
-        let proposed: Vec<f64> = controllers
-            .iter_mut()
-            .enumerate()
-            .map(|(r, c)| {
-                let top = office.top_speeds[r];
-                c.speed(&guard.sense(r, t, dt, &x, held[r], snr))
-                    .clamp(-top, top)
-            })
-            .collect();
         let escape = guard.escape_speeds(t, dt, &x);
+        // Once the plan is over, the mission is too: everyone drives to their goal.
+        let proposed: Vec<f64> = if t >= reference.duration() {
+            escape.clone()
+        } else {
+            controllers
+                .iter_mut()
+                .enumerate()
+                .map(|(r, c)| {
+                    let top = office.top_speeds[r];
+                    c.speed(&guard.sense(r, t, dt, &x, held[r], snr))
+                        .clamp(-top, top)
+                })
+                .collect()
+        };
         let wanted = guard.advance(&x, &proposed, dt);
         let fallback = guard.advance(&x, &escape, dt);
-        let keeps = wanted == fallback
-            || (guard.verifier.segment(&x, &wanted).is_ok() && guard.promise(end, wanted.clone()));
-        let (y, speeds) = if keeps {
-            (wanted, proposed)
+        let veto = if wanted == fallback {
+            None
         } else {
-            (fallback, escape)
+            guard.promise(&x, end, wanted.clone()).err()
+        };
+        let (y, speeds) = match veto {
+            None => (wanted, proposed),
+            Some(_) => (fallback, escape),
         };
         let connected = guard.verifier.segment(&x, &y).is_ok();
         for (r, body) in bodies.iter_mut().enumerate() {
@@ -302,7 +320,7 @@ pub fn run(
         for r in 0..n {
             max_tracking[r] = max_tracking[r].max((x[r] - target[r]).abs());
         }
-        frames.push(frame(t, &x, &bodies, connected, !keeps));
+        frames.push(frame(t, &x, &bodies, connected, veto));
     }
     Run {
         frames,
@@ -365,7 +383,7 @@ mod tests {
         let map = office.radio_map().expect("a map");
         let run = run(&office, &reference, &mut controllers, &map, &stepping);
         check(&run, &reference, 0.0, office.base_robot);
-        assert_eq!(run.vetoes(), 0);
+        assert_eq!(run.vetoes(Veto::Bound) + run.vetoes(Veto::Connectivity), 0);
         assert!(run.duration_s() <= reference.duration() + 1e-9);
         // The bodies track their path points at the same instant; they turn on the spot at
         // the paths' corners, where the point changes direction within one step.
@@ -393,7 +411,7 @@ mod tests {
             &Stepping::default(),
         );
         check(&run, &reference, office.tracking_bound_m, office.base_robot);
-        assert!(run.vetoes() > 0, "the guard had to act");
+        assert!(run.vetoes(Veto::Bound) > 0, "the guard had to act");
         // Standing is allowed as far as the bound: the lag reaches it.
         let lag = run.max_tracking_error_m[office.base_robot];
         assert!(lag > 0.5 * office.tracking_bound_m, "lag {lag} m");

@@ -384,7 +384,7 @@ fn draw_plan(world: &World, plan: &Plan, args: &PlanArgs) -> Result<()> {
 }
 
 /// Every pair's line of sight at `x`, open or blocked.
-fn looks(world: &World, x: &[f64]) -> Vec<([usize; 2], Look)> {
+pub fn looks(world: &World, x: &[f64]) -> Vec<([usize; 2], Look)> {
     let links = world.links(x);
     let n = world.paths().len();
     (0..n)

@@ -1,257 +1,502 @@
-//! `camp demo`: until the office-patrol mission lands, an honest tour of what camp does today:
-//! the radio layer, and a robot exploiting fading under a hard tracking bound (chapter 3).
-//!
-//! It simulates what the thesis measured at its eleven sites (L776-826) — a robot driving 45 m
-//! away from a Tmote Sky base station at 64 packets/s over Nakagami fading with m = 1.5, with
-//! path loss, shadowing and five two-minute stops with 0.5 dB measurement noise — fits the trace
-//! back as in Table 3.3, and tabulates what selecting the best of N samples gains (the
-//! selection-diversity view of chapter 3's fully informed robot).
+//! `camp demo`: the office patrol of Fig 1.5 through the whole stack. Three robots patrol an
+//! office, the coordination layer keeps them connected among the walls, and the robot that
+//! talks to the base station runs each motion controller in turn (constant speed, then the
+//! channel-, time- and state-triggered ones of chapters 3-5) on the same plan and radio map.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
-use anyhow::{Context, Result};
-use camp_radio::diversity::{BestOfCorrelated, BestOfIndependent};
-use camp_radio::markov::CorrelatedNakagami;
-use camp_radio::trace::{FitOptions, TraceFit};
-use camp_radio::utility::{Capacity, Utility};
-use camp_radio::{Nakagami, correlation, expectation, units};
-use clap::Args;
+use anyhow::Result;
+use camp_coord::rrt::Settings;
+use camp_mission::layers::{FileRoutes, RrtCoordinator};
+use camp_mission::mission::{BaseController, Mission, Outcome};
+use camp_mission::office::MissionFile;
+use camp_mission::sim::{Frame, Veto};
+use camp_radio::units;
+use camp_radio::utility::Utility;
+use clap::{Args, ValueEnum};
 use serde::Serialize;
 
-use crate::BadInput;
-use crate::radio::{FadingKind, FieldArgs, print_fit, simulate};
-use camp_motion::stopping::{Case, MonteCarlo, Scenario};
+use crate::coord::looks;
+use crate::plot::scene::{self, Snapshot};
+use crate::plot::{PALETTE, Panel, Series, Style, stacked};
+use crate::view::{Movie, link_tracks};
+use crate::{BadInput, csv_of, emit, print_json, write_output};
+
+/// The office of Fig 1.5, built into the binary so that `camp demo` runs anywhere.
+const OFFICE: &str = include_str!("../../../scenarios/office.toml");
 
 /// Arguments of `camp demo`.
 #[derive(Debug, Args)]
 pub struct DemoArgs {
+    /// The mission file (TOML; default: the office of Fig 1.5, scenarios/office.toml).
+    #[arg(long, value_name = "FILE")]
+    pub scenario: Option<PathBuf>,
+    /// The base robot's fading controllers to run beside the constant-speed nominal;
+    /// repeat for several (default: all three).
+    #[arg(long, value_enum)]
+    pub controller: Vec<ControllerArg>,
+    /// Seed of the radio map (default: the mission file's `radio.seed`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Seed of the coordinator's RRT.
+    #[arg(long, default_value_t = 1)]
+    pub plan_seed: u64,
     /// Folder for the outputs (created if missing).
     #[arg(long, default_value = "camp-demo", value_name = "DIR")]
     pub out: PathBuf,
-    /// Print the results as JSON on stdout instead of tables.
+    /// Print the results as JSON on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
 }
 
-/// The fading the demo simulates, so the fit can be compared with the truth.
-const TRUE_M: f64 = 1.5;
-const MEASUREMENT_NOISE_DB: f64 = 0.5;
+/// A fading controller of the base robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ControllerArg {
+    /// Channel-triggered stopping under the hard bound (chapter 3).
+    Channel,
+    /// Time-triggered stopping with the tracking loop (chapter 4).
+    Time,
+    /// State-triggered stopping by relaxed dynamic programming (chapter 5).
+    State,
+}
 
+impl From<ControllerArg> for BaseController {
+    fn from(c: ControllerArg) -> Self {
+        match c {
+            ControllerArg::Channel => BaseController::Channel,
+            ControllerArg::Time => BaseController::Time,
+            ControllerArg::State => BaseController::State,
+        }
+    }
+}
+
+/// What `camp demo --json` prints (and writes to `summary.json`).
 #[derive(Debug, Serialize)]
-struct Demo {
-    true_m: f64,
-    /// `m` of standing still implied by the measurement noise alone: `1 / (exp(s^2) - 1)` with
-    /// `s = 0.5 dB * ln(10) / 10`.
-    noise_only_standing_m: f64,
-    fits: Vec<WindowFit>,
-    diversity: Vec<DiversityRow>,
-    stopping: Vec<StoppingRow>,
+struct Summary {
+    mission: String,
+    robots: usize,
+    base_robot: usize,
+    tracking_bound_m: f64,
+    radio_seed: u64,
+    plan_seed: u64,
+    plan_duration_s: f64,
+    plan_s: f64,
+    mean_snr_db: f64,
+    /// The smallest fraction of steps connected over all runs.
+    connected_fraction: f64,
+    /// The smallest gain of a fading controller over the constant-speed nominal, %.
+    throughput_gain_percent: f64,
+    /// The largest tracking error of any robot in any run, m.
+    max_tracking_error_m: f64,
+    /// The largest distance of a differential-drive body from its path point, m.
+    max_body_error_m: f64,
+    runs: Vec<RunSummary>,
     outputs: Vec<PathBuf>,
 }
 
-/// Chapter 3 in one line per bound: capacity when driving steadily (case 0), stopping on
-/// thresholds (1A) and knowing the field ahead (2A), analysed and simulated.
 #[derive(Debug, Serialize)]
-struct StoppingRow {
-    delta_max_over_lambda: f64,
-    case_1a_analytic: f64,
-    case_1a_simulated: f64,
-    case_2a_analytic: f64,
-    case_2a_simulated: f64,
+struct RunSummary {
+    controller: String,
+    throughput_packets_per_s: f64,
+    throughput_gain_percent: f64,
+    /// The time-average of the local mean SNR (path loss and shadowing) at the base robot:
+    /// how much of a gain is where the robot was rather than fading, dB.
+    local_mean_snr_db: f64,
+    connected_fraction: f64,
+    max_tracking_error_m: Vec<f64>,
+    max_body_error_m: Vec<f64>,
+    stand_fraction: f64,
+    /// Steps the guard refused because they would break the tracking bound.
+    vetoes_bound: usize,
+    /// Steps the guard refused because they, or the escape after them, would disconnect.
+    vetoes_connectivity: usize,
+    steps: usize,
+    duration_s: f64,
+    run_s: f64,
 }
 
-/// The trace fitted with the thesis' 1 m moving average, and with a longer one.
-const WINDOWS_M: [f64; 2] = [1.0, 8.0];
-
+/// One sample of one run, for `runs.csv`.
 #[derive(Debug, Serialize)]
-struct WindowFit {
-    window_m: f64,
-    fit: TraceFit,
+struct Row<'a> {
+    controller: &'a str,
+    time_s: f64,
+    position_m: f64,
+    reference_m: f64,
+    lead_m: f64,
+    snr_db: f64,
+    throughput_packets_per_s: f64,
+    connected: bool,
+    /// Why the guard refused the controller's step ending here: `bound`, `connectivity`, or
+    /// empty.
+    veto: &'static str,
 }
 
-#[derive(Debug, Serialize)]
-struct DiversityRow {
-    samples: usize,
-    spacing_over_lambda: f64,
-    correlation: f64,
-    mean_snr_gain_db: f64,
-    capacity_bits_per_s: f64,
+fn read_mission(args: &DemoArgs) -> Result<MissionFile> {
+    let (text, name) = match &args.scenario {
+        Some(path) => (
+            std::fs::read_to_string(path)
+                .map_err(|e| BadInput(format!("{}: cannot read: {e}", path.display())))?,
+            path.display().to_string(),
+        ),
+        None => (OFFICE.to_string(), "scenarios/office.toml".to_string()),
+    };
+    let mut file = MissionFile::parse(&text).map_err(|e| BadInput(format!("{name}: {e}")))?;
+    if let Some(seed) = args.seed {
+        file.radio.seed = seed;
+    }
+    // Check it whole now, so that errors name the file.
+    file.office()
+        .map_err(|e| BadInput(format!("{name}: {e}")))?;
+    Ok(file)
 }
 
-/// Runs the demo.
+/// `camp demo`.
 pub fn run(args: &DemoArgs) -> Result<()> {
+    let file = read_mission(args)?;
     std::fs::create_dir_all(&args.out).map_err(|e| {
         BadInput(format!(
             "{}: cannot create the folder: {e}",
             args.out.display()
         ))
     })?;
-    let lambda = units::default_wavelength();
-    let field = FieldArgs {
-        kind: FadingKind::Nakagami,
-        m: TRUE_M,
-        omega_db: 36.0,
-        length: "45".into(),
-        spacing: format!("{}", 0.125 / 64.0),
-        seed: 2012,
-        path_loss: true,
-        path_loss_exponent: 2.0,
-        start_distance: "10".into(),
-        shadowing_db: 3.0,
-        shadowing_decorrelation: "5".into(),
-        stops: 5,
-        stop_samples: 120 * 64,
-        measurement_noise_db: MEASUREMENT_NOISE_DB,
-        speed: 0.125,
-        noise_floor_dbm: -96.0,
-        detection_threshold_dbm: Some(-94.0),
-        scatterers: 100,
-        output: None,
+    let office = file.office()?;
+    let coordinator = RrtCoordinator {
+        settings: Settings {
+            seed: args.plan_seed,
+            ..RrtCoordinator::default().settings
+        },
     };
-    let trace = simulate(&field)?;
-    let trace_path = args.out.join("trace.csv");
-    let file = std::fs::File::create(&trace_path)
-        .with_context(|| format!("creating {}", trace_path.display()))?;
-    trace.write_csv(std::io::BufWriter::new(file))?;
-    let fits = WINDOWS_M
-        .iter()
-        .map(|&window_m| {
-            Ok(WindowFit {
-                window_m,
-                fit: trace.fit(&FitOptions { window_m })?,
-            })
-        })
-        .collect::<Result<Vec<_>>>()?;
+    let started = Instant::now();
+    let mission = Mission::plan(office, &FileRoutes, &coordinator)?;
+    let plan_s = started.elapsed().as_secs_f64();
+    let mut kinds = vec![BaseController::Constant];
+    if args.controller.is_empty() {
+        kinds.extend(&BaseController::ALL[1..]);
+    } else {
+        kinds.extend(args.controller.iter().map(|&c| BaseController::from(c)));
+    }
+    kinds.dedup();
+    let bar = crate::progress::bar(Some(kinds.len() as u64), "{bar:30} {pos}/{len} {msg}");
+    let mut outcomes = Vec::with_capacity(kinds.len());
+    let mut times = Vec::with_capacity(kinds.len());
+    for &kind in &kinds {
+        bar.set_message(kind.name());
+        let started = Instant::now();
+        outcomes.push(mission.run(kind)?);
+        times.push(started.elapsed().as_secs_f64());
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let outputs = write_outputs(&args.out, &mission, &outcomes)?;
+    let summary = summarize(args, &mission, plan_s, &outcomes, &times, outputs);
+    let path = args.out.join("summary.json");
+    write_output(
+        Some(&path),
+        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
+    )?;
+    if args.json {
+        print_json(&summary)
+    } else {
+        print_table(&summary, &args.out)
+    }
+}
 
-    let rayleigh = Nakagami::rayleigh(1.0)?;
-    let capacity = Capacity::normalized(&rayleigh);
-    let mut diversity = Vec::new();
-    for n in [1, 2, 5, 10, 20] {
-        let best = BestOfIndependent::new(rayleigh, n);
-        diversity.push(row(n, 0.5, 0.0, &best, &capacity));
-    }
-    let rho = correlation::power_correlation(lambda / 12.0, lambda);
-    let chain = CorrelatedNakagami::new(rayleigh, rho)?;
-    for n in [30, 60, 120] {
-        diversity.push(row(
-            n,
-            1.0 / 12.0,
-            rho,
-            &BestOfCorrelated::new(chain, n),
-            &capacity,
-        ));
-    }
-    let fit_path = args.out.join("fit.json");
-    std::fs::write(&fit_path, serde_json::to_string_pretty(&fits)?)
-        .with_context(|| format!("writing {}", fit_path.display()))?;
-    let noise = MEASUREMENT_NOISE_DB * std::f64::consts::LN_10 / 10.0;
-    let mc = MonteCarlo {
-        trials: 100,
-        samples_per_trial: 3000,
-        warmup: 300,
-        seed: 2012,
+fn summarize(
+    args: &DemoArgs,
+    mission: &Mission,
+    plan_s: f64,
+    outcomes: &[Outcome],
+    times: &[f64],
+    outputs: Vec<PathBuf>,
+) -> Summary {
+    let office = &mission.office;
+    let base = office.base_robot;
+    let nominal = outcomes[0].throughput;
+    let path = &mission.reference.world.paths()[base];
+    let runs: Vec<RunSummary> = outcomes
+        .iter()
+        .zip(times)
+        .map(|(o, &run_s)| {
+            let frames = &o.run.frames;
+            let steps = frames.len() - 1;
+            let (mut standing, mut local) = (0.0, 0.0);
+            for w in frames.windows(2) {
+                let dt = w[1].time_s - w[0].time_s;
+                if w[0].positions_m[base] == w[1].positions_m[base] {
+                    standing += dt;
+                }
+                let mean = |f: &Frame| mission.map.mean_snr_db(path.at(f.positions_m[base]));
+                local += 0.5 * (mean(&w[0]) + mean(&w[1])) * dt;
+            }
+            RunSummary {
+                controller: o.controller.name().into(),
+                throughput_packets_per_s: o.throughput,
+                throughput_gain_percent: 100.0 * (o.throughput / nominal - 1.0),
+                local_mean_snr_db: local / o.run.duration_s(),
+                connected_fraction: o.run.connected_fraction(),
+                max_tracking_error_m: o.run.max_tracking_error_m.clone(),
+                max_body_error_m: o.run.max_body_error_m.clone(),
+                stand_fraction: standing / o.run.duration_s(),
+                vetoes_bound: o.run.vetoes(Veto::Bound),
+                vetoes_connectivity: o.run.vetoes(Veto::Connectivity),
+                steps,
+                duration_s: o.run.duration_s(),
+                run_s,
+            }
+        })
+        .collect();
+    let fold = |f: &dyn Fn(&RunSummary) -> f64, init: f64, pick: fn(f64, f64) -> f64| {
+        runs.iter().map(f).fold(init, pick)
     };
-    let mut stopping = Vec::new();
-    for bound in [0.5, 1.0, 2.0, 4.0] {
-        let s = Scenario::thesis(rayleigh, lambda, bound * lambda);
-        let simulate = |case| {
-            s.simulated(case, &capacity, &mc)
-                .map(|o| o.utilities[0].mean)
-        };
-        stopping.push(StoppingRow {
-            delta_max_over_lambda: bound,
-            case_1a_analytic: s.analytic(Case::PartialSparse, &capacity)?,
-            case_1a_simulated: simulate(Case::PartialSparse)?,
-            case_2a_analytic: s.analytic(Case::FullSparse, &capacity)?,
-            case_2a_simulated: simulate(Case::FullSparse)?,
+    Summary {
+        mission: office.name.clone(),
+        robots: office.speeds.len(),
+        base_robot: base,
+        tracking_bound_m: office.tracking_bound_m,
+        radio_seed: office.radio.seed,
+        plan_seed: args.plan_seed,
+        plan_duration_s: mission.reference.duration(),
+        plan_s,
+        mean_snr_db: mission.mean_snr_db(),
+        connected_fraction: fold(&|r| r.connected_fraction, 1.0, f64::min),
+        throughput_gain_percent: runs[1..]
+            .iter()
+            .map(|r| r.throughput_gain_percent)
+            .fold(f64::INFINITY, f64::min),
+        max_tracking_error_m: fold(
+            &|r| r.max_tracking_error_m.iter().copied().fold(0.0, f64::max),
+            0.0,
+            f64::max,
+        ),
+        max_body_error_m: fold(
+            &|r| r.max_body_error_m.iter().copied().fold(0.0, f64::max),
+            0.0,
+            f64::max,
+        ),
+        runs,
+        outputs,
+    }
+}
+
+/// `runs.csv`, the figures and a viewer page per run.
+fn write_outputs(out: &Path, mission: &Mission, outcomes: &[Outcome]) -> Result<Vec<PathBuf>> {
+    let base = mission.office.base_robot;
+    let utility = mission.office.throughput();
+    let mut rows = Vec::new();
+    for o in outcomes {
+        for f in &o.run.frames {
+            rows.push(Row {
+                controller: o.controller.name(),
+                time_s: f.time_s,
+                position_m: f.positions_m[base],
+                reference_m: f.references_m[base],
+                lead_m: f.positions_m[base] - f.references_m[base],
+                snr_db: units::to_db(f.snr),
+                throughput_packets_per_s: utility.value(f.snr),
+                connected: f.connected,
+                veto: match f.veto {
+                    None => "",
+                    Some(Veto::Bound) => "bound",
+                    Some(Veto::Connectivity) => "connectivity",
+                },
+            });
+        }
+    }
+    let csv = out.join("runs.csv");
+    write_output(Some(&csv), &csv_of(&rows)?)?;
+    let mut outputs = vec![out.join("summary.json"), csv];
+    let series = |f: &dyn Fn(&Outcome) -> Vec<(f64, f64)>| -> Vec<Series> {
+        outcomes
+            .iter()
+            .enumerate()
+            .map(|(i, o)| Series {
+                label: o.controller.name().into(),
+                points: f(o),
+                color: PALETTE[i % PALETTE.len()],
+                style: Style::Line,
+            })
+            .collect()
+    };
+    let bound = mission.office.tracking_bound_m;
+    let end = outcomes
+        .iter()
+        .map(|o| o.run.duration_s())
+        .fold(0.0, f64::max);
+    let mut leads = series(&|o| {
+        o.run
+            .frames
+            .iter()
+            .map(|f| (f.time_s, f.positions_m[base] - f.references_m[base]))
+            .collect()
+    });
+    for b in [bound, -bound] {
+        leads.push(Series {
+            label: if b > 0.0 {
+                "bound".into()
+            } else {
+                String::new()
+            },
+            points: vec![(0.0, b), (end, b)],
+            color: crate::plot::INK,
+            style: Style::Dashed,
         });
     }
-    let demo = Demo {
-        true_m: TRUE_M,
-        noise_only_standing_m: 1.0 / (noise * noise).exp_m1(),
-        fits,
-        diversity,
-        stopping,
-        outputs: vec![trace_path, fit_path],
-    };
-    if args.json {
-        crate::print_json(&demo)
-    } else {
-        print_demo(&trace.source, &demo)
+    let delivered = series(&|o| {
+        let mut total = 0.0;
+        let mut points = vec![(0.0, 0.0)];
+        for w in o.run.frames.windows(2) {
+            total += 0.5
+                * (utility.value(w[0].snr) + utility.value(w[1].snr))
+                * (w[1].time_s - w[0].time_s);
+            points.push((w[1].time_s, total));
+        }
+        points
+    });
+    let figure = out.join("tracking.svg");
+    stacked(
+        &figure,
+        &format!(
+            "{}: the base robot's lead on its reference, and the packets it delivers",
+            mission.office.name
+        ),
+        "time (s)",
+        &[
+            Panel {
+                y_label: "lead Delta (m)".into(),
+                series: leads,
+            },
+            Panel {
+                y_label: "packets delivered".into(),
+                series: delivered,
+            },
+        ],
+    )?;
+    outputs.push(figure);
+    let world = &mission.reference.world;
+    let last = outcomes.last().expect("the nominal at least");
+    let frames = &last.run.frames;
+    let shots: Vec<Snapshot> = (0..6)
+        .map(|k| {
+            let f = &frames[(frames.len() - 1) * k / 5];
+            Snapshot {
+                caption: format!("t = {:.1} s", f.time_s),
+                robots: world.positions(&f.positions_m),
+                links: looks(world, &f.positions_m),
+            }
+        })
+        .collect();
+    let floor = out.join("office.svg");
+    scene::snapshots(
+        &floor,
+        &format!(
+            "{}: {} run (robot {base} talks to the base station at ({}, {}))",
+            mission.office.name,
+            last.controller,
+            mission.office.base_station[0],
+            mission.office.base_station[1]
+        ),
+        world,
+        &shots,
+        3,
+    )?;
+    outputs.push(floor);
+    for o in outcomes {
+        let times: Vec<f64> = o.run.frames.iter().map(|f| f.time_s).collect();
+        let positions: Vec<_> = o
+            .run
+            .frames
+            .iter()
+            .map(|f| world.positions(&f.positions_m))
+            .collect();
+        let b = world.bounds();
+        let step = (b.max[0] - b.min[0]).hypot(b.max[1] - b.min[1]) / 1000.0;
+        let movie = Movie {
+            title: format!("{}: {}", mission.office.name, o.controller),
+            subtitle: format!(
+                "robot {base} talks to the base station at ({}, {}) and runs the {} controller; \
+                 {:.1} packets/s",
+                mission.office.base_station[0],
+                mission.office.base_station[1],
+                o.controller,
+                o.throughput
+            ),
+            paths: world
+                .paths()
+                .iter()
+                .map(|p| p.vertices().to_vec())
+                .collect(),
+            obstacles: world
+                .obstacles()
+                .iter()
+                .map(|o| o.vertices().to_vec())
+                .collect(),
+            links: link_tracks(&times, &positions, world.obstacles(), step),
+            times,
+            positions,
+            cspace: None,
+        };
+        let page = out.join(format!("view-{}.html", o.controller));
+        write_output(Some(&page), movie.html()?.as_bytes())?;
+        outputs.push(page);
     }
+    Ok(outputs)
 }
 
-fn row(
-    n: usize,
-    spacing_over_lambda: f64,
-    correlation: f64,
-    best: &impl camp_radio::SnrDistribution,
-    capacity: &Capacity,
-) -> DiversityRow {
-    DiversityRow {
-        samples: n,
-        spacing_over_lambda,
-        correlation,
-        mean_snr_gain_db: units::to_db(expectation(best, |g| g).value),
-        capacity_bits_per_s: expectation(best, |g| capacity.value(g)).value,
-    }
-}
-
-fn print_demo(source: &str, demo: &Demo) -> Result<()> {
-    crate::emit(&format!(
-        "camp demo: the radio layer and chapter 3 (the office-patrol mission of Fig. 1.5 is not built yet)\n\n\
-         1. A robot drives 45 m away from a Tmote Sky base station (10 m to 55 m) over Nakagami\n   \
-         fading, m = {}, with path loss, 3 dB shadowing and five 2-minute stops, sampling at\n   \
-         64 packets/s; camp fits the trace back as in Table 3.3. Truth: m = {} while driving,\n   \
-         {:.0} while standing still (the 0.5 dB measurement noise alone).\n",
-        demo.true_m, demo.true_m, demo.noise_only_standing_m
-    ))?;
-    crate::emit(&format!("\n{source}, fitted with a moving average over\n"))?;
-    for window in &demo.fits {
-        print_fit(&format!("{} m", window.window_m), &window.fit)?;
-    }
+fn print_table(s: &Summary, out: &Path) -> Result<()> {
     let mut text = format!(
-        "\n   A short window also removes part of the fading, whose samples stay correlated over\n   \
-         about lambda/2 = 6 cm (which raises m); a long one leaves shadowing in (which lowers it).\n\n\
-         2. Selection diversity: the best of N Rayleigh samples at 0 dB mean SNR\n\n   \
-         {:>4}  {:>9}  {:>5}  {:>14}  {:>18}\n",
-        "N", "spacing", "rho", "mean SNR (dB)", "capacity (bit/s)"
+        "camp demo: {} — {} robots; robot {} talks to the base station (mean SNR {:.1} dB along \
+         its path) and may stray {} m from its reference.\n\
+         The coordinator's plan: {:.1} s of motion, found and verified in {:.0} ms (RRT seed {}; \
+         radio map seed {}).\n\n",
+        s.mission,
+        s.robots,
+        s.base_robot,
+        s.mean_snr_db,
+        s.tracking_bound_m,
+        s.plan_duration_s,
+        1e3 * s.plan_s,
+        s.plan_seed,
+        s.radio_seed,
     );
-    for r in &demo.diversity {
-        // Quadrature leaves N = 1 a hair below 0 dB; do not print it as "-0.00".
-        let gain = if r.mean_snr_gain_db.abs() < 5e-3 {
-            0.0
+    text += &format!(
+        "{:<18} {:>10} {:>8} {:>10} {:>12} {:>9} {:>7} {:>14} {:>9}\n",
+        "base controller",
+        "packets/s",
+        "gain",
+        "connected",
+        "max |Delta|",
+        "local dB",
+        "stands",
+        "vetoes b/c",
+        "duration"
+    );
+    for r in &s.runs {
+        let gain = if r.controller == BaseController::Constant.name() {
+            "nominal".to_string()
         } else {
-            r.mean_snr_gain_db
+            format!("{:+.1} %", r.throughput_gain_percent)
         };
         text += &format!(
-            "   {:>4}  {:>7.3} λ  {:>5.2}  {:>14.2}  {:>18.3}\n",
-            r.samples, r.spacing_over_lambda, r.correlation, gain, r.capacity_bits_per_s
+            "{:<18} {:>10.2} {:>8} {:>8.1} % {:>10.3} m {:>9.1} {:>5.0} % {:>14} {:>7.1} s\n",
+            r.controller,
+            r.throughput_packets_per_s,
+            gain,
+            100.0 * r.connected_fraction,
+            r.max_tracking_error_m[s.base_robot],
+            r.local_mean_snr_db,
+            100.0 * r.stand_fraction,
+            format!("{}/{}", r.vetoes_bound, r.vetoes_connectivity),
+            r.duration_s,
         );
     }
-    text += "\n   (capacity normalised to 1 bit/s for a single sample: B = 1.162 Hz, cf. L742)\n\n";
-    text += "3. A robot that may lag or lead its reference by Delta_max stops where the SNR is high\n   \
-             (chapter 3; Rayleigh fading at 0 dB, samples lambda/2 apart, v_ref/v_max = 1/5).\n   \
-             Capacity in bit/s, 1 when driving steadily; simulated over 100 paths of 3000 samples:\n\n   \
-             Delta_max   stop on thresholds (1A)   know the field ahead (2A)\n   \
-             (lambda)    analysis  simulation      analysis  simulation\n";
-    for r in &demo.stopping {
-        text += &format!(
-            "   {:>9}   {:>8.3}  {:>10.3}      {:>8.3}  {:>10.3}\n",
-            r.delta_max_over_lambda,
-            r.case_1a_analytic,
-            r.case_1a_simulated,
-            r.case_2a_analytic,
-            r.case_2a_simulated
-        );
-    }
-    text += "\n   (camp stopping curve draws all five cases; docs/stopping.md compares them with the thesis)\n\nwrote ";
-    text += &demo
-        .outputs
-        .iter()
-        .map(|p| p.display().to_string())
-        .collect::<Vec<_>>()
-        .join(", ");
-    text += "\n";
-    crate::emit(&text)
+    text += &format!(
+        "\nEvery step of every run was checked exactly for connectivity; the other robots stay on \
+         their references. The differential-drive bodies keep within {:.1} cm of their path \
+         points.\nOutputs in {}: summary.json, runs.csv, tracking.svg, office.svg and a viewer \
+         page per run (view-*.html).\n",
+        100.0 * s.max_body_error_m,
+        out.display()
+    );
+    emit(&text)
 }
