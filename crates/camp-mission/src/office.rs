@@ -321,7 +321,7 @@ mod tests {
                 "robots[0].max_speed_m_per_s must be a speed above speed_m_per_s",
             ),
             (
-                OFFICE.replacen("[radio]", "[radio]\ntx_power_dbm = 3.0", 1),
+                OFFICE.replacen("tx_power_dbm = -10.0", "tx_power_dbm = 3.0", 1),
                 "radio.tx_power_dbm must be a CC2420 power from -25 to 0 dBm, got 3",
             ),
             (
