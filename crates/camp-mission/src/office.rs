@@ -325,7 +325,7 @@ mod tests {
                 "radio.tx_power_dbm must be a CC2420 power from -25 to 0 dBm, got 3",
             ),
             (
-                OFFICE.replacen("[radio]", "tracking_bound_m = -1.0\n[radio]", 1),
+                OFFICE.replacen("tracking_bound_m = 1.0", "tracking_bound_m = -1.0", 1),
                 "tracking_bound_m must be a distance >= 0, got -1",
             ),
             (
