@@ -113,6 +113,20 @@ pub struct Stepping {
     pub chassis: Chassis,
     /// The bodies' tracker.
     pub tracker: Tracker,
+    /// What the guard enforces.
+    pub guard: Guarding,
+}
+
+/// What the guard enforces. Anything less than [`Guarding::Full`] is a counterfactual, to
+/// show what the guard does: connectivity is still measured at every step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Guarding {
+    /// The tracking bound and the group's connectivity (the promise).
+    Full,
+    /// The tracking bound only.
+    Bound,
+    /// Nothing: the controllers have their way.
+    Off,
 }
 
 impl Default for Stepping {
@@ -122,12 +136,13 @@ impl Default for Stepping {
             overtime_s: 30.0,
             chassis: Chassis::INDOOR,
             tracker: Tracker { gain: 4.0 },
+            guard: Guarding::Full,
         }
     }
 }
 
-/// The guard's view of the team: the reference, the verifier, the speeds and the bounds.
-struct Guard<'a> {
+/// What the guard knows of the team: the reference, the verifier, the speeds and the bounds.
+struct Team<'a> {
     reference: &'a Reference,
     verifier: Verifier<'a>,
     goal: Vec<f64>,
@@ -142,7 +157,7 @@ struct Guard<'a> {
 /// Errors below this are rounding: a robot this close is on its reference, m.
 const ON_REFERENCE_M: f64 = 1e-9;
 
-impl Guard<'_> {
+impl Team<'_> {
     /// When the step from `t` ends: after `dt`, or at the next waypoint time.
     fn step_end(&self, t: f64) -> f64 {
         let next = self
@@ -189,10 +204,19 @@ impl Guard<'_> {
     /// its slack at `y`, the step connected, and the escape from `y` connected at every step
     /// until all are on their references. (The escape only shrinks errors, so the slack needs
     /// checking once.)
-    fn promise(&self, x: &[f64], mut t: f64, mut y: Vec<f64>) -> Result<(), Veto> {
+    fn promise(
+        &self,
+        x: &[f64],
+        mut t: f64,
+        mut y: Vec<f64>,
+        guarding: Guarding,
+    ) -> Result<(), Veto> {
         let (target, _) = self.reference.at(t);
         if (0..y.len()).any(|r| (y[r] - target[r]).abs() > self.slack[r] + ON_REFERENCE_M) {
             return Err(Veto::Bound);
+        }
+        if guarding == Guarding::Bound {
+            return Ok(());
         }
         self.verifier
             .segment(x, &y)
@@ -227,7 +251,7 @@ pub fn run(
     let world = &reference.world;
     let paths = world.paths();
     let n = paths.len();
-    let guard = Guard {
+    let guard = Team {
         reference,
         verifier: Verifier::new(world, Connectivity::General),
         goal: world.goal(),
@@ -296,10 +320,10 @@ pub fn run(
         };
         let wanted = guard.advance(&x, &proposed, dt);
         let fallback = guard.advance(&x, &escape, dt);
-        let veto = if wanted == fallback {
+        let veto = if wanted == fallback || stepping.guard == Guarding::Off {
             None
         } else {
-            guard.promise(&x, end, wanted.clone()).err()
+            guard.promise(&x, end, wanted.clone(), stepping.guard).err()
         };
         let (y, speeds) = match veto {
             None => (wanted, proposed),

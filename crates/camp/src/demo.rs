@@ -11,7 +11,7 @@ use camp_coord::rrt::Settings;
 use camp_mission::layers::{FileRoutes, RrtCoordinator};
 use camp_mission::mission::{BaseController, Mission, Outcome};
 use camp_mission::office::MissionFile;
-use camp_mission::sim::{Frame, Veto};
+use camp_mission::sim::{Frame, Guarding, Veto};
 use camp_radio::units;
 use camp_radio::utility::Utility;
 use clap::{Args, ValueEnum};
@@ -104,6 +104,9 @@ struct RunSummary {
     /// how much of a gain is where the robot was rather than fading, dB.
     local_mean_snr_db: f64,
     connected_fraction: f64,
+    /// The same controller with the guard keeping the tracking bound only: what the
+    /// connectivity half of the guard prevents.
+    bound_only_connected_fraction: f64,
     max_tracking_error_m: Vec<f64>,
     max_body_error_m: Vec<f64>,
     stand_fraction: f64,
@@ -177,19 +180,37 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         kinds.extend(args.controller.iter().map(|&c| BaseController::from(c)));
     }
     kinds.dedup();
-    let bar = crate::progress::bar(Some(kinds.len() as u64), "{bar:30} {pos}/{len} {msg}");
+    // The counterfactual: the same controllers with the guard enforcing the bound only.
+    let mut bound_only = mission.clone();
+    bound_only.stepping.guard = Guarding::Bound;
+    let bar = crate::progress::bar(
+        Some(2 * kinds.len() as u64 - 1),
+        "{bar:30} {pos}/{len} {msg}",
+    );
     let mut outcomes = Vec::with_capacity(kinds.len());
     let mut times = Vec::with_capacity(kinds.len());
+    let mut unguarded = Vec::with_capacity(kinds.len());
     for &kind in &kinds {
         bar.set_message(kind.name());
         let started = Instant::now();
         outcomes.push(mission.run(kind)?);
         times.push(started.elapsed().as_secs_f64());
         bar.inc(1);
+        if kind != BaseController::Constant {
+            bar.set_message(format!("{kind}, guarding the bound only"));
+            unguarded.push(bound_only.run(kind)?.run.connected_fraction());
+            bar.inc(1);
+        }
     }
     bar.finish_and_clear();
     let outputs = write_outputs(&args.out, &mission, &outcomes)?;
-    let summary = summarize(args, &mission, plan_s, &outcomes, &times, outputs);
+    let summary = summarize(
+        args,
+        &mission,
+        plan_s,
+        (&outcomes, &times, &unguarded),
+        outputs,
+    );
     let path = args.out.join("summary.json");
     write_output(
         Some(&path),
@@ -206,8 +227,7 @@ fn summarize(
     args: &DemoArgs,
     mission: &Mission,
     plan_s: f64,
-    outcomes: &[Outcome],
-    times: &[f64],
+    (outcomes, times, unguarded): (&[Outcome], &[f64], &[f64]),
     outputs: Vec<PathBuf>,
 ) -> Summary {
     let office = &mission.office;
@@ -217,7 +237,8 @@ fn summarize(
     let runs: Vec<RunSummary> = outcomes
         .iter()
         .zip(times)
-        .map(|(o, &run_s)| {
+        .enumerate()
+        .map(|(i, (o, &run_s))| {
             let frames = &o.run.frames;
             let steps = frames.len() - 1;
             let (mut standing, mut local) = (0.0, 0.0);
@@ -235,6 +256,11 @@ fn summarize(
                 throughput_gain_percent: 100.0 * (o.throughput / nominal - 1.0),
                 local_mean_snr_db: local / o.run.duration_s(),
                 connected_fraction: o.run.connected_fraction(),
+                bound_only_connected_fraction: if i == 0 {
+                    o.run.connected_fraction()
+                } else {
+                    unguarded[i - 1]
+                },
                 max_tracking_error_m: o.run.max_tracking_error_m.clone(),
                 max_body_error_m: o.run.max_body_error_m.clone(),
                 stand_fraction: standing / o.run.duration_s(),
@@ -460,13 +486,13 @@ fn print_table(s: &Summary, out: &Path) -> Result<()> {
         s.radio_seed,
     );
     text += &format!(
-        "{:<18} {:>10} {:>8} {:>10} {:>12} {:>9} {:>7} {:>14} {:>9}\n",
+        "{:<18} {:>10} {:>8} {:>10} {:>12} {:>10} {:>7} {:>14} {:>9}\n",
         "base controller",
         "packets/s",
         "gain",
         "connected",
         "max |Delta|",
-        "local dB",
+        "local SNR",
         "stands",
         "vetoes b/c",
         "duration"
@@ -478,7 +504,7 @@ fn print_table(s: &Summary, out: &Path) -> Result<()> {
             format!("{:+.1} %", r.throughput_gain_percent)
         };
         text += &format!(
-            "{:<18} {:>10.2} {:>8} {:>8.1} % {:>10.3} m {:>9.1} {:>5.0} % {:>14} {:>7.1} s\n",
+            "{:<18} {:>10.2} {:>8} {:>8.1} % {:>10.3} m {:>7.1} dB {:>5.0} % {:>14} {:>7.1} s\n",
             r.controller,
             r.throughput_packets_per_s,
             gain,
@@ -490,11 +516,21 @@ fn print_table(s: &Summary, out: &Path) -> Result<()> {
             r.duration_s,
         );
     }
+    let unguarded: Vec<String> = s.runs[1..]
+        .iter()
+        .map(|r| format!("{:.0} %", 100.0 * r.bound_only_connected_fraction))
+        .collect();
+    text += "\nlocal SNR: the local mean SNR (path loss and shadowing, no fading) where the base \
+             robot was, averaged over time: the part of a gain that comes from where it was \
+             rather than from fading.\nvetoes b/c: steps the guard refused for the tracking \
+             bound / for connectivity.\n";
     text += &format!(
         "\nEvery step of every run was checked exactly for connectivity; the other robots stay on \
-         their references. The differential-drive bodies keep within {:.1} cm of their path \
-         points.\nOutputs in {}: summary.json, runs.csv, tracking.svg, office.svg and a viewer \
-         page per run (view-*.html).\n",
+         their references.\nWith a guard that keeps the tracking bound only, the same controllers \
+         keep the group connected {} of the steps.\nThe differential-drive bodies keep within \
+         {:.1} cm of their path points.\nOutputs in {}: summary.json, runs.csv, tracking.svg, \
+         office.svg and a viewer page per run (view-*.html).\n",
+        unguarded.join(" / "),
         100.0 * s.max_body_error_m,
         out.display()
     );

@@ -112,21 +112,97 @@ fn bad_flags_exit_2_with_a_hint() {
 }
 
 #[test]
-fn demo_writes_its_outputs_and_says_where() {
+fn demo_runs_the_office_patrol_and_says_where_it_wrote() {
     let dir = tempfile::tempdir().unwrap();
-    let out = camp(&["demo", "--out", "tour", "--json"], dir.path());
+    let out = camp(
+        &[
+            "demo",
+            "--out",
+            "patrol",
+            "--json",
+            "--controller",
+            "channel",
+        ],
+        dir.path(),
+    );
     assert!(out.status.success(), "{}", stderr(&out));
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(json["outputs"].as_array().unwrap().len(), 2);
-    assert!(
-        dir.path().join("tour/trace.csv").exists() && dir.path().join("tour/fit.json").exists()
-    );
-    // The best of N independent Rayleigh samples has mean SNR H_N (0 dB per sample).
-    let rows = json["diversity"].as_array().unwrap();
-    let twenty = rows
+    assert_eq!(json["connected_fraction"], 1.0);
+    assert!(json["throughput_gain_percent"].as_f64().unwrap() > 0.0);
+    let bound = json["tracking_bound_m"].as_f64().unwrap();
+    assert!(json["max_tracking_error_m"].as_f64().unwrap() <= bound + 1e-9);
+    let runs = json["runs"].as_array().unwrap();
+    let names: Vec<&str> = runs
         .iter()
-        .find(|r| r["samples"] == 20 && r["correlation"] == 0.0)
-        .unwrap();
-    let harmonic: f64 = (1..=20).map(|k| 1.0 / f64::from(k)).sum();
-    assert!((twenty["mean_snr_gain_db"].as_f64().unwrap() - 10.0 * harmonic.log10()).abs() < 1e-6);
+        .map(|r| r["controller"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["constant", "channel-triggered"]);
+    for output in json["outputs"].as_array().unwrap() {
+        let path = dir.path().join(output.as_str().unwrap());
+        assert!(path.exists(), "{}", path.display());
+    }
+    let csv = std::fs::read_to_string(dir.path().join("patrol/runs.csv")).unwrap();
+    assert!(csv.starts_with("controller,time_s,position_m,reference_m,lead_m,snr_db,"));
+    // The same seeds, the same numbers; another radio map, others.
+    let again = camp(
+        &[
+            "demo",
+            "--out",
+            "again",
+            "--json",
+            "--controller",
+            "channel",
+        ],
+        dir.path(),
+    );
+    let again: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
+    assert_eq!(
+        again["runs"][1]["throughput_packets_per_s"],
+        runs[1]["throughput_packets_per_s"]
+    );
+    let other = camp(
+        &[
+            "demo",
+            "--out",
+            "other",
+            "--json",
+            "--controller",
+            "channel",
+            "--seed",
+            "2",
+        ],
+        dir.path(),
+    );
+    let other: serde_json::Value = serde_json::from_slice(&other.stdout).unwrap();
+    assert_ne!(
+        other["runs"][1]["throughput_packets_per_s"],
+        runs[1]["throughput_packets_per_s"]
+    );
+}
+
+#[test]
+fn demo_refuses_a_bad_mission_file_naming_it_and_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let office = include_str!("../../../scenarios/office.toml");
+    std::fs::write(
+        dir.path().join("slow.toml"),
+        office.replacen("speed_m_per_s = 0.3", "speed_m_per_s = 0.0", 1),
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("broken.toml"), "base_station = [").unwrap();
+    let cases: [(&[&str], &str); 3] = [
+        (
+            &["demo", "--scenario", "slow.toml"],
+            "slow.toml: robots[0].speed_m_per_s must be a positive speed, got 0",
+        ),
+        (
+            &["demo", "--scenario", "broken.toml"],
+            "broken.toml: TOML parse error",
+        ),
+        (
+            &["demo", "--scenario", "missing.toml"],
+            "missing.toml: cannot read",
+        ),
+    ];
+    assert_bad_input(dir.path(), &cases);
 }
