@@ -11,6 +11,43 @@
 //! - [`robot`]: the differential-drive robot driven through its offset point (L255-276).
 //! - [`sim`]: the team in closed loop under the connectivity guard, every step checked exactly.
 //! - [`mission`]: the office patrol of Fig. 1.5, run once per base-robot controller.
+//!
+//! A motion controller of your own plugs in as the base robot's: here, one that stands
+//! wherever the SNR is above 10 dB and otherwise follows its reference. The guard keeps the
+//! team connected and the robot within its tracking bound whatever the controller asks.
+//!
+//! ```
+//! use camp_mission::layers::{FileRoutes, Follow, MotionController, RrtCoordinator, Sense};
+//! use camp_mission::mission::Mission;
+//! use camp_mission::office::MissionFile;
+//! use camp_mission::sim;
+//!
+//! struct StandAbove10Db;
+//!
+//! impl MotionController for StandAbove10Db {
+//!     fn speed(&mut self, s: &Sense) -> f64 {
+//!         if s.snr > 10.0 { 0.0 } else { Follow.speed(s) }
+//!     }
+//! }
+//!
+//! let file = MissionFile::parse(include_str!("../../../scenarios/office.toml"))?;
+//! let mission = Mission::plan(file.office()?, &FileRoutes, &RrtCoordinator::default())?;
+//! let mut controllers: Vec<Box<dyn MotionController>> = vec![
+//!     Box::new(StandAbove10Db), // robot 0 talks to the base station
+//!     Box::new(Follow),
+//!     Box::new(Follow),
+//! ];
+//! let run = sim::run(
+//!     &mission.office,
+//!     &mission.reference,
+//!     &mut controllers,
+//!     &mission.map,
+//!     &mission.stepping,
+//! );
+//! assert_eq!(run.connected_fraction(), 1.0);
+//! assert!(run.max_tracking_error_m[0] <= mission.office.tracking_bound_m + 1e-9);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod fading;
 pub mod layers;

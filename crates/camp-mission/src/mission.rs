@@ -2,12 +2,16 @@
 //! controller of the base-station robot, the same plan and radio map each time, so that the
 //! throughputs compare like for like.
 
+use std::sync::OnceLock;
+
 use camp_motion::MotionError;
 use camp_motion::hybrid::{
     self, BufferRobot, Health, Problem, Pruning, Relaxation, RelaxedDp, Rule,
 };
 use camp_motion::stopping::{Online, StopAndGo, TrackingWindow};
 use camp_motion::timed::{ClosedLoop, StopBudget, Stopper, TrackingLoop};
+use camp_radio::field::Field;
+use camp_radio::utility::Utility;
 
 use crate::fading::{ChannelTriggered, StateTriggered, TimeTriggered};
 use crate::layers::{Coordinator, Follow, LayerError, MissionPlanner, MotionController, Reference};
@@ -128,6 +132,8 @@ pub struct Mission {
     pub stepping: Stepping,
     /// How the fading controllers are set.
     pub tuning: Tuning,
+    /// Chapter 5's controller, solved at the first state-triggered run (about a second).
+    state_triggered: OnceLock<hybrid::Controller>,
 }
 
 /// One run of the mission.
@@ -156,6 +162,7 @@ impl Mission {
             map,
             stepping: Stepping::default(),
             tuning: Tuning::default(),
+            state_triggered: OnceLock::new(),
         })
     }
 
@@ -210,7 +217,13 @@ impl Mission {
                 ))
             }
             BaseController::State => Box::new(StateTriggered::new(
-                self.state_triggered(v_ref)?,
+                match self.state_triggered.get() {
+                    Some(solved) => solved.clone(),
+                    None => {
+                        let solved = self.state_triggered(v_ref)?;
+                        self.state_triggered.get_or_init(|| solved).clone()
+                    }
+                },
                 utility,
                 tuning.estimator_window,
                 tuning.good_spot_db,
@@ -259,12 +272,28 @@ impl Mission {
             &self.map,
             &self.stepping,
         );
-        let throughput = run.average(&self.office.throughput());
+        let utility = self.office.throughput();
+        let throughput = run.time_average(|f| utility.value(f.snr));
         Ok(Outcome {
             controller: kind,
             run,
             throughput,
         })
+    }
+
+    /// The throughput the same motion gets on `draws` maps with the fading drawn afresh (the
+    /// same path loss and shadowing), averaged: what a controller earns from where and when it
+    /// stood rather than from the fading it saw, packets/s.
+    pub fn refaded_throughput(&self, run: &Run, draws: u64) -> Result<f64, MissionRunError> {
+        let path = &self.reference.world.paths()[self.office.base_robot];
+        let utility = self.office.throughput();
+        let base = self.office.base_robot;
+        let mut total = 0.0;
+        for k in 0..draws {
+            let map = self.office.refaded_map(k)?;
+            total += run.time_average(|f| utility.value(map.snr(path.at(f.positions_m[base]))));
+        }
+        Ok(total / draws as f64)
     }
 
     /// The mean SNR of the base link along the base robot's path, dB: where on the thesis'

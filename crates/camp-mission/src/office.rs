@@ -244,6 +244,17 @@ impl MissionFile {
 impl Office {
     /// The radio map drawn from the radio's seed: the same file always gives the same map.
     pub fn radio_map(&self) -> Result<RadioMap, MissionError> {
+        self.draw_map(None)
+    }
+
+    /// The same path loss and shadowing with the fading drawn afresh, from stream `k` of the
+    /// radio's seed: a map on which a controller's stands are not where it saw the fading
+    /// peak, to tell what it earns from fading from what it earns from where it was.
+    pub fn refaded_map(&self, k: u64) -> Result<RadioMap, MissionError> {
+        self.draw_map(Some(k))
+    }
+
+    fn draw_map(&self, fading_stream: Option<u64>) -> Result<RadioMap, MissionError> {
         let r = &self.radio;
         let radio = Transceiver {
             tx_power_dbm: r.tx_power_dbm,
@@ -252,6 +263,10 @@ impl Office {
         let budget = LinkBudget::new(&radio, r.path_loss_exponent)?;
         let mut rng = ChaCha8Rng::seed_from_u64(r.seed);
         let shadowing = Shadowing::draw(r.shadowing_db, r.shadowing_decorrelation_m, &mut rng)?;
+        if let Some(k) = fading_stream {
+            rng = ChaCha8Rng::seed_from_u64(r.seed);
+            rng.set_stream(1 + k);
+        }
         let fading = PlaneWaves::draw(1.0, radio.wavelength(), r.waves, &mut rng)?;
         Ok(Composite::new(budget, self.base_station, shadowing, fading))
     }
@@ -291,6 +306,10 @@ mod tests {
         // The same seed, the same map.
         let again = office.radio_map().expect("a map");
         assert_eq!(map.snr(p), again.snr(p));
+        // Refaded: the same local mean, other fading.
+        let other = office.refaded_map(0).expect("a map");
+        assert_eq!(other.mean_snr_db(p), map.mean_snr_db(p));
+        assert_ne!(other.snr(p), map.snr(p));
     }
 
     #[test]

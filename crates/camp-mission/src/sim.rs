@@ -22,7 +22,6 @@ use camp_coord::connectivity::Connectivity;
 use camp_coord::geometry::Point;
 use camp_coord::verify::Verifier;
 use camp_radio::field::Field;
-use camp_radio::utility::Utility;
 
 use crate::layers::{Follow, MotionController, Reference, Sense};
 use crate::office::{Office, RadioMap};
@@ -86,17 +85,17 @@ impl Run {
         self.frames.last().map_or(0.0, |f| f.time_s)
     }
 
-    /// The base robot's `utility` averaged over the run's time, each step by the mean of its
-    /// two ends (exact while standing, unbiased while driving over a continuous field).
-    pub fn average(&self, utility: &impl Utility) -> f64 {
-        let total: f64 = self
+    /// `value` averaged over the run's time, each step by the mean of its two ends (exact
+    /// for a robot standing in a static field, unbiased for one driving over a continuous
+    /// field).
+    pub fn time_average(&self, value: impl Fn(&Frame) -> f64) -> f64 {
+        let values: Vec<f64> = self.frames.iter().map(value).collect();
+        let total = self
             .frames
             .windows(2)
-            .map(|w| {
-                0.5 * (utility.value(w[0].snr) + utility.value(w[1].snr))
-                    * (w[1].time_s - w[0].time_s)
-            })
-            .sum();
+            .zip(values.windows(2))
+            .map(|(f, v)| 0.5 * (v[0] + v[1]) * (f[1].time_s - f[0].time_s))
+            .fold(0.0, |sum, piece| sum + piece);
         total / self.duration_s()
     }
 }

@@ -11,7 +11,7 @@ use camp_coord::rrt::Settings;
 use camp_mission::layers::{FileRoutes, RrtCoordinator};
 use camp_mission::mission::{BaseController, Mission, Outcome};
 use camp_mission::office::MissionFile;
-use camp_mission::sim::{Frame, Guarding, Veto};
+use camp_mission::sim::{Guarding, Veto};
 use camp_radio::units;
 use camp_radio::utility::Utility;
 use clap::{Args, ValueEnum};
@@ -100,6 +100,9 @@ struct RunSummary {
     controller: String,
     throughput_packets_per_s: f64,
     throughput_gain_percent: f64,
+    /// The same motion on maps with the fading drawn afresh (same path loss and shadowing),
+    /// averaged over draws: what it earns from where and when it stood, not from fading.
+    refaded_throughput_packets_per_s: f64,
     /// The time-average of the local mean SNR (path loss and shadowing) at the base robot:
     /// how much of a gain is where the robot was rather than fading, dB.
     local_mean_snr_db: f64,
@@ -117,6 +120,19 @@ struct RunSummary {
     steps: usize,
     duration_s: f64,
     run_s: f64,
+}
+
+/// Fading draws the motion of each run is replayed on.
+const REFADED_DRAWS: u64 = 16;
+
+/// A run with what is measured beside it.
+struct Measured {
+    outcome: Outcome,
+    run_s: f64,
+    /// The same controller with the guard keeping the tracking bound only.
+    bound_only_connected: f64,
+    /// The same motion on other fading draws, packets/s.
+    refaded: f64,
 }
 
 /// One sample of one run, for `runs.csv`.
@@ -180,37 +196,40 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         kinds.extend(args.controller.iter().map(|&c| BaseController::from(c)));
     }
     kinds.dedup();
-    // The counterfactual: the same controllers with the guard enforcing the bound only.
-    let mut bound_only = mission.clone();
-    bound_only.stepping.guard = Guarding::Bound;
     let bar = crate::progress::bar(
         Some(2 * kinds.len() as u64 - 1),
         "{bar:30} {pos}/{len} {msg}",
     );
-    let mut outcomes = Vec::with_capacity(kinds.len());
-    let mut times = Vec::with_capacity(kinds.len());
-    let mut unguarded = Vec::with_capacity(kinds.len());
+    let mut measured = Vec::with_capacity(kinds.len());
     for &kind in &kinds {
         bar.set_message(kind.name());
         let started = Instant::now();
-        outcomes.push(mission.run(kind)?);
-        times.push(started.elapsed().as_secs_f64());
+        let outcome = mission.run(kind)?;
+        let run_s = started.elapsed().as_secs_f64();
         bar.inc(1);
-        if kind != BaseController::Constant {
+        let bound_only_connected = if kind == BaseController::Constant {
+            outcome.run.connected_fraction()
+        } else {
+            // The counterfactual: the guard keeping the tracking bound only. (Cloned after
+            // the run, so that the clone has chapter 5's controller solved.)
             bar.set_message(format!("{kind}, guarding the bound only"));
-            unguarded.push(bound_only.run(kind)?.run.connected_fraction());
+            let mut bound_only = mission.clone();
+            bound_only.stepping.guard = Guarding::Bound;
+            let connected = bound_only.run(kind)?.run.connected_fraction();
             bar.inc(1);
-        }
+            connected
+        };
+        measured.push(Measured {
+            refaded: mission.refaded_throughput(&outcome.run, REFADED_DRAWS)?,
+            outcome,
+            run_s,
+            bound_only_connected,
+        });
     }
     bar.finish_and_clear();
+    let outcomes: Vec<&Outcome> = measured.iter().map(|m| &m.outcome).collect();
     let outputs = write_outputs(&args.out, &mission, &outcomes)?;
-    let summary = summarize(
-        args,
-        &mission,
-        plan_s,
-        (&outcomes, &times, &unguarded),
-        outputs,
-    );
+    let summary = summarize(args, &mission, plan_s, &measured, outputs);
     let path = args.out.join("summary.json");
     write_output(
         Some(&path),
@@ -227,48 +246,40 @@ fn summarize(
     args: &DemoArgs,
     mission: &Mission,
     plan_s: f64,
-    (outcomes, times, unguarded): (&[Outcome], &[f64], &[f64]),
+    measured: &[Measured],
     outputs: Vec<PathBuf>,
 ) -> Summary {
     let office = &mission.office;
     let base = office.base_robot;
-    let nominal = outcomes[0].throughput;
+    let nominal = measured[0].outcome.throughput;
     let path = &mission.reference.world.paths()[base];
-    let runs: Vec<RunSummary> = outcomes
+    let runs: Vec<RunSummary> = measured
         .iter()
-        .zip(times)
-        .enumerate()
-        .map(|(i, (o, &run_s))| {
+        .map(|m| {
+            let o = &m.outcome;
             let frames = &o.run.frames;
-            let steps = frames.len() - 1;
-            let (mut standing, mut local) = (0.0, 0.0);
-            for w in frames.windows(2) {
-                let dt = w[1].time_s - w[0].time_s;
-                if w[0].positions_m[base] == w[1].positions_m[base] {
-                    standing += dt;
-                }
-                let mean = |f: &Frame| mission.map.mean_snr_db(path.at(f.positions_m[base]));
-                local += 0.5 * (mean(&w[0]) + mean(&w[1])) * dt;
-            }
+            let standing: f64 = frames
+                .windows(2)
+                .filter(|w| w[0].positions_m[base] == w[1].positions_m[base])
+                .fold(0.0, |sum, w| sum + w[1].time_s - w[0].time_s);
             RunSummary {
                 controller: o.controller.name().into(),
                 throughput_packets_per_s: o.throughput,
                 throughput_gain_percent: 100.0 * (o.throughput / nominal - 1.0),
-                local_mean_snr_db: local / o.run.duration_s(),
+                refaded_throughput_packets_per_s: m.refaded,
+                local_mean_snr_db: o
+                    .run
+                    .time_average(|f| mission.map.mean_snr_db(path.at(f.positions_m[base]))),
                 connected_fraction: o.run.connected_fraction(),
-                bound_only_connected_fraction: if i == 0 {
-                    o.run.connected_fraction()
-                } else {
-                    unguarded[i - 1]
-                },
+                bound_only_connected_fraction: m.bound_only_connected,
                 max_tracking_error_m: o.run.max_tracking_error_m.clone(),
                 max_body_error_m: o.run.max_body_error_m.clone(),
                 stand_fraction: standing / o.run.duration_s(),
                 vetoes_bound: o.run.vetoes(Veto::Bound),
                 vetoes_connectivity: o.run.vetoes(Veto::Connectivity),
-                steps,
+                steps: frames.len() - 1,
                 duration_s: o.run.duration_s(),
-                run_s,
+                run_s: m.run_s,
             }
         })
         .collect();
@@ -306,7 +317,7 @@ fn summarize(
 }
 
 /// `runs.csv`, the figures and a viewer page per run.
-fn write_outputs(out: &Path, mission: &Mission, outcomes: &[Outcome]) -> Result<Vec<PathBuf>> {
+fn write_outputs(out: &Path, mission: &Mission, outcomes: &[&Outcome]) -> Result<Vec<PathBuf>> {
     let base = mission.office.base_robot;
     let utility = mission.office.throughput();
     let mut rows = Vec::new();
@@ -379,26 +390,28 @@ fn write_outputs(out: &Path, mission: &Mission, outcomes: &[Outcome]) -> Result<
         }
         points
     });
-    let figure = out.join("tracking.svg");
-    stacked(
-        &figure,
-        &format!(
-            "{}: the base robot's lead on its reference, and the packets it delivers",
-            mission.office.name
-        ),
-        "time (s)",
-        &[
-            Panel {
-                y_label: "lead Delta (m)".into(),
-                series: leads,
-            },
-            Panel {
-                y_label: "packets delivered".into(),
-                series: delivered,
-            },
-        ],
-    )?;
-    outputs.push(figure);
+    let panels = [
+        Panel {
+            y_label: "lead Delta (m)".into(),
+            series: leads,
+        },
+        Panel {
+            y_label: "packets delivered".into(),
+            series: delivered,
+        },
+    ];
+    for figure in [out.join("tracking.svg"), out.join("tracking.png")] {
+        stacked(
+            &figure,
+            &format!(
+                "{}: the base robot's lead on its reference, and the packets it delivers",
+                mission.office.name
+            ),
+            "time (s)",
+            &panels,
+        )?;
+        outputs.push(figure);
+    }
     let world = &mission.reference.world;
     let last = outcomes.last().expect("the nominal at least");
     let frames = &last.run.frames;
@@ -412,21 +425,22 @@ fn write_outputs(out: &Path, mission: &Mission, outcomes: &[Outcome]) -> Result<
             }
         })
         .collect();
-    let floor = out.join("office.svg");
-    scene::snapshots(
-        &floor,
-        &format!(
-            "{}: {} run (robot {base} talks to the base station at ({}, {}))",
-            mission.office.name,
-            last.controller,
-            mission.office.base_station[0],
-            mission.office.base_station[1]
-        ),
-        world,
-        &shots,
-        3,
-    )?;
-    outputs.push(floor);
+    for floor in [out.join("office.svg"), out.join("office.png")] {
+        scene::snapshots(
+            &floor,
+            &format!(
+                "{}: {} run (robot {base} talks to the base station at ({}, {}))",
+                mission.office.name,
+                last.controller,
+                mission.office.base_station[0],
+                mission.office.base_station[1]
+            ),
+            world,
+            &shots,
+            3,
+        )?;
+        outputs.push(floor);
+    }
     for o in outcomes {
         let times: Vec<f64> = o.run.frames.iter().map(|f| f.time_s).collect();
         let positions: Vec<_> = o
@@ -486,16 +500,16 @@ fn print_table(s: &Summary, out: &Path) -> Result<()> {
         s.radio_seed,
     );
     text += &format!(
-        "{:<18} {:>10} {:>8} {:>10} {:>12} {:>10} {:>7} {:>14} {:>9}\n",
+        "{:<18} {:>10} {:>8} {:>13} {:>10} {:>12} {:>10} {:>7} {:>11}\n",
         "base controller",
         "packets/s",
         "gain",
+        "other fading",
         "connected",
         "max |Delta|",
         "local SNR",
         "stands",
         "vetoes b/c",
-        "duration"
     );
     for r in &s.runs {
         let gain = if r.controller == BaseController::Constant.name() {
@@ -504,32 +518,35 @@ fn print_table(s: &Summary, out: &Path) -> Result<()> {
             format!("{:+.1} %", r.throughput_gain_percent)
         };
         text += &format!(
-            "{:<18} {:>10.2} {:>8} {:>8.1} % {:>10.3} m {:>7.1} dB {:>5.0} % {:>14} {:>7.1} s\n",
+            "{:<18} {:>10.2} {:>8} {:>13.2} {:>8.1} % {:>10.3} m {:>7.1} dB {:>5.0} % {:>11}\n",
             r.controller,
             r.throughput_packets_per_s,
             gain,
+            r.refaded_throughput_packets_per_s,
             100.0 * r.connected_fraction,
             r.max_tracking_error_m[s.base_robot],
             r.local_mean_snr_db,
             100.0 * r.stand_fraction,
             format!("{}/{}", r.vetoes_bound, r.vetoes_connectivity),
-            r.duration_s,
         );
     }
     let unguarded: Vec<String> = s.runs[1..]
         .iter()
         .map(|r| format!("{:.0} %", 100.0 * r.bound_only_connected_fraction))
         .collect();
-    text += "\nlocal SNR: the local mean SNR (path loss and shadowing, no fading) where the base \
-             robot was, averaged over time: the part of a gain that comes from where it was \
-             rather than from fading.\nvetoes b/c: steps the guard refused for the tracking \
-             bound / for connectivity.\n";
+    text += &format!(
+        "\nother fading: the same motion on {REFADED_DRAWS} maps with the fading drawn afresh \
+         (same path loss and shadowing), packets/s: what a controller earns from where and when \
+         it stood, not from the fading it saw.\nlocal SNR: the local mean SNR (path loss and \
+         shadowing) where the base robot was, averaged over time.\nvetoes b/c: steps the guard \
+         refused for the tracking bound / for connectivity.\n"
+    );
     text += &format!(
         "\nEvery step of every run was checked exactly for connectivity; the other robots stay on \
          their references.\nWith a guard that keeps the tracking bound only, the same controllers \
          keep the group connected {} of the steps.\nThe differential-drive bodies keep within \
-         {:.1} cm of their path points.\nOutputs in {}: summary.json, runs.csv, tracking.svg, \
-         office.svg and a viewer page per run (view-*.html).\n",
+         {:.1} cm of their path points.\nOutputs in {}: summary.json, runs.csv, tracking.svg/png, \
+         office.svg/png and a viewer page per run (view-*.html).\n",
         unguarded.join(" / "),
         100.0 * s.max_body_error_m,
         out.display()
