@@ -11,16 +11,18 @@ use camp_motion::hybrid::{self, Mode, State};
 use camp_motion::stopping::{Decision, StopAndGo, Strategy};
 use camp_motion::timed::Stopper;
 use camp_radio::utility::{Throughput, Utility};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 
 use crate::layers::{MotionController, Sense};
 
 /// Channel-triggered stopping (chapter 3): the robot samples the SNR at every step, drives at
-/// `v_max` or stands, and decides as its [`StopAndGo`] says, within the hard tracking bound of
-/// its window. Driving a step at `v_max` covers the window's sample spacing, `v_max dt`, so
-/// the samples it drives past are those of the thesis' lattice (a stand lasts whole steps
-/// rather than slots of `q / v_ref`).
+/// `v_max` or stands, and decides as its [`StopAndGo`] says. Driving a step at `v_max` covers
+/// the window's sample spacing, `v_max dt`, so the samples it drives past are those of the
+/// thesis' lattice; a stand lasts a whole step rather than a slot of `q / v_ref` (the same when
+/// `v_max = 2 v_ref`).
+///
+/// The window keeps the hard tracking bound for a reference that moves forward at `v_ref`, as
+/// the thesis' does. A coordinated reference also slows, waits and reverses; then the guard of
+/// [`crate::sim`] keeps the bound.
 #[derive(Debug, Clone)]
 pub struct ChannelTriggered<S> {
     stop_and_go: StopAndGo<S>,
@@ -60,21 +62,21 @@ enum Phase {
 
 /// Time-triggered stopping (chapter 4): every cycle the robot measures the SNR where it
 /// stands, stands `alpha tau_d` if it beats the threshold that the tracking loop biases, then
-/// drives `tau_d` at `v_d`, feeding the channel estimator one sample per step.
+/// drives `tau_d` at `v_d`, feeding the channel estimator one sample per step. Until the
+/// estimator has a sample, cycles only drive. Every packet is heard: the mission's SNR is the
+/// link's.
 #[derive(Debug, Clone)]
 pub struct TimeTriggered {
     stopper: Stopper,
     phase: Option<Phase>,
-    rng: ChaCha8Rng,
 }
 
 impl TimeTriggered {
-    /// The controller; `seed` draws the replacements of lost packets, if packets are lost.
-    pub fn new(stopper: Stopper, seed: u64) -> Self {
+    /// The controller.
+    pub fn new(stopper: Stopper) -> Self {
         TimeTriggered {
             stopper,
             phase: None,
-            rng: ChaCha8Rng::seed_from_u64(seed),
         }
     }
 }
@@ -92,11 +94,13 @@ impl MotionController for TimeTriggered {
                 Some(Phase::Stand(_)) => self.phase = Some(Phase::Drive(s.time_s + drive_s)),
                 Some(Phase::Drive(until)) if s.time_s < until - AT_TIME_S => {
                     self.stopper.observe(s.snr);
-                    return v_d.min(s.max_speed);
+                    return v_d;
+                }
+                Some(Phase::Drive(_)) | None if self.stopper.samples() == 0 => {
+                    self.phase = Some(Phase::Drive(s.time_s + drive_s));
                 }
                 Some(Phase::Drive(_)) | None => {
-                    let seen = self.stopper.seen(s.snr, &mut self.rng);
-                    let decision = self.stopper.decide(s.lead_m(), seen);
+                    let decision = self.stopper.decide(s.lead_m(), s.snr);
                     self.phase = Some(if decision.stand_s > 0.0 {
                         Phase::Stand(s.time_s + decision.stand_s)
                     } else {
@@ -111,7 +115,8 @@ impl MotionController for TimeTriggered {
 /// State-triggered stopping (chapter 5): the hybrid controller of relaxed dynamic programming
 /// on `(Delta, v, Delta_I, z)`. Its buffer `z` holds real data: it fills at `R_in` and drains
 /// at the link's throughput where the robot is, both in units of the mean driving throughput
-/// `U_bar = 1` of the model, which the robot estimates from its last `window` driving samples.
+/// `U_bar = 1` of the model, which the robot estimates from the last `window` places it drove
+/// to.
 ///
 /// The model stands at a local maximum of the SNR (L1888). So when the controller asks to
 /// stand, the robot drives on at its speed until the SNR where it is beats the estimated mean
@@ -124,13 +129,26 @@ pub struct StateTriggered {
     utility: Throughput,
     good_spot: f64,
     window: usize,
-    /// The last driving samples: SNR (linear) and throughput.
-    driving: VecDeque<(f64, f64)>,
+    /// The last samples of places driven to: SNR (linear) and throughput.
+    samples: VecDeque<(f64, f64)>,
     v: f64,
     integral: f64,
     buffer: f64,
     standing: bool,
+    last: Option<Step>,
+}
+
+/// What a state-triggered robot did over its last step.
+#[derive(Debug, Clone, Copy)]
+struct Step {
+    /// Its tracking error at the start, m.
+    delta: f64,
+    /// How long, s.
+    dt: f64,
+    /// The speed it asked for, m/s.
     asked: f64,
+    /// The buffer's outflow, in units of the mean driving throughput.
+    outflow: f64,
 }
 
 impl StateTriggered {
@@ -146,12 +164,12 @@ impl StateTriggered {
             utility,
             good_spot: camp_radio::units::from_db(good_spot_db),
             window: window.max(1),
-            driving: VecDeque::with_capacity(window.max(1) + 1),
+            samples: VecDeque::with_capacity(window.max(1) + 1),
             v: 0.0,
             integral: 0.0,
             buffer: 0.0,
             standing: false,
-            asked: 0.0,
+            last: None,
         }
     }
 }
@@ -159,23 +177,31 @@ impl StateTriggered {
 impl MotionController for StateTriggered {
     fn speed(&mut self, s: &Sense) -> f64 {
         let robot = *self.controller.problem().robot();
-        // The guard may have moved the robot otherwise than asked: its speed is what it held.
-        if (s.speed - self.asked).abs() > 1e-12 {
-            self.v = s.speed;
-            self.standing = s.speed == 0.0 && self.standing;
-        }
-        let here = self.utility.value(s.snr);
-        let (mean_snr, mean_utility) = if self.driving.is_empty() {
-            (s.snr, here)
-        } else {
-            let n = self.driving.len() as f64;
-            let (g, u) = self
-                .driving
-                .iter()
-                .fold((0.0, 0.0), |(g, u), (a, b)| (g + a, u + b));
-            (g / n, u / n)
-        };
         let delta = s.lead_m();
+        // The last step as it happened: the guard may have moved the robot otherwise than
+        // asked, and then its speed is what it held.
+        if let Some(last) = self.last {
+            self.integral += 0.5 * (last.delta + delta) * last.dt;
+            self.buffer = (self.buffer + (robot.inflow - last.outflow) * last.dt).max(0.0);
+            if (s.speed - last.asked).abs() > 1e-12 {
+                self.v = s.speed;
+                self.standing &= s.speed == 0.0;
+            }
+        }
+        // Every place it drives to is a sample of the field; the places it stands at are not
+        // sampled again.
+        let here = self.utility.value(s.snr);
+        if self.last.is_none() || s.speed != 0.0 {
+            if self.samples.len() == self.window {
+                self.samples.pop_front();
+            }
+            self.samples.push_back((s.snr, here));
+        }
+        let n = self.samples.len() as f64;
+        let (mean_snr, mean_utility) = self
+            .samples
+            .iter()
+            .fold((0.0, 0.0), |(g, u), (a, b)| (g + a / n, u + b / n));
         let x = State::from([delta, self.v, self.integral, self.buffer, 1.0]);
         let decision = self.controller.decide(&x);
         let good = s.snr >= self.good_spot * mean_snr;
@@ -198,22 +224,17 @@ impl MotionController for StateTriggered {
             }
         };
         let mean_speed = mean_speed.clamp(-s.max_speed, s.max_speed);
-        if mode == Mode::Drive {
-            if self.driving.len() == self.window {
-                self.driving.pop_front();
-            }
-            self.driving.push_back((s.snr, here));
-        }
-        let outflow = if mean_utility > 0.0 {
-            here / mean_utility * robot.drive_throughput
-        } else {
-            0.0
-        };
-        let next_delta = delta + (mean_speed - s.reference_speed) * dt;
-        self.integral += 0.5 * (delta + next_delta) * dt;
-        self.buffer = (self.buffer + (robot.inflow - outflow) * dt).max(0.0);
         self.v = v.clamp(-s.max_speed, s.max_speed);
-        self.asked = mean_speed;
+        self.last = Some(Step {
+            delta,
+            dt,
+            asked: mean_speed,
+            outflow: if mean_utility > 0.0 {
+                here / mean_utility * robot.drive_throughput
+            } else {
+                0.0
+            },
+        });
         mean_speed
     }
 }

@@ -4,6 +4,7 @@
 
 use std::sync::OnceLock;
 
+use camp_coord::geometry::Point;
 use camp_motion::MotionError;
 use camp_motion::hybrid::{
     self, BufferRobot, Health, Problem, Pruning, Relaxation, RelaxedDp, Rule,
@@ -28,7 +29,10 @@ pub enum MissionRunError {
     #[error(transparent)]
     Layer(#[from] LayerError),
     /// The base robot's controller cannot be built with the mission's speeds and bound.
-    #[error("the {controller} controller: {source}")]
+    #[error(
+        "the {controller} controller cannot work with this mission's speed_m_per_s, \
+         max_speed_m_per_s and tracking_bound_m: {source}"
+    )]
     Controller {
         /// Which.
         controller: BaseController,
@@ -37,10 +41,30 @@ pub enum MissionRunError {
     },
     /// Relaxed dynamic programming gave no controller that settles into a stop-and-go cycle.
     #[error(
-        "no iteration of relaxed dynamic programming gave a healthy state-triggered controller"
+        "no iteration of relaxed dynamic programming gave a healthy state-triggered controller \
+         for the base robot's speed_m_per_s"
     )]
     Unhealthy,
+    /// The plan is too long to simulate.
+    #[error(
+        "the coordinated plan takes {duration_s:.0} s, more than {MAX_STEPS} steps of {dt_s} s: \
+         raise the robots' speed_m_per_s"
+    )]
+    TooLong {
+        /// How long the plan takes, s.
+        duration_s: f64,
+        /// The step, s.
+        dt_s: f64,
+    },
 }
+
+/// How finely moves are sampled to average the SNR over them: an eighth of the wavelength, m.
+fn sample_spacing() -> f64 {
+    camp_radio::units::default_wavelength() / 8.0
+}
+
+/// The most steps a mission's plan may take (each one kept as a frame).
+pub const MAX_STEPS: usize = 1_000_000;
 
 /// How the base-station robot moves along its reference.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -81,15 +105,20 @@ impl std::fmt::Display for BaseController {
     }
 }
 
-/// The fading controllers' settings. The defaults suit the office: SNR samples one step
-/// apart (at `v_max` and 0.1 s, 6 cm, about half a wavelength: nearly independent), short
+/// The fading controllers' settings. The defaults suit the office: the channel-triggered
+/// robot samples the SNR every step it drives (`v_max dt` apart: 6 cm, 0.48 wavelengths, at
+/// the office's 0.6 m/s and 0.1 s, nearly independent as case 1A assumes), short
 /// time-triggered cycles (half a second of driving, stands of two), and chapter 5's model and
-/// weights (L1483) at the robot's reference speed.
+/// weights (L1483) at the robot's reference speed and the simulator's step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tuning {
-    /// Channel-triggered: the estimator's window and the samples it needs before it trusts
-    /// itself (L856-862).
-    pub estimator_samples: (usize, usize),
+    /// Channel-triggered: the estimator's window, driving samples (L856-862).
+    pub online_window: usize,
+    /// Channel-triggered: the samples the estimator needs before it trusts itself (until
+    /// then the robot is uninformed).
+    pub online_trusted: usize,
+    /// Channel-triggered: new samples between two refits of the thresholds.
+    pub online_refit: usize,
     /// Time-triggered: the drive time per cycle `tau_d`, s.
     pub drive_s: f64,
     /// Time-triggered: the stop length's variance over `tau_d^2`, `alpha - 1`.
@@ -108,7 +137,9 @@ pub struct Tuning {
 impl Default for Tuning {
     fn default() -> Self {
         Tuning {
-            estimator_samples: (100, 20),
+            online_window: 100,
+            online_trusted: 20,
+            online_refit: 10,
             drive_s: 0.5,
             stop_variance_ratio: 3.0,
             pole: 0.9,
@@ -156,11 +187,18 @@ impl Mission {
     ) -> Result<Mission, MissionRunError> {
         let reference = coordinator.coordinate(&office, &planner.waypoints(&office))?;
         let map = office.radio_map()?;
+        let stepping = Stepping::default();
+        if reference.duration() / stepping.dt_s > MAX_STEPS as f64 {
+            return Err(MissionRunError::TooLong {
+                duration_s: reference.duration(),
+                dt_s: stepping.dt_s,
+            });
+        }
         Ok(Mission {
             office,
             reference,
             map,
-            stepping: Stepping::default(),
+            stepping,
             tuning: Tuning::default(),
             state_triggered: OnceLock::new(),
         })
@@ -187,14 +225,13 @@ impl Mission {
                 let window =
                     TrackingWindow::new(spacing, self.office.tracking_bound_m, v_ref, v_max)
                         .map_err(fail)?;
-                let (samples, trusted) = tuning.estimator_samples;
                 let online = Online::new(
                     utility,
                     window.spacing(),
                     window.n_max(),
-                    samples,
-                    trusted,
-                    10,
+                    tuning.online_window,
+                    tuning.online_trusted,
+                    tuning.online_refit,
                 );
                 Box::new(ChannelTriggered::new(StopAndGo::new(window, online)))
             }
@@ -211,10 +248,7 @@ impl Mission {
                     detection_snr: None,
                     initial_offset_db: 0.0,
                 };
-                Box::new(TimeTriggered::new(
-                    Stopper::new(closed_loop).map_err(fail)?,
-                    self.office.radio.seed,
-                ))
+                Box::new(TimeTriggered::new(Stopper::new(closed_loop).map_err(fail)?))
             }
             BaseController::State => Box::new(StateTriggered::new(
                 match self.state_triggered.get() {
@@ -233,7 +267,8 @@ impl Mission {
 
     /// Chapter 5's controller for a robot at `v_ref`: the latest healthy iteration of relaxed
     /// DP with the thesis' model and weights (`k_v = 100`, `R_in = 2`, `U_hat = 3`,
-    /// `U_bar = 1`, L1483).
+    /// `U_bar = 1`, `Q = diag(1, 0, 1, 5, 0)`, `R = 1`, `eta = 0.9`, L1483), sampled at the
+    /// simulator's step.
     fn state_triggered(&self, v_ref: f64) -> Result<hybrid::Controller, MissionRunError> {
         let fail = |source| MissionRunError::Controller {
             controller: BaseController::State,
@@ -241,8 +276,15 @@ impl Mission {
         };
         let robot = BufferRobot::new(100.0, v_ref, 2.0, 3.0, 1.0).map_err(fail)?;
         let relaxation = Relaxation::symmetric(2.0).map_err(fail)?;
-        let dp =
-            RelaxedDp::new(Problem::thesis(robot), relaxation, Pruning::default()).map_err(fail)?;
+        let problem = Problem::new(
+            robot,
+            self.stepping.dt_s,
+            [1.0, 0.0, 1.0, 5.0, 0.0],
+            1.0,
+            0.9,
+        )
+        .map_err(fail)?;
+        let dp = RelaxedDp::new(problem, relaxation, Pruning::default()).map_err(fail)?;
         let mut tables = Vec::with_capacity(self.tuning.iterations);
         dp.solve(self.tuning.iterations, |_, kept| tables.push(kept.to_vec()));
         let healthy = Health::latest_healthy(
@@ -273,7 +315,7 @@ impl Mission {
             &self.stepping,
         );
         let utility = self.office.throughput();
-        let throughput = run.time_average(|f| utility.value(f.snr));
+        let throughput = self.base_average(&run, |p| utility.value(self.map.snr(p)));
         Ok(Outcome {
             controller: kind,
             run,
@@ -281,17 +323,38 @@ impl Mission {
         })
     }
 
-    /// The throughput the same motion gets on `draws` maps with the fading drawn afresh (the
-    /// same path loss and shadowing), averaged: what a controller earns from where and when it
-    /// stood rather than from the fading it saw, packets/s.
-    pub fn refaded_throughput(&self, run: &Run, draws: u64) -> Result<f64, MissionRunError> {
+    /// `value` (of a point of the plane) at the base robot averaged over the run's time,
+    /// moves sampled every eighth of a wavelength ([`Run::time_average`]).
+    pub fn base_average(&self, run: &Run, value: impl Fn(Point) -> f64) -> f64 {
         let path = &self.reference.world.paths()[self.office.base_robot];
+        run.time_average(
+            self.office.base_robot,
+            |s| value(path.at(s)),
+            sample_spacing(),
+        )
+    }
+
+    /// `value` at the base robot over each step of the run, as [`Mission::base_average`]
+    /// takes it.
+    pub fn base_step_means(&self, run: &Run, value: impl Fn(Point) -> f64) -> Vec<f64> {
+        let path = &self.reference.world.paths()[self.office.base_robot];
+        run.step_means(
+            self.office.base_robot,
+            |s| value(path.at(s)),
+            sample_spacing(),
+        )
+    }
+
+    /// The throughput the same motion gets on `draws` (at least 1) maps with the fading drawn
+    /// afresh (the same path loss and shadowing), averaged: what a controller earns from where
+    /// and when it stood rather than from the fading it saw, packets/s.
+    pub fn refaded_throughput(&self, run: &Run, draws: u64) -> Result<f64, MissionRunError> {
         let utility = self.office.throughput();
-        let base = self.office.base_robot;
+        let draws = draws.max(1);
         let mut total = 0.0;
         for k in 0..draws {
             let map = self.office.refaded_map(k)?;
-            total += run.time_average(|f| utility.value(map.snr(path.at(f.positions_m[base]))));
+            total += self.base_average(run, |p| utility.value(map.snr(p)));
         }
         Ok(total / draws as f64)
     }

@@ -4,8 +4,10 @@
 //!
 //! Between samples each robot holds its speed, so the team moves on a straight piece of
 //! configuration space, which [`Verifier::segment`] checks exactly (the verifier's own code
-//! path, not a sample). Steps end at the reference's waypoint times, so a robot that follows
-//! its reference exactly traces the coordinator's verified plan.
+//! path, not a sample). Steps end exactly at the reference's waypoint times, and a robot that
+//! ends a step within 1e-9 m of its reference is put on it, so a robot that follows its
+//! reference traces the coordinator's verified plan exactly. Connectivity and the SNR are those
+//! of the path points; the bodies follow them within [`Run::max_body_error_m`].
 //!
 //! **The guard.** A controller may stand where the channel is good and catch up later, but
 //! the group must stay connected meanwhile. The guard keeps one promise at every sample:
@@ -16,7 +18,8 @@
 //! [`Verifier::segment`], and the base robot stays within its tracking bound); otherwise the
 //! team takes the first step of the escape, which the promise already covers. The promise
 //! holds at the start (everyone on the plan), so by induction the group is connected at every
-//! step, with no waiting: the escape always exists.
+//! step, with no waiting: the escape always exists. Once the plan is over, everyone takes the
+//! escape to their goals, which closes every error in finite time, so every run arrives.
 
 use camp_coord::connectivity::Connectivity;
 use camp_coord::geometry::Point;
@@ -40,8 +43,8 @@ pub struct Frame {
     pub bodies: Vec<Point>,
     /// The SNR of the base-station link at the base robot (linear).
     pub snr: f64,
-    /// Whether the step that ended here kept the group connected throughout (the verifier's
-    /// exact test, independent of the guard's).
+    /// Whether the step that ended here kept the group connected throughout: the verifier's
+    /// exact test of the executed step, whatever the guard decided.
     pub connected: bool,
     /// Why the guard refused the controllers' step that ended here, if it did.
     pub veto: Option<Veto>,
@@ -85,17 +88,38 @@ impl Run {
         self.frames.last().map_or(0.0, |f| f.time_s)
     }
 
-    /// `value` averaged over the run's time, each step by the mean of its two ends (exact
-    /// for a robot standing in a static field, unbiased for one driving over a continuous
-    /// field).
-    pub fn time_average(&self, value: impl Fn(&Frame) -> f64) -> f64 {
-        let values: Vec<f64> = self.frames.iter().map(value).collect();
+    /// The mean of `value` (a function of robot `robot`'s distance along its path) over each
+    /// step: where the robot stood, the value there; where it moved, the mean over the
+    /// midpoints of pieces at most `spacing` long. Never the ends of a move alone: a
+    /// controller that stops where the value peaks must not be credited with the peak while
+    /// it drives to it and away.
+    pub fn step_means(&self, robot: usize, value: impl Fn(f64) -> f64, spacing: f64) -> Vec<f64> {
+        self.frames
+            .windows(2)
+            .map(|w| {
+                let (a, b) = (w[0].positions_m[robot], w[1].positions_m[robot]);
+                if a == b {
+                    return value(a);
+                }
+                let pieces = ((b - a).abs() / spacing).ceil().max(1.0);
+                let n = pieces as usize;
+                (0..n)
+                    .map(|i| value(a + (b - a) * (i as f64 + 0.5) / pieces))
+                    .fold(0.0, |sum, v| sum + v)
+                    / pieces
+            })
+            .collect()
+    }
+
+    /// `value` of robot `robot`'s position averaged over the run's time, as
+    /// [`Run::step_means`] takes it over each step.
+    pub fn time_average(&self, robot: usize, value: impl Fn(f64) -> f64, spacing: f64) -> f64 {
+        let means = self.step_means(robot, value, spacing);
         let total = self
             .frames
             .windows(2)
-            .zip(values.windows(2))
-            .map(|(f, v)| 0.5 * (v[0] + v[1]) * (f[1].time_s - f[0].time_s))
-            .fold(0.0, |sum, piece| sum + piece);
+            .zip(means)
+            .fold(0.0, |sum, (w, m)| sum + m * (w[1].time_s - w[0].time_s));
         total / self.duration_s()
     }
 }
@@ -103,11 +127,8 @@ impl Run {
 /// How a run is stepped.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stepping {
-    /// The longest step, s.
+    /// The longest step, s (positive).
     pub dt_s: f64,
-    /// The longest a run may go on after the reference ends, while lagging robots arrive
-    /// (they drive straight to their goals then), s.
-    pub overtime_s: f64,
     /// The bodies' chassis.
     pub chassis: Chassis,
     /// The bodies' tracker.
@@ -124,7 +145,7 @@ pub enum Guarding {
     Full,
     /// The tracking bound only.
     Bound,
-    /// Nothing: the controllers have their way.
+    /// Nothing: the controllers have their way until the plan is over.
     Off,
 }
 
@@ -132,7 +153,6 @@ impl Default for Stepping {
     fn default() -> Self {
         Stepping {
             dt_s: 0.1,
-            overtime_s: 30.0,
             chassis: Chassis::INDOOR,
             tracker: Tracker { gain: 4.0 },
             guard: Guarding::Full,
@@ -140,8 +160,15 @@ impl Default for Stepping {
     }
 }
 
+/// Errors below this are rounding: a robot this close to its reference at the end of a step
+/// is put on it, m.
+const ON_REFERENCE_M: f64 = 1e-9;
+
+/// A step that would end this close before a waypoint time ends at it, s.
+const AT_WAYPOINT_S: f64 = 1e-9;
+
 /// What the guard knows of the team: the reference, the verifier, the speeds and the bounds.
-struct Team<'a> {
+struct Guard<'a> {
     reference: &'a Reference,
     verifier: Verifier<'a>,
     goal: Vec<f64>,
@@ -150,59 +177,62 @@ struct Team<'a> {
     /// How far each robot may stray from its reference, m.
     slack: Vec<f64>,
     dt: f64,
-    end: f64,
 }
 
-/// Errors below this are rounding: a robot this close is on its reference, m.
-const ON_REFERENCE_M: f64 = 1e-9;
-
-impl Team<'_> {
-    /// When the step from `t` ends: after `dt`, or at the next waypoint time.
+impl Guard<'_> {
+    /// When the step from `t` ends: after `dt`, or exactly at the next waypoint time if that
+    /// comes first (or within [`AT_WAYPOINT_S`] after).
     fn step_end(&self, t: f64) -> f64 {
-        let next = self
-            .reference
-            .times
-            .iter()
-            .find(|&&w| w > t + 1e-12)
-            .copied()
-            .unwrap_or(f64::INFINITY);
-        (t + self.dt).min(next)
-    }
-
-    /// What robot `r` senses at `t` before a step of `dt`.
-    fn sense(&self, r: usize, t: f64, dt: f64, x: &[f64], speed: f64, snr: f64) -> Sense {
-        let (target, speeds) = self.reference.at(t);
-        Sense {
-            time_s: t,
-            dt_s: dt,
-            position_m: x[r],
-            speed,
-            reference_m: target[r],
-            reference_speed: speeds[r],
-            nominal_speed: self.nominal[r],
-            max_speed: self.top[r],
-            snr,
+        let times = &self.reference.times;
+        let end = t + self.dt;
+        match times.get(times.partition_point(|&w| w <= t)) {
+            Some(&next) if end >= next - AT_WAYPOINT_S => next,
+            _ => end,
         }
     }
 
-    /// Where `speeds` held from `t` to `end` take the team from `x`, within the paths.
-    fn advance(&self, x: &[f64], speeds: &[f64], dt: f64) -> Vec<f64> {
+    /// What each robot senses at `t` before a step of `dt`.
+    fn senses(&self, t: f64, dt: f64, x: &[f64], held: &[f64], snrs: &[f64]) -> Vec<Sense> {
+        let (target, speeds) = self.reference.at(t);
         (0..x.len())
-            .map(|r| (x[r] + speeds[r] * dt).clamp(0.0, self.goal[r]))
+            .map(|r| Sense {
+                time_s: t,
+                dt_s: dt,
+                position_m: x[r],
+                speed: held[r],
+                reference_m: target[r],
+                reference_speed: speeds[r],
+                nominal_speed: self.nominal[r],
+                max_speed: self.top[r],
+                snr: snrs[r],
+            })
             .collect()
     }
 
-    /// The escape's speeds at `t`: every robot following its reference.
-    fn escape_speeds(&self, t: f64, dt: f64, x: &[f64]) -> Vec<f64> {
+    /// The escape's speeds: every robot following its reference.
+    fn escape(senses: &[Sense]) -> Vec<f64> {
+        senses.iter().map(|s| Follow.speed(s)).collect()
+    }
+
+    /// Where `speeds` held for `dt` take the team from `x`, within the paths, with a robot
+    /// that ends within [`ON_REFERENCE_M`] of its reference `target` put on it.
+    fn advance(&self, x: &[f64], speeds: &[f64], dt: f64, target: &[f64]) -> Vec<f64> {
         (0..x.len())
-            .map(|r| Follow.speed(&self.sense(r, t, dt, x, 0.0, 0.0)))
+            .map(|r| {
+                let y = (x[r] + speeds[r] * dt).clamp(0.0, self.goal[r]);
+                if (y - target[r]).abs() <= ON_REFERENCE_M {
+                    target[r]
+                } else {
+                    y
+                }
+            })
             .collect()
     }
 
     /// Whether the step from `x` to `y` ending at `t` keeps the promise: every robot within
     /// its slack at `y`, the step connected, and the escape from `y` connected at every step
-    /// until all are on their references. (The escape only shrinks errors, so the slack needs
-    /// checking once.)
+    /// until all are on their references. (The escape only shrinks errors, by its margin
+    /// every step or to nothing, so the slack needs checking once, and it ends.)
     fn promise(
         &self,
         x: &[f64],
@@ -211,7 +241,9 @@ impl Team<'_> {
         guarding: Guarding,
     ) -> Result<(), Veto> {
         let (target, _) = self.reference.at(t);
-        if (0..y.len()).any(|r| (y[r] - target[r]).abs() > self.slack[r] + ON_REFERENCE_M) {
+        let within = |r: usize| (y[r] - target[r]).abs() <= self.slack[r];
+        // A NaN position is out of bounds too.
+        if !(0..y.len()).all(within) {
             return Err(Veto::Bound);
         }
         if guarding == Guarding::Bound {
@@ -221,25 +253,24 @@ impl Team<'_> {
             .segment(x, &y)
             .map_err(|_| Veto::Connectivity)?;
         loop {
-            let (target, _) = self.reference.at(t);
-            if y.iter()
-                .zip(&target)
-                .all(|(y, r)| (y - r).abs() <= ON_REFERENCE_M)
-            {
+            if y == self.reference.at(t).0 {
                 return Ok(());
             }
             let end = self.step_end(t);
-            let z = self.advance(&y, &self.escape_speeds(t, end - t, &y), end - t);
-            if t >= self.end || self.verifier.segment(&y, &z).is_err() {
-                return Err(Veto::Connectivity);
-            }
+            let dt = end - t;
+            let n = y.len();
+            let speeds = Self::escape(&self.senses(t, dt, &y, &vec![0.0; n], &vec![0.0; n]));
+            let z = self.advance(&y, &speeds, dt, &self.reference.at(end).0);
+            self.verifier
+                .segment(&y, &z)
+                .map_err(|_| Veto::Connectivity)?;
             (t, y) = (end, z);
         }
     }
 }
 
-/// Runs the team of `office` along `reference`, robot `i` driven by `controllers[i]`, under
-/// the connectivity guard.
+/// Runs the team of `office` along `reference`, robot `i` driven by `controllers[i]` (one
+/// per robot), under the connectivity guard, until every robot is at its goal.
 pub fn run(
     office: &Office,
     reference: &Reference,
@@ -250,7 +281,9 @@ pub fn run(
     let world = &reference.world;
     let paths = world.paths();
     let n = paths.len();
-    let guard = Team {
+    assert_eq!(controllers.len(), n, "one motion controller per robot");
+    assert!(stepping.dt_s > 0.0, "steps of a positive length");
+    let guard = Guard {
         reference,
         verifier: Verifier::new(world, Connectivity::General),
         goal: world.goal(),
@@ -266,7 +299,6 @@ pub fn run(
             })
             .collect(),
         dt: stepping.dt_s,
-        end: reference.duration() + stepping.overtime_s,
     };
     let heading = |r: usize, s: f64| {
         let (a, b) = (paths[r].at(s), paths[r].at((s + 1e-3).min(guard.goal[r])));
@@ -282,43 +314,57 @@ pub fn run(
         })
         .collect();
     let base = office.base_robot;
-    let snr_at = |x: &[f64]| map.snr(paths[base].at(x[base]));
-    let frame = |t: f64, x: &[f64], bodies: &[DifferentialDrive], connected, veto| Frame {
-        time_s: t,
-        positions_m: x.to_vec(),
-        references_m: reference.at(t).0,
-        bodies: bodies.iter().map(DifferentialDrive::offset_point).collect(),
-        snr: snr_at(x),
-        connected,
-        veto,
-    };
+    let snrs = |x: &[f64]| -> Vec<f64> { (0..n).map(|r| map.snr(paths[r].at(x[r]))).collect() };
+    let frame =
+        |t: f64, x: &[f64], snr: f64, bodies: &[DifferentialDrive], connected, veto| Frame {
+            time_s: t,
+            positions_m: x.to_vec(),
+            references_m: reference.at(t).0,
+            bodies: bodies.iter().map(DifferentialDrive::offset_point).collect(),
+            snr,
+            connected,
+            veto,
+        };
     let mut x = vec![0.0; n];
-    let mut frames = vec![frame(0.0, &x, &bodies, guard.verifier.free(&x), None)];
+    let mut here = snrs(&x);
+    let mut frames = vec![frame(
+        0.0,
+        &x,
+        here[base],
+        &bodies,
+        guard.verifier.free(&x),
+        None,
+    )];
     let mut max_body = vec![0.0_f64; n];
     let mut max_tracking = vec![0.0_f64; n];
     let mut held = vec![0.0; n];
     let mut t = 0.0;
-    while t < guard.end && x != guard.goal {
+    while x != guard.goal {
         let end = guard.step_end(t);
         let dt = end - t;
-        let snr = snr_at(&x);
-        let escape = guard.escape_speeds(t, dt, &x);
+        let senses = guard.senses(t, dt, &x, &held, &here);
+        let escape = Guard::escape(&senses);
         // Once the plan is over, the mission is too: everyone drives to their goal.
         let proposed: Vec<f64> = if t >= reference.duration() {
             escape.clone()
         } else {
             controllers
                 .iter_mut()
+                .zip(&senses)
                 .enumerate()
-                .map(|(r, c)| {
-                    let top = office.top_speeds[r];
-                    c.speed(&guard.sense(r, t, dt, &x, held[r], snr))
-                        .clamp(-top, top)
+                .map(|(r, (c, sense))| {
+                    let v = c.speed(sense);
+                    if v.is_finite() {
+                        v.clamp(-sense.max_speed, sense.max_speed)
+                    } else {
+                        escape[r]
+                    }
                 })
                 .collect()
         };
-        let wanted = guard.advance(&x, &proposed, dt);
-        let fallback = guard.advance(&x, &escape, dt);
+        let (target, _) = reference.at(end);
+        let wanted = guard.advance(&x, &proposed, dt, &target);
+        let fallback = guard.advance(&x, &escape, dt, &target);
         let veto = if wanted == fallback || stepping.guard == Guarding::Off {
             None
         } else {
@@ -335,15 +381,13 @@ pub fn run(
             stepping.tracker.step(body, from, velocity, dt);
             let q = body.offset_point();
             max_body[r] = max_body[r].max((q[0] - to[0]).hypot(q[1] - to[1]));
+            max_tracking[r] = max_tracking[r].max((y[r] - target[r]).abs());
         }
         held = speeds;
         t = end;
         x = y;
-        let (target, _) = reference.at(t);
-        for r in 0..n {
-            max_tracking[r] = max_tracking[r].max((x[r] - target[r]).abs());
-        }
-        frames.push(frame(t, &x, &bodies, connected, veto));
+        here = snrs(&x);
+        frames.push(frame(t, &x, here[base], &bodies, connected, veto));
     }
     Run {
         frames,
@@ -414,6 +458,49 @@ mod tests {
             assert!(*e < 0.05, "robot {r}'s body strays {e} m");
         }
         assert!(run.frames.iter().all(|f| f.snr > 0.0 && f.snr.is_finite()));
+    }
+
+    #[test]
+    fn steps_end_exactly_at_round_waypoint_times() {
+        // Sums of 0.1 s steps miss 0.8 s and 1.0 s by an ulp; the steps must still end there,
+        // so that followers stay exactly on the plan.
+        let office = MissionFile::parse(
+            "base_station = [-5.0, 0.0]\n\
+             [[robots]]\npath = [[0.0, 0.0], [2.0, 0.0]]\nbase_link = true\n\
+             [[robots]]\npath = [[0.0, 1.0], [2.0, 1.0]]\nspeed_m_per_s = 0.5",
+        )
+        .expect("TOML")
+        .office()
+        .expect("a valid mission");
+        let reference = Reference {
+            world: office.world.clone(),
+            waypoints: vec![
+                vec![0.0, 0.0],
+                vec![0.24, 0.4],
+                vec![0.24, 0.5],
+                vec![0.54, 1.0],
+                vec![2.0, 2.0],
+            ],
+            times: vec![0.0, 0.8, 1.0, 2.0, 7.0],
+        };
+        let mut controllers: Vec<Box<dyn MotionController>> =
+            (0..2).map(|_| Box::new(Follow) as _).collect();
+        let map = office.radio_map().expect("a map");
+        let run = run(
+            &office,
+            &reference,
+            &mut controllers,
+            &map,
+            &Stepping::default(),
+        );
+        for w in &reference.times {
+            assert!(
+                run.frames.iter().any(|f| f.time_s == *w),
+                "no step ends at {w} s"
+            );
+        }
+        assert!(run.max_tracking_error_m.iter().all(|&e| e == 0.0));
+        assert_eq!(run.duration_s(), 7.0);
     }
 
     #[test]

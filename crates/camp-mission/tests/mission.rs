@@ -112,6 +112,34 @@ fn in_the_office_the_tracking_bound_alone_does_not_keep_the_team_connected() {
 }
 
 #[test]
+fn without_a_guard_every_run_still_arrives() {
+    let mut mission = mission(SMALL);
+    mission.stepping.guard = Guarding::Off;
+    let goal = mission.reference.world.goal();
+    for kind in BaseController::ALL {
+        let outcome = mission.run(kind).expect("runs");
+        let last = outcome.run.frames.last().expect("frames");
+        assert_eq!(last.positions_m, goal, "{kind}");
+    }
+}
+
+#[test]
+fn a_robot_alone_runs_every_controller() {
+    let alone = "base_station = [-4.0, 0.0]\n[radio]\ntx_power_dbm = -10.0\n\
+                 [[robots]]\npath = [[0.0, 0.0], [5.0, 0.0]]\nbase_link = true";
+    let mission = mission(alone);
+    for kind in BaseController::ALL {
+        let outcome = mission.run(kind).expect("runs");
+        assert_eq!(outcome.run.connected_fraction(), 1.0, "{kind}");
+        assert!(outcome.throughput > 0.0, "{kind}");
+        assert!(
+            outcome.run.max_tracking_error_m[0] <= mission.office.tracking_bound_m + 1e-9,
+            "{kind}"
+        );
+    }
+}
+
+#[test]
 fn in_the_office_every_fading_controller_delivers_more_than_the_nominal_reproducibly() {
     let mission = mission(include_str!("../../../scenarios/office.toml"));
     let outcomes: Vec<Outcome> = BaseController::ALL

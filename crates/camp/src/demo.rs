@@ -8,10 +8,12 @@ use std::time::Instant;
 
 use anyhow::Result;
 use camp_coord::rrt::Settings;
+use camp_mission::layers::LayerError;
 use camp_mission::layers::{FileRoutes, RrtCoordinator};
-use camp_mission::mission::{BaseController, Mission, Outcome};
-use camp_mission::office::MissionFile;
+use camp_mission::mission::{BaseController, Mission, MissionRunError, Outcome};
+use camp_mission::office::{MissionFile, Office};
 use camp_mission::sim::{Guarding, Veto};
+use camp_radio::field::Field;
 use camp_radio::units;
 use camp_radio::utility::Utility;
 use clap::{Args, ValueEnum};
@@ -21,7 +23,7 @@ use crate::coord::looks;
 use crate::plot::scene::{self, Snapshot};
 use crate::plot::{PALETTE, Panel, Series, Style, stacked};
 use crate::view::{Movie, link_tracks};
-use crate::{BadInput, csv_of, emit, print_json, write_output};
+use crate::{BadInput, Unsolved, csv_of, emit, print_json, write_output};
 
 /// The office of Fig 1.5, built into the binary so that `camp demo` runs anywhere.
 const OFFICE: &str = include_str!("../../../scenarios/office.toml");
@@ -80,13 +82,17 @@ struct Summary {
     tracking_bound_m: f64,
     radio_seed: u64,
     plan_seed: u64,
+    /// How long the coordinated plan's motion takes, s.
     plan_duration_s: f64,
-    plan_s: f64,
+    /// How long finding and verifying it took, s.
+    planning_s: f64,
+    /// The mean SNR along the base robot's path (path loss and shadowing), dB.
     mean_snr_db: f64,
     /// The smallest fraction of steps connected over all runs.
     connected_fraction: f64,
-    /// The smallest gain of a fading controller over the constant-speed nominal, %.
-    throughput_gain_percent: f64,
+    /// The smallest gain of a fading controller over the constant-speed nominal, % (each
+    /// run's own is in `runs`).
+    throughput_gain_percent: Option<f64>,
     /// The largest tracking error of any robot in any run, m.
     max_tracking_error_m: f64,
     /// The largest distance of a differential-drive body from its path point, m.
@@ -99,7 +105,8 @@ struct Summary {
 struct RunSummary {
     controller: String,
     throughput_packets_per_s: f64,
-    throughput_gain_percent: f64,
+    /// Over the constant-speed nominal, % (none if the nominal delivers nothing).
+    throughput_gain_percent: Option<f64>,
     /// The same motion on maps with the fading drawn afresh (same path loss and shadowing),
     /// averaged over draws: what it earns from where and when it stood, not from fading.
     refaded_throughput_packets_per_s: f64,
@@ -108,10 +115,11 @@ struct RunSummary {
     local_mean_snr_db: f64,
     connected_fraction: f64,
     /// The same controller with the guard keeping the tracking bound only: what the
-    /// connectivity half of the guard prevents.
-    bound_only_connected_fraction: f64,
+    /// connectivity half of the guard prevents (none for the nominal, which never strays).
+    bound_only_connected_fraction: Option<f64>,
     max_tracking_error_m: Vec<f64>,
     max_body_error_m: Vec<f64>,
+    /// The fraction of the time the base robot stood (moved less than a micrometre).
     stand_fraction: f64,
     /// Steps the guard refused because they would break the tracking bound.
     vetoes_bound: usize,
@@ -130,7 +138,7 @@ struct Measured {
     outcome: Outcome,
     run_s: f64,
     /// The same controller with the guard keeping the tracking bound only.
-    bound_only_connected: f64,
+    bound_only_connected: Option<f64>,
     /// The same motion on other fading draws, packets/s.
     refaded: f64,
 }
@@ -140,18 +148,19 @@ struct Measured {
 struct Row<'a> {
     controller: &'a str,
     time_s: f64,
-    position_m: f64,
-    reference_m: f64,
-    lead_m: f64,
-    snr_db: f64,
-    throughput_packets_per_s: f64,
+    base_position_m: f64,
+    base_reference_m: f64,
+    base_lead_m: f64,
+    base_snr_db: f64,
+    base_throughput_packets_per_s: f64,
     connected: bool,
     /// Why the guard refused the controller's step ending here: `bound`, `connectivity`, or
     /// empty.
     veto: &'static str,
 }
 
-fn read_mission(args: &DemoArgs) -> Result<MissionFile> {
+/// The mission to run, and how to name its file in errors.
+fn read_mission(args: &DemoArgs) -> Result<(Office, String)> {
     let (text, name) = match &args.scenario {
         Some(path) => (
             std::fs::read_to_string(path)
@@ -164,22 +173,36 @@ fn read_mission(args: &DemoArgs) -> Result<MissionFile> {
     if let Some(seed) = args.seed {
         file.radio.seed = seed;
     }
-    // Check it whole now, so that errors name the file.
-    file.office()
+    let mut office = file
+        .office()
         .map_err(|e| BadInput(format!("{name}: {e}")))?;
-    Ok(file)
+    if office.name.is_empty() {
+        office.name.clone_from(&name);
+    }
+    Ok((office, name))
+}
+
+/// A mission that cannot run, as the exit codes have it: a coordinator out of budget is 4, a
+/// plan that fails verification a bug (1), anything else the mission file's fault (2).
+fn mission_error(name: &str, error: MissionRunError) -> anyhow::Error {
+    match error {
+        MissionRunError::Layer(LayerError::Unsolved { .. }) => {
+            Unsolved::GaveUp(format!("{name}: {error}")).into()
+        }
+        MissionRunError::Layer(LayerError::Unverified(_)) => error.into(),
+        _ => BadInput(format!("{name}: {error}")).into(),
+    }
 }
 
 /// `camp demo`.
 pub fn run(args: &DemoArgs) -> Result<()> {
-    let file = read_mission(args)?;
+    let (office, name) = read_mission(args)?;
     std::fs::create_dir_all(&args.out).map_err(|e| {
         BadInput(format!(
             "{}: cannot create the folder: {e}",
             args.out.display()
         ))
     })?;
-    let office = file.office()?;
     let coordinator = RrtCoordinator {
         settings: Settings {
             seed: args.plan_seed,
@@ -187,15 +210,23 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         },
     };
     let started = Instant::now();
-    let mission = Mission::plan(office, &FileRoutes, &coordinator)?;
-    let plan_s = started.elapsed().as_secs_f64();
+    let mission =
+        Mission::plan(office, &FileRoutes, &coordinator).map_err(|e| mission_error(&name, e))?;
+    let planning_s = started.elapsed().as_secs_f64();
     let mut kinds = vec![BaseController::Constant];
     if args.controller.is_empty() {
         kinds.extend(&BaseController::ALL[1..]);
     } else {
         kinds.extend(args.controller.iter().map(|&c| BaseController::from(c)));
     }
+    kinds.sort();
     kinds.dedup();
+    // Every controller must suit the mission's speeds and bound before anything runs.
+    for &kind in &kinds {
+        mission
+            .controller(kind)
+            .map_err(|e| mission_error(&name, e))?;
+    }
     let bar = crate::progress::bar(
         Some(2 * kinds.len() as u64 - 1),
         "{bar:30} {pos}/{len} {msg}",
@@ -204,23 +235,29 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     for &kind in &kinds {
         bar.set_message(kind.name());
         let started = Instant::now();
-        let outcome = mission.run(kind)?;
+        let outcome = mission.run(kind).map_err(|e| mission_error(&name, e))?;
         let run_s = started.elapsed().as_secs_f64();
         bar.inc(1);
         let bound_only_connected = if kind == BaseController::Constant {
-            outcome.run.connected_fraction()
+            None
         } else {
             // The counterfactual: the guard keeping the tracking bound only. (Cloned after
             // the run, so that the clone has chapter 5's controller solved.)
             bar.set_message(format!("{kind}, guarding the bound only"));
             let mut bound_only = mission.clone();
             bound_only.stepping.guard = Guarding::Bound;
-            let connected = bound_only.run(kind)?.run.connected_fraction();
+            let connected = bound_only
+                .run(kind)
+                .map_err(|e| mission_error(&name, e))?
+                .run
+                .connected_fraction();
             bar.inc(1);
-            connected
+            Some(connected)
         };
         measured.push(Measured {
-            refaded: mission.refaded_throughput(&outcome.run, REFADED_DRAWS)?,
+            refaded: mission
+                .refaded_throughput(&outcome.run, REFADED_DRAWS)
+                .map_err(|e| mission_error(&name, e))?,
             outcome,
             run_s,
             bound_only_connected,
@@ -229,7 +266,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     bar.finish_and_clear();
     let outcomes: Vec<&Outcome> = measured.iter().map(|m| &m.outcome).collect();
     let outputs = write_outputs(&args.out, &mission, &outcomes)?;
-    let summary = summarize(args, &mission, plan_s, &measured, outputs);
+    let summary = summarize(args, &mission, planning_s, &measured, outputs);
     let path = args.out.join("summary.json");
     write_output(
         Some(&path),
@@ -245,14 +282,14 @@ pub fn run(args: &DemoArgs) -> Result<()> {
 fn summarize(
     args: &DemoArgs,
     mission: &Mission,
-    plan_s: f64,
+    planning_s: f64,
     measured: &[Measured],
     outputs: Vec<PathBuf>,
 ) -> Summary {
     let office = &mission.office;
     let base = office.base_robot;
     let nominal = measured[0].outcome.throughput;
-    let path = &mission.reference.world.paths()[base];
+    let gain = |throughput: f64| (nominal > 0.0).then(|| 100.0 * (throughput / nominal - 1.0));
     let runs: Vec<RunSummary> = measured
         .iter()
         .map(|m| {
@@ -260,16 +297,14 @@ fn summarize(
             let frames = &o.run.frames;
             let standing: f64 = frames
                 .windows(2)
-                .filter(|w| w[0].positions_m[base] == w[1].positions_m[base])
+                .filter(|w| (w[0].positions_m[base] - w[1].positions_m[base]).abs() < 1e-6)
                 .fold(0.0, |sum, w| sum + w[1].time_s - w[0].time_s);
             RunSummary {
                 controller: o.controller.name().into(),
                 throughput_packets_per_s: o.throughput,
-                throughput_gain_percent: 100.0 * (o.throughput / nominal - 1.0),
+                throughput_gain_percent: gain(o.throughput),
                 refaded_throughput_packets_per_s: m.refaded,
-                local_mean_snr_db: o
-                    .run
-                    .time_average(|f| mission.map.mean_snr_db(path.at(f.positions_m[base]))),
+                local_mean_snr_db: mission.base_average(&o.run, |p| mission.map.mean_snr_db(p)),
                 connected_fraction: o.run.connected_fraction(),
                 bound_only_connected_fraction: m.bound_only_connected,
                 max_tracking_error_m: o.run.max_tracking_error_m.clone(),
@@ -294,13 +329,14 @@ fn summarize(
         radio_seed: office.radio.seed,
         plan_seed: args.plan_seed,
         plan_duration_s: mission.reference.duration(),
-        plan_s,
+        planning_s,
         mean_snr_db: mission.mean_snr_db(),
         connected_fraction: fold(&|r| r.connected_fraction, 1.0, f64::min),
         throughput_gain_percent: runs[1..]
             .iter()
             .map(|r| r.throughput_gain_percent)
-            .fold(f64::INFINITY, f64::min),
+            .reduce(|a, b| Some(a?.min(b?)))
+            .flatten(),
         max_tracking_error_m: fold(
             &|r| r.max_tracking_error_m.iter().copied().fold(0.0, f64::max),
             0.0,
@@ -326,11 +362,11 @@ fn write_outputs(out: &Path, mission: &Mission, outcomes: &[&Outcome]) -> Result
             rows.push(Row {
                 controller: o.controller.name(),
                 time_s: f.time_s,
-                position_m: f.positions_m[base],
-                reference_m: f.references_m[base],
-                lead_m: f.positions_m[base] - f.references_m[base],
-                snr_db: units::to_db(f.snr),
-                throughput_packets_per_s: utility.value(f.snr),
+                base_position_m: f.positions_m[base],
+                base_reference_m: f.references_m[base],
+                base_lead_m: f.positions_m[base] - f.references_m[base],
+                base_snr_db: units::to_db(f.snr),
+                base_throughput_packets_per_s: utility.value(f.snr),
                 connected: f.connected,
                 veto: match f.veto {
                     None => "",
@@ -380,12 +416,11 @@ fn write_outputs(out: &Path, mission: &Mission, outcomes: &[&Outcome]) -> Result
         });
     }
     let delivered = series(&|o| {
+        let means = mission.base_step_means(&o.run, |p| utility.value(mission.map.snr(p)));
         let mut total = 0.0;
         let mut points = vec![(0.0, 0.0)];
-        for w in o.run.frames.windows(2) {
-            total += 0.5
-                * (utility.value(w[0].snr) + utility.value(w[1].snr))
-                * (w[1].time_s - w[0].time_s);
+        for (w, mean) in o.run.frames.windows(2).zip(means) {
+            total += mean * (w[1].time_s - w[0].time_s);
             points.push((w[1].time_s, total));
         }
         points
@@ -495,7 +530,7 @@ fn print_table(s: &Summary, out: &Path) -> Result<()> {
         s.mean_snr_db,
         s.tracking_bound_m,
         s.plan_duration_s,
-        1e3 * s.plan_s,
+        1e3 * s.planning_s,
         s.plan_seed,
         s.radio_seed,
     );
@@ -512,10 +547,10 @@ fn print_table(s: &Summary, out: &Path) -> Result<()> {
         "vetoes b/c",
     );
     for r in &s.runs {
-        let gain = if r.controller == BaseController::Constant.name() {
-            "nominal".to_string()
-        } else {
-            format!("{:+.1} %", r.throughput_gain_percent)
+        let gain = match r.throughput_gain_percent {
+            _ if r.controller == BaseController::Constant.name() => "nominal".to_string(),
+            Some(g) => format!("{g:+.1} %"),
+            None => "n/a".to_string(),
         };
         text += &format!(
             "{:<18} {:>10.2} {:>8} {:>13.2} {:>8.1} % {:>10.3} m {:>7.1} dB {:>5.0} % {:>11}\n",
@@ -532,7 +567,10 @@ fn print_table(s: &Summary, out: &Path) -> Result<()> {
     }
     let unguarded: Vec<String> = s.runs[1..]
         .iter()
-        .map(|r| format!("{:.0} %", 100.0 * r.bound_only_connected_fraction))
+        .filter_map(|r| {
+            let f = r.bound_only_connected_fraction?;
+            Some(format!("{} {:.1} %", r.controller, 100.0 * f))
+        })
         .collect();
     text += &format!(
         "\nother fading: the same motion on {REFADED_DRAWS} maps with the fading drawn afresh \
@@ -544,10 +582,10 @@ fn print_table(s: &Summary, out: &Path) -> Result<()> {
     text += &format!(
         "\nEvery step of every run was checked exactly for connectivity; the other robots stay on \
          their references.\nWith a guard that keeps the tracking bound only, the same controllers \
-         keep the group connected {} of the steps.\nThe differential-drive bodies keep within \
+         keep the group connected for {} of the steps.\nThe differential-drive bodies keep within \
          {:.1} cm of their path points.\nOutputs in {}: summary.json, runs.csv, tracking.svg/png, \
          office.svg/png and a viewer page per run (view-*.html).\n",
-        unguarded.join(" / "),
+        unguarded.join(", "),
         100.0 * s.max_body_error_m,
         out.display()
     );

@@ -142,7 +142,9 @@ fn demo_runs_the_office_patrol_and_says_where_it_wrote() {
         assert!(path.exists(), "{}", path.display());
     }
     let csv = std::fs::read_to_string(dir.path().join("patrol/runs.csv")).unwrap();
-    assert!(csv.starts_with("controller,time_s,position_m,reference_m,lead_m,snr_db,"));
+    assert!(csv.starts_with(
+        "controller,time_s,base_position_m,base_reference_m,base_lead_m,base_snr_db,"
+    ));
     // The same seeds, the same numbers; another radio map, others.
     let again = camp(
         &[
@@ -190,7 +192,17 @@ fn demo_refuses_a_bad_mission_file_naming_it_and_the_field() {
     )
     .unwrap();
     std::fs::write(dir.path().join("broken.toml"), "base_station = [").unwrap();
-    let cases: [(&[&str], &str); 3] = [
+    std::fs::write(
+        dir.path().join("tight.toml"),
+        office.replacen("tracking_bound_m = 1.0", "tracking_bound_m = 0.01", 1),
+    )
+    .unwrap();
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &["demo", "--scenario", "tight.toml"],
+            "tight.toml: the channel-triggered controller cannot work with this mission's \
+             speed_m_per_s, max_speed_m_per_s and tracking_bound_m",
+        ),
         (
             &["demo", "--scenario", "slow.toml"],
             "slow.toml: robots[0].speed_m_per_s must be a positive speed, got 0",

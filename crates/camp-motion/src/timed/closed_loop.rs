@@ -226,6 +226,11 @@ impl Stopper {
         }
     }
 
+    /// How many samples the estimator holds.
+    pub fn samples(&self) -> usize {
+        self.window.len()
+    }
+
     /// The estimate `Omega_hat`: the mean of the window (tiny while it is empty).
     pub fn estimate(&self) -> f64 {
         if self.window.is_empty() {
