@@ -88,6 +88,9 @@ fn default_speed() -> f64 {
     0.3
 }
 
+/// The most plane waves a radio map sums: every SNR costs one cosine per wave.
+const MAX_WAVES: usize = 10_000;
+
 fn default_tracking_bound() -> f64 {
     1.0
 }
@@ -205,6 +208,13 @@ impl MissionFile {
             self.tracking_bound_m >= 0.0,
             "a distance >= 0",
         )?;
+        let waves = self.radio.waves as f64;
+        finite(
+            "radio.waves".into(),
+            waves,
+            (1.0..=MAX_WAVES as f64).contains(&waves),
+            "a number of plane waves from 1 to 10000",
+        )?;
         let tx = self.radio.tx_power_dbm;
         finite(
             "radio.tx_power_dbm".into(),
@@ -265,7 +275,7 @@ impl Office {
         let shadowing = Shadowing::draw(r.shadowing_db, r.shadowing_decorrelation_m, &mut rng)?;
         if let Some(k) = fading_stream {
             rng = ChaCha8Rng::seed_from_u64(r.seed);
-            rng.set_stream(1 + k);
+            rng.set_stream(k.wrapping_add(1));
         }
         let fading = PlaneWaves::draw(1.0, radio.wavelength(), r.waves, &mut rng)?;
         Ok(Composite::new(budget, self.base_station, shadowing, fading))
@@ -329,7 +339,7 @@ mod tests {
             ),
             (
                 OFFICE.replacen("[radio]", "[radio]\nwaves = 0", 1),
-                "radio: ",
+                "radio.waves must be a number of plane waves from 1 to 10000, got 0",
             ),
             (
                 OFFICE.replacen(

@@ -580,8 +580,8 @@ fn print_table(s: &Summary, out: &Path) -> Result<()> {
          refused for the tracking bound / for connectivity.\n"
     );
     text += &format!(
-        "\nEvery step of every run was checked exactly for connectivity; the other robots stay on \
-         their references.\nWith a guard that keeps the tracking bound only, the same controllers \
+        "\nEvery step of every run was checked exactly for connectivity (of the robots' points on \
+         their paths); the other robots stay on their references.\nWith a guard that keeps the tracking bound only, the same controllers \
          keep the group connected for {} of the steps.\nThe differential-drive bodies keep within \
          {:.1} cm of their path points.\nOutputs in {}: summary.json, runs.csv, tracking.svg/png, \
          office.svg/png and a viewer page per run (view-*.html).\n",
