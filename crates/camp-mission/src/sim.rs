@@ -402,11 +402,27 @@ mod tests {
     use crate::layers::{Coordinator, FileRoutes, MissionPlanner, RrtCoordinator};
     use crate::office::MissionFile;
 
-    fn office() -> Office {
-        MissionFile::parse(include_str!("../../../scenarios/office.toml"))
+    /// The office patrolled with `base` as the base robot's controller, the others following.
+    fn patrol(base: Box<dyn MotionController>) -> (Office, Reference, Run) {
+        let office = MissionFile::parse(include_str!("../../../scenarios/office.toml"))
             .expect("TOML")
             .office()
-            .expect("a valid mission")
+            .expect("a valid mission");
+        let reference = RrtCoordinator::default()
+            .coordinate(&office, &FileRoutes.waypoints(&office))
+            .expect("a plan");
+        let mut controllers: Vec<Box<dyn MotionController>> =
+            (0..3).map(|_| Box::new(Follow) as _).collect();
+        controllers[office.base_robot] = base;
+        let map = office.radio_map().expect("a map");
+        let run = run(
+            &office,
+            &reference,
+            &mut controllers,
+            &map,
+            &Stepping::default(),
+        );
+        (office, reference, run)
     }
 
     /// Stands whenever it may: the guard must do all the work.
@@ -440,15 +456,7 @@ mod tests {
 
     #[test]
     fn a_team_that_follows_its_references_traces_the_plan() {
-        let office = office();
-        let reference = RrtCoordinator::default()
-            .coordinate(&office, &FileRoutes.waypoints(&office))
-            .expect("a plan");
-        let stepping = Stepping::default();
-        let mut controllers: Vec<Box<dyn MotionController>> =
-            (0..3).map(|_| Box::new(Follow) as _).collect();
-        let map = office.radio_map().expect("a map");
-        let run = run(&office, &reference, &mut controllers, &map, &stepping);
+        let (office, reference, run) = patrol(Box::new(Follow));
         check(&run, &reference, 0.0, office.base_robot);
         assert_eq!(run.vetoes(Veto::Bound) + run.vetoes(Veto::Connectivity), 0);
         assert!(run.duration_s() <= reference.duration() + 1e-9);
@@ -505,21 +513,7 @@ mod tests {
 
     #[test]
     fn the_guard_keeps_a_robot_that_would_stand_forever_connected_and_within_its_bound() {
-        let office = office();
-        let reference = RrtCoordinator::default()
-            .coordinate(&office, &FileRoutes.waypoints(&office))
-            .expect("a plan");
-        let mut controllers: Vec<Box<dyn MotionController>> =
-            (0..3).map(|_| Box::new(Follow) as _).collect();
-        controllers[office.base_robot] = Box::new(Lazy);
-        let map = office.radio_map().expect("a map");
-        let run = run(
-            &office,
-            &reference,
-            &mut controllers,
-            &map,
-            &Stepping::default(),
-        );
+        let (office, reference, run) = patrol(Box::new(Lazy));
         check(&run, &reference, office.tracking_bound_m, office.base_robot);
         assert!(run.vetoes(Veto::Bound) > 0, "the guard had to act");
         // Standing is allowed as far as the bound: the lag reaches it.

@@ -22,7 +22,7 @@ use serde::Serialize;
 use crate::coord::looks;
 use crate::plot::scene::{self, Snapshot};
 use crate::plot::{PALETTE, Panel, Series, Style, stacked};
-use crate::view::{Movie, link_tracks};
+use crate::view::Movie;
 use crate::{BadInput, Unsolved, csv_of, emit, print_json, write_output};
 
 /// The office of Fig 1.5, built into the binary so that `camp demo` runs anywhere.
@@ -484,33 +484,16 @@ fn write_outputs(out: &Path, mission: &Mission, outcomes: &[&Outcome]) -> Result
             .iter()
             .map(|f| world.positions(&f.positions_m))
             .collect();
-        let b = world.bounds();
-        let step = (b.max[0] - b.min[0]).hypot(b.max[1] - b.min[1]) / 1000.0;
-        let movie = Movie {
-            title: format!("{}: {}", mission.office.name, o.controller),
-            subtitle: format!(
-                "robot {base} talks to the base station at ({}, {}) and runs the {} controller; \
-                 {:.1} packets/s",
-                mission.office.base_station[0],
-                mission.office.base_station[1],
-                o.controller,
-                o.throughput
-            ),
-            paths: world
-                .paths()
-                .iter()
-                .map(|p| p.vertices().to_vec())
-                .collect(),
-            obstacles: world
-                .obstacles()
-                .iter()
-                .map(|o| o.vertices().to_vec())
-                .collect(),
-            links: link_tracks(&times, &positions, world.obstacles(), step),
-            times,
-            positions,
-            cspace: None,
-        };
+        let subtitle = format!(
+            "robot {base} talks to the base station at ({}, {}) and runs the {} controller; \
+             {:.1} packets/s",
+            mission.office.base_station[0],
+            mission.office.base_station[1],
+            o.controller,
+            o.throughput
+        );
+        let title = format!("{}: {}", mission.office.name, o.controller);
+        let movie = Movie::of(world, title, subtitle, (times, positions), None);
         let page = out.join(format!("view-{}.html", o.controller));
         write_output(Some(&page), movie.html()?.as_bytes())?;
         outputs.push(page);

@@ -100,7 +100,42 @@ pub struct CSpace {
     pub waypoint_times: Vec<f64>,
 }
 
+/// A motion as frames: the times, and where each robot is at each.
+pub type Frames = (Vec<f64>, Vec<Vec<Point>>);
+
 impl Movie {
+    /// The movie of `world`'s robots at `positions` (a row per frame, at `times`), with every
+    /// line of sight tracked between frames ([`link_tracks`], sampled every thousandth of the
+    /// scene's diagonal).
+    pub fn of(
+        world: &World,
+        title: String,
+        subtitle: String,
+        (times, positions): Frames,
+        cspace: Option<CSpace>,
+    ) -> Movie {
+        let b = world.bounds();
+        let step = (b.max[0] - b.min[0]).hypot(b.max[1] - b.min[1]) / 1000.0;
+        Movie {
+            title,
+            subtitle,
+            paths: world
+                .paths()
+                .iter()
+                .map(|p| p.vertices().to_vec())
+                .collect(),
+            obstacles: world
+                .obstacles()
+                .iter()
+                .map(|o| o.vertices().to_vec())
+                .collect(),
+            links: link_tracks(&times, &positions, world.obstacles(), step),
+            times,
+            positions,
+            cspace,
+        }
+    }
+
     /// The page: the template with this movie inlined as JSON.
     pub fn html(&self) -> Result<String> {
         // No `<` may reach the script element (`</script>`, `<!--` change how it parses):
@@ -210,22 +245,19 @@ pub fn sample_cspace(world: &World, notion: Connectivity, grid: usize) -> Vec<bo
         .collect()
 }
 
-/// The movie of `world` following `waypoints` at the given top speeds.
+/// The frames of `world` following `waypoints` at the given top speeds (times, and where
+/// each robot is), and its configuration space if asked for.
 pub fn plan_movie(
     world: &World,
     waypoints: &[Vec<f64>],
     speeds: &[f64],
     cspace: Option<(Connectivity, usize)>,
-) -> (Vec<f64>, Vec<Vec<Point>>, Vec<LinkTrack>, Option<CSpace>) {
+) -> (Frames, Option<CSpace>) {
     let (times, waypoint_times) = frames(world, waypoints, speeds);
     let positions: Vec<Vec<Point>> = times
         .iter()
         .map(|&t| world.positions(&state_at(waypoints, &waypoint_times, t).0))
         .collect();
-    // A thousandth of the scene's diagonal.
-    let b = world.bounds();
-    let step = (b.max[0] - b.min[0]).hypot(b.max[1] - b.min[1]) / 1000.0;
-    let links = link_tracks(&times, &positions, world.obstacles(), step);
     let cspace = cspace.map(|(notion, grid)| CSpace {
         lengths: world.goal(),
         grid,
@@ -240,7 +272,7 @@ pub fn plan_movie(
         waypoints: waypoints.to_vec(),
         waypoint_times,
     });
-    (times, positions, links, cspace)
+    ((times, positions), cspace)
 }
 
 /// `camp view`.
@@ -293,32 +325,15 @@ pub fn run(args: &ViewArgs) -> Result<()> {
         (g, 3) => Some(g.unwrap_or(40)),
         _ => None,
     };
-    let (times, positions, links, cspace) =
-        plan_movie(&world, &waypoints, &speeds, grid.map(|g| (notion, g)));
-    let duration = times.last().copied().unwrap_or(0.0);
+    let (frames, cspace) = plan_movie(&world, &waypoints, &speeds, grid.map(|g| (notion, g)));
+    let duration = frames.0.last().copied().unwrap_or(0.0);
     let name = if scenario.name.is_empty() {
         args.scenario.display().to_string()
     } else {
         scenario.name.clone()
     };
-    let movie = Movie {
-        title: name,
-        subtitle: format!("{what}; {duration:.1} s at the robots' top speeds"),
-        paths: world
-            .paths()
-            .iter()
-            .map(|p| p.vertices().to_vec())
-            .collect(),
-        obstacles: world
-            .obstacles()
-            .iter()
-            .map(|o| o.vertices().to_vec())
-            .collect(),
-        times,
-        positions,
-        links,
-        cspace,
-    };
+    let subtitle = format!("{what}; {duration:.1} s at the robots' top speeds");
+    let movie = Movie::of(&world, name, subtitle, frames, cspace);
     write_output(Some(&args.output), movie.html()?.as_bytes())?;
     emit(&format!(
         "wrote {} ({n} robots, {duration:.1} s)\n",
@@ -344,10 +359,11 @@ mod tests {
         // Robot 1 waits at (0, 2) while robot 0 drives under the block, then robot 1 drives.
         let w = world();
         let plan = vec![vec![0.0, 0.0], vec![4.0, 0.0], vec![4.0, 4.0]];
-        let (times, positions, links, _) = plan_movie(&w, &plan, &[1.0, 1.0], None);
-        assert_eq!(times.first(), Some(&0.0));
-        assert_eq!(times.last(), Some(&8.0));
-        let track = &links[0];
+        let (frames, _) = plan_movie(&w, &plan, &[1.0, 1.0], None);
+        let movie = Movie::of(&w, String::new(), String::new(), frames, None);
+        assert_eq!(movie.times.first(), Some(&0.0));
+        assert_eq!(movie.times.last(), Some(&8.0));
+        let track = &movie.links[0];
         assert_eq!(track.robots, [0, 1]);
         // Closed when the line from (0, 2) to (s, 0) meets the block's corner (1.5, 0.5):
         // s = 1.5 * 2 / 1.5 = 2.
@@ -367,7 +383,7 @@ mod tests {
             track.changes
         );
         assert_eq!(track.changes.len(), 3);
-        assert_eq!(positions.last(), Some(&vec![[4.0, 0.0], [4.0, 2.0]]));
+        assert_eq!(movie.positions.last(), Some(&vec![[4.0, 0.0], [4.0, 2.0]]));
     }
 
     #[test]
@@ -389,22 +405,14 @@ mod tests {
     #[test]
     fn the_page_holds_the_movie_once_and_no_closing_script_tag_from_data() {
         let w = world();
-        let (times, positions, links, cspace) = plan_movie(
+        let (frames, cspace) = plan_movie(
             &w,
             &[vec![0.0, 0.0], w.goal()],
             &[1.0, 1.0],
             Some((Connectivity::General, 4)),
         );
-        let movie = Movie {
-            title: "<!--<script></script><b>&amp;".into(),
-            subtitle: String::new(),
-            paths: vec![],
-            obstacles: vec![],
-            times,
-            positions,
-            links,
-            cspace,
-        };
+        let title = "<!--<script></script><b>&amp;".to_string();
+        let movie = Movie::of(&w, title, String::new(), frames, cspace);
         let html = movie.html().expect("serialisable");
         assert!(!html.contains(SLOT));
         assert_eq!(TEMPLATE.matches(SLOT).count(), 1);

@@ -114,19 +114,18 @@ fn bad_flags_exit_2_with_a_hint() {
 #[test]
 fn demo_runs_the_office_patrol_and_says_where_it_wrote() {
     let dir = tempfile::tempdir().unwrap();
-    let out = camp(
-        &[
-            "demo",
-            "--out",
-            "patrol",
-            "--json",
-            "--controller",
-            "channel",
-        ],
-        dir.path(),
-    );
-    assert!(out.status.success(), "{}", stderr(&out));
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // The nominal and chapter 3 into `out`, with more flags.
+    let demo = |out: &str, more: &[&str]| -> serde_json::Value {
+        let args = [
+            &["demo", "--out", out, "--json", "--controller", "channel"],
+            more,
+        ]
+        .concat();
+        let run = camp(&args, dir.path());
+        assert!(run.status.success(), "{}", stderr(&run));
+        serde_json::from_slice(&run.stdout).unwrap()
+    };
+    let json = demo("patrol", &[]);
     assert_eq!(json["connected_fraction"], 1.0);
     assert!(json["throughput_gain_percent"].as_f64().unwrap() > 0.0);
     let bound = json["tracking_bound_m"].as_f64().unwrap();
@@ -146,39 +145,11 @@ fn demo_runs_the_office_patrol_and_says_where_it_wrote() {
         "controller,time_s,base_position_m,base_reference_m,base_lead_m,base_snr_db,"
     ));
     // The same seeds, the same numbers; another radio map, others.
-    let again = camp(
-        &[
-            "demo",
-            "--out",
-            "again",
-            "--json",
-            "--controller",
-            "channel",
-        ],
-        dir.path(),
-    );
-    let again: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
-    assert_eq!(
-        again["runs"][1]["throughput_packets_per_s"],
-        runs[1]["throughput_packets_per_s"]
-    );
-    let other = camp(
-        &[
-            "demo",
-            "--out",
-            "other",
-            "--json",
-            "--controller",
-            "channel",
-            "--seed",
-            "2",
-        ],
-        dir.path(),
-    );
-    let other: serde_json::Value = serde_json::from_slice(&other.stdout).unwrap();
+    let throughput = |json: &serde_json::Value| json["runs"][1]["throughput_packets_per_s"].clone();
+    assert_eq!(throughput(&demo("again", &[])), throughput(&json));
     assert_ne!(
-        other["runs"][1]["throughput_packets_per_s"],
-        runs[1]["throughput_packets_per_s"]
+        throughput(&demo("other", &["--seed", "2"])),
+        throughput(&json)
     );
 }
 

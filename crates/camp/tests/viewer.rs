@@ -305,3 +305,50 @@ fn the_viewer_animates_plans_of_both_planners_in_chromium() {
         assert!(browser.errors().is_empty(), "{:?}", browser.errors());
     }
 }
+
+#[test]
+fn the_demo_pages_show_the_base_robot_where_the_run_had_it_and_the_team_connected() {
+    let Some(mut browser) = Browser::launch() else {
+        return;
+    };
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let out = camp(
+        &["demo", "--quiet", "--controller", "channel", "--out", "d"],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let text = std::fs::read_to_string(scenario("office.toml")).expect("the office");
+    let office = camp_mission::office::MissionFile::parse(&text)
+        .expect("TOML")
+        .office()
+        .expect("a valid mission");
+    let path = &office.world.paths()[office.base_robot];
+    let csv = std::fs::read_to_string(dir.path().join("d/runs.csv")).expect("the runs");
+    // (time, where the base robot is along its path) of the channel-triggered run.
+    let rows: Vec<(f64, f64)> = csv
+        .lines()
+        .skip(1)
+        .filter(|l| l.starts_with("channel-triggered,"))
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            (
+                cells[1].parse().expect("time"),
+                cells[2].parse().expect("position"),
+            )
+        })
+        .collect();
+    assert!(rows.len() > 100);
+    let page = dir.path().join("d/view-channel-triggered.html");
+    browser.open(&format!("file://{}", page.display()));
+    for k in (0..rows.len()).step_by(rows.len() / 40) {
+        let (t, s) = rows[k];
+        let shown = show(&mut browser, t);
+        let (p, q) = (shown.robots[office.base_robot], path.at(s));
+        assert!(
+            (p[0] - q[0]).hypot(p[1] - q[1]) < 1e-9,
+            "t = {t}: page {p:?}, run {q:?}"
+        );
+        assert!(shown.connected, "t = {t}: the page says disconnected");
+    }
+    assert!(browser.errors().is_empty(), "{:?}", browser.errors());
+}
