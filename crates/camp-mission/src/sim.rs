@@ -411,18 +411,25 @@ mod tests {
         let reference = RrtCoordinator::default()
             .coordinate(&office, &FileRoutes.waypoints(&office))
             .expect("a plan");
-        let mut controllers: Vec<Box<dyn MotionController>> =
-            (0..3).map(|_| Box::new(Follow) as _).collect();
+        let run = drive(&office, &reference, base);
+        (office, reference, run)
+    }
+
+    /// A run of `office` along `reference`, `base` driving the base robot and the others
+    /// following.
+    fn drive(office: &Office, reference: &Reference, base: Box<dyn MotionController>) -> Run {
+        let mut controllers: Vec<Box<dyn MotionController>> = (0..office.speeds.len())
+            .map(|_| Box::new(Follow) as _)
+            .collect();
         controllers[office.base_robot] = base;
         let map = office.radio_map().expect("a map");
-        let run = run(
-            &office,
-            &reference,
+        run(
+            office,
+            reference,
             &mut controllers,
             &map,
             &Stepping::default(),
-        );
-        (office, reference, run)
+        )
     }
 
     /// Stands whenever it may: the guard must do all the work.
@@ -491,16 +498,7 @@ mod tests {
             ],
             times: vec![0.0, 0.8, 1.0, 2.0, 7.0],
         };
-        let mut controllers: Vec<Box<dyn MotionController>> =
-            (0..2).map(|_| Box::new(Follow) as _).collect();
-        let map = office.radio_map().expect("a map");
-        let run = run(
-            &office,
-            &reference,
-            &mut controllers,
-            &map,
-            &Stepping::default(),
-        );
+        let run = drive(&office, &reference, Box::new(Follow));
         for w in &reference.times {
             assert!(
                 run.frames.iter().any(|f| f.time_s == *w),
