@@ -65,7 +65,8 @@ enum Command {
     Bench(bench::BenchCommand),
     /// Every reproduced table and figure of chapters 3-6, beside the thesis' numbers.
     Reproduce(reproduce::ReproduceArgs),
-    /// A short tour of what camp can do today, written to a folder.
+    /// The office patrol of Fig 1.5 through all three layers: the base robot runs each motion
+    /// controller in turn on one connected plan; a summary, plots and viewer pages.
     Demo(demo::DemoArgs),
     /// Print a shell completion script, e.g. `camp completions bash > ~/.local/share/bash-completion/completions/camp`.
     Completions {
