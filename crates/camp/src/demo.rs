@@ -22,7 +22,7 @@ use serde::Serialize;
 use crate::coord::looks;
 use crate::plot::scene::{self, Snapshot};
 use crate::plot::{PALETTE, Panel, Series, Style, stacked};
-use crate::view::Movie;
+use crate::view::{Movie, Readout, Station};
 use crate::{BadInput, Unsolved, csv_of, emit, print_json, write_output};
 
 /// The office of Fig 1.5, built into the binary so that `camp demo` runs anywhere.
@@ -493,7 +493,23 @@ fn write_outputs(out: &Path, mission: &Mission, outcomes: &[&Outcome]) -> Result
             o.throughput
         );
         let title = format!("{}: {}", mission.office.name, o.controller);
-        let movie = Movie::of(world, title, subtitle, (times, positions), None);
+        let mut movie = Movie::of(world, title, subtitle, (times, positions), None);
+        movie.station = Some(Station {
+            at: mission.office.base_station,
+            robot: base,
+        });
+        movie.readouts = vec![
+            Readout {
+                label: "SNR".into(),
+                unit: "dB".into(),
+                values: o.run.frames.iter().map(|f| units::to_db(f.snr)).collect(),
+            },
+            Readout {
+                label: "throughput".into(),
+                unit: "packets/s".into(),
+                values: o.run.frames.iter().map(|f| utility.value(f.snr)).collect(),
+            },
+        ];
         let page = out.join(format!("view-{}.html", o.controller));
         write_output(Some(&page), movie.html()?.as_bytes())?;
         outputs.push(page);

@@ -71,6 +71,33 @@ pub struct Movie {
     /// The configuration-space view, for two or three robots following a plan.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cspace: Option<CSpace>,
+    /// A base station and the robot that talks to it, drawn with their radio link.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub station: Option<Station>,
+    /// Values shown beside the clock, one per frame, each shown for the frame nearest the
+    /// slider's time.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub readouts: Vec<Readout>,
+}
+
+/// A base station in the workspace.
+#[derive(Debug, Clone, Serialize)]
+pub struct Station {
+    /// Where it stands, m.
+    pub at: Point,
+    /// The robot it talks to.
+    pub robot: usize,
+}
+
+/// A value per frame, shown as `label value unit` (e.g. the SNR of the base-station link).
+#[derive(Debug, Clone, Serialize)]
+pub struct Readout {
+    /// What it is.
+    pub label: String,
+    /// Its unit.
+    pub unit: String,
+    /// Its value at each frame.
+    pub values: Vec<f64>,
 }
 
 /// One pair of robots' line of sight over time.
@@ -133,6 +160,8 @@ impl Movie {
             times,
             positions,
             cspace,
+            station: None,
+            readouts: Vec::new(),
         }
     }
 

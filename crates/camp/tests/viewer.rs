@@ -324,24 +324,23 @@ fn the_demo_pages_show_the_base_robot_where_the_run_had_it_and_the_team_connecte
         .expect("a valid mission");
     let path = &office.world.paths()[office.base_robot];
     let csv = std::fs::read_to_string(dir.path().join("d/runs.csv")).expect("the runs");
-    // (time, where the base robot is along its path) of the channel-triggered run.
-    let rows: Vec<(f64, f64)> = csv
+    // (time, where the base robot is along its path, its SNR in dB) of the channel-triggered
+    // run.
+    let rows: Vec<(f64, f64, f64)> = csv
         .lines()
         .skip(1)
         .filter(|l| l.starts_with("channel-triggered,"))
         .map(|l| {
             let cells: Vec<&str> = l.split(',').collect();
-            (
-                cells[1].parse().expect("time"),
-                cells[2].parse().expect("position"),
-            )
+            let number = |i: usize| -> f64 { cells[i].parse().expect("a number") };
+            (number(1), number(2), number(5))
         })
         .collect();
     assert!(rows.len() > 100);
     let page = dir.path().join("d/view-channel-triggered.html");
     browser.open(&format!("file://{}", page.display()));
     for k in (0..rows.len()).step_by(rows.len() / 40) {
-        let (t, s) = rows[k];
+        let (t, s, snr_db) = rows[k];
         let shown = show(&mut browser, t);
         let (p, q) = (shown.robots[office.base_robot], path.at(s));
         assert!(
@@ -349,6 +348,39 @@ fn the_demo_pages_show_the_base_robot_where_the_run_had_it_and_the_team_connecte
             "t = {t}: page {p:?}, run {q:?}"
         );
         assert!(shown.connected, "t = {t}: the page says disconnected");
+        // The clock reads out the frame's SNR, to its one decimal.
+        let clock = browser.eval("document.getElementById('clock').textContent");
+        let clock = clock.as_str().expect("text");
+        let shown_db: f64 = clock
+            .split("SNR ")
+            .nth(1)
+            .and_then(|rest| rest.split(' ').next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("no SNR in {clock:?}"));
+        assert!(
+            (shown_db - snr_db).abs() <= 0.05 + 1e-9,
+            "t = {t}: {clock:?} vs {snr_db} dB"
+        );
     }
+    // The base station where the mission has it, and the radio link to the base robot.
+    let station = browser.eval(
+        "(() => { const r = document.getElementById('station');
+            return [Number(r.getAttribute('x')) + Number(r.getAttribute('width')) / 2,
+                    -(Number(r.getAttribute('y')) + Number(r.getAttribute('height')) / 2),
+                    Number(document.getElementById('radio').getAttribute('x1'))]; })()",
+    );
+    let at = office.base_station;
+    assert!(
+        (station[0].as_f64().expect("x") - at[0]).abs() < 1e-9,
+        "{station}"
+    );
+    assert!(
+        (station[1].as_f64().expect("y") - at[1]).abs() < 1e-9,
+        "{station}"
+    );
+    assert!(
+        (station[2].as_f64().expect("x1") - at[0]).abs() < 1e-9,
+        "{station}"
+    );
     assert!(browser.errors().is_empty(), "{:?}", browser.errors());
 }
