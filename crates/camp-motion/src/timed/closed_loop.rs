@@ -114,8 +114,9 @@ impl ClosedLoop {
             self.tracking.v_drive,
             self.tracking.v_ref,
         );
-        // The estimator starts full, from the stretch the robot drove before the run.
-        for i in 1..=self.estimator_window {
+        // The estimator starts full, from the stretch the robot drove before the run, in the
+        // order it drove it: the oldest sample leaves the window first.
+        for i in (1..=self.estimator_window).rev() {
             stopper.observe(field.snr(start_delta_m - i as f64 * self.estimator_spacing));
         }
         let (mut x, mut t) = (start_delta_m, 0.0);
