@@ -252,20 +252,21 @@ impl Guard<'_> {
         self.verifier
             .segment(x, &y)
             .map_err(|_| Veto::Connectivity)?;
-        loop {
-            if y == self.reference.at(t).0 {
-                return Ok(());
-            }
+        // The escape ignores speeds held and SNRs.
+        let zeros = vec![0.0; y.len()];
+        let mut target = target;
+        while y != target {
             let end = self.step_end(t);
             let dt = end - t;
-            let n = y.len();
-            let speeds = Self::escape(&self.senses(t, dt, &y, &vec![0.0; n], &vec![0.0; n]));
-            let z = self.advance(&y, &speeds, dt, &self.reference.at(end).0);
+            let speeds = Self::escape(&self.senses(t, dt, &y, &zeros, &zeros));
+            let next = self.reference.at(end).0;
+            let z = self.advance(&y, &speeds, dt, &next);
             self.verifier
                 .segment(&y, &z)
                 .map_err(|_| Veto::Connectivity)?;
-            (t, y) = (end, z);
+            (t, y, target) = (end, z, next);
         }
+        Ok(())
     }
 }
 
