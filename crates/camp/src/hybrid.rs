@@ -15,7 +15,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use crate::plot::{Heatmap, INK, PALETTE, Panel, Series, Style, heatmap, plane, stacked};
-use crate::{BadInput, csv_of, emit, print_json, write_output};
+use crate::{BadInput, csv_of, emit, flags, print_json, write_output};
 
 /// Commands of chapter 5.
 #[derive(Debug, Subcommand)]
@@ -39,36 +39,46 @@ pub enum HybridCommand {
 #[derive(Debug, Clone, Args)]
 pub struct ModelArgs {
     /// Braking rate k_v, 1/s.
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = 100.0, value_parser = flags::above(0.0, BufferRobot::MAX_BRAKING))]
     pub k_v: f64,
     /// Reference speed v_ref, m/s.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = flags::above(0.0, BufferRobot::MAX_RATE))]
     pub v_ref: f64,
-    /// Data inflow R_in.
-    #[arg(long, default_value_t = 2.0)]
+    /// Data inflow R_in, between --drive-throughput and --stand-throughput.
+    #[arg(long, default_value_t = 2.0, value_parser = flags::real(0.0, BufferRobot::MAX_RATE))]
     pub inflow: f64,
     /// Throughput when standing at a good spot, U_hat.
-    #[arg(long, default_value_t = 3.0)]
+    #[arg(long, default_value_t = 3.0, value_parser = flags::real(0.0, BufferRobot::MAX_RATE))]
     pub stand_throughput: f64,
     /// Mean throughput while driving, U_bar.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = flags::real(0.0, BufferRobot::MAX_RATE))]
     pub drive_throughput: f64,
     /// Controller sample time tau, s.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = 0.1, value_parser = flags::above(0.0, Problem::MAX_TAU_S))]
     pub tau: f64,
     /// Diagonal of Q over (Delta, v, Delta_I, z, 1), comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "1,0,1,5,0")]
+    #[arg(long, value_delimiter = ',', default_value = "1,0,1,5,0", value_parser = flags::real(0.0, 1e12))]
     pub q: Vec<f64>,
     /// Input weight R.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = flags::above(0.0, 1e12))]
     pub r: f64,
     /// Discount eta per sample, in (0, 1).
-    #[arg(long, default_value_t = 0.9)]
+    #[arg(long, default_value_t = 0.9, value_parser = flags::open(0.0, 1.0))]
     pub eta: f64,
 }
 
 impl ModelArgs {
     fn problem(&self) -> Result<Problem> {
+        // Outside U_bar < R_in < U_hat there is no trade-off (L1323-1325): the robot either never
+        // needs to stop or cannot keep its buffer bounded, and no table settles into a cycle.
+        if !(self.drive_throughput < self.inflow && self.inflow < self.stand_throughput) {
+            return Err(BadInput(format!(
+                "--inflow must lie strictly between --drive-throughput and --stand-throughput \
+                 (U_bar < R_in < U_hat), got {} < {} < {}",
+                self.drive_throughput, self.inflow, self.stand_throughput
+            ))
+            .into());
+        }
         let robot = BufferRobot::new(
             self.k_v,
             self.v_ref,
@@ -711,13 +721,13 @@ pub struct LawArgs {
     #[command(flatten)]
     pub source: ControllerArgs,
     /// Range of Delta, m, as LOW,HIGH.
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, default_values_t = [-10.0, 10.0])]
-    pub delta: Vec<f64>,
+    #[arg(long, allow_hyphen_values = true, default_value = "-10,10", value_parser = flags::interval(-1e6, 1e6))]
+    pub delta: (f64, f64),
     /// Range of the buffer z, as LOW,HIGH.
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, default_values_t = [0.0, 10.0])]
-    pub buffer: Vec<f64>,
+    #[arg(long, default_value = "0,10", value_parser = flags::interval(0.0, 1e6))]
+    pub buffer: (f64, f64),
     /// Grid points per axis.
-    #[arg(long, default_value_t = 121)]
+    #[arg(long, default_value_t = 121, value_parser = flags::count(2..=2000))]
     pub resolution: usize,
     /// Write the grid as CSV here (default: stdout, unless --plot or --json).
     #[arg(short, long)]
@@ -747,24 +757,7 @@ struct LawOut {
 }
 
 fn law(args: &LawArgs) -> Result<()> {
-    let (d, z) = (
-        (args.delta[0], args.delta[1]),
-        (args.buffer[0], args.buffer[1]),
-    );
-    if !(d.0 < d.1 && z.0 < z.1 && d.0.is_finite() && d.1.is_finite() && z.1.is_finite()) {
-        return Err(BadInput(format!(
-            "--delta and --buffer need finite LOW < HIGH, got {:?} and {:?}",
-            args.delta, args.buffer
-        ))
-        .into());
-    }
-    if !(2..=2000).contains(&args.resolution) {
-        return Err(BadInput(format!(
-            "--resolution must be in 2..=2000, got {}",
-            args.resolution
-        ))
-        .into());
-    }
+    let (d, z) = (args.delta, args.buffer);
     let controller = args.source.load()?;
     let n = args.resolution;
     let at = |(lo, hi): (f64, f64), i: usize| lo + (hi - lo) * i as f64 / (n - 1) as f64;

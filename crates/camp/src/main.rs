@@ -8,6 +8,7 @@ mod bench;
 mod channel;
 mod coord;
 mod demo;
+mod flags;
 mod hybrid;
 mod length;
 mod plot;

@@ -127,8 +127,24 @@ fn bad_settings_and_files_exit_2_with_a_reason() {
         dir.path(),
         &[
             (&["hybrid", "solve", "--alpha", "1"], "alpha_hi = 1"),
-            (&["hybrid", "solve", "--eta", "1.5"], "eta = 1.5"),
-            (&["hybrid", "solve", "--tau", "0"], "tau = 0"),
+            (
+                &["hybrid", "solve", "--eta", "1.5"],
+                "--eta <ETA>': expected a number in (0, 1)",
+            ),
+            (&["hybrid", "solve", "--tau", "0"], "--tau <TAU>'"),
+            (&["hybrid", "solve", "--k-v", "1e308"], "--k-v <K_V>'"),
+            (&["hybrid", "solve", "--v-ref", "0"], "--v-ref <V_REF>'"),
+            (&["hybrid", "solve", "--v-ref=-1"], "--v-ref <V_REF>'"),
+            (
+                &["hybrid", "solve", "--drive-throughput=-1"],
+                "--drive-throughput",
+            ),
+            (&["hybrid", "solve", "--inflow=-1"], "--inflow <INFLOW>'"),
+            (
+                &["hybrid", "solve", "--inflow", "5"],
+                "U_bar < R_in < U_hat",
+            ),
+            (&["hybrid", "solve", "--q", "1,nan,0,0,0"], "--q <Q>'"),
             (&["hybrid", "solve", "--q", "1,2"], "--q needs 5 weights"),
             (&["hybrid", "solve", "--iterations", "0"], "--iterations"),
             (
@@ -145,6 +161,12 @@ fn bad_settings_and_files_exit_2_with_a_reason() {
             ),
             (&["hybrid", "simulate", "--impulse", "40"], "TIME:DATA"),
             (&["hybrid", "law", "--delta", "3,-3"], "LOW < HIGH"),
+            (&["hybrid", "law", "--delta", "0.5"], "expected LOW,HIGH"),
+            (&["hybrid", "law", "--buffer", "3"], "expected LOW,HIGH"),
+            (
+                &["hybrid", "law", "--resolution", "18446744073709551616"],
+                "--resolution",
+            ),
         ],
     );
 }

@@ -49,7 +49,15 @@ pub struct BufferRobot {
 }
 
 impl BufferRobot {
-    /// The system with the given parameters (`k_v > 0`, finite throughputs).
+    /// The largest braking rate `k_v`, 1/s: a robot that stops within 0.1 ms. Beyond it the
+    /// matrix exponential only costs more time and says nothing new.
+    pub const MAX_BRAKING: f64 = 1e4;
+    /// The largest reference speed, rate or throughput taken: larger values are typing errors.
+    pub const MAX_RATE: f64 = 1e6;
+
+    /// The system with the given parameters: `0 < k_v <=` [`Self::MAX_BRAKING`], a reference
+    /// speed `v_ref > 0` (the robot drives forward along its path), and an inflow and
+    /// throughputs `>= 0`, all at most [`Self::MAX_RATE`].
     pub fn new(
         braking: f64,
         v_ref: f64,
@@ -58,18 +66,28 @@ impl BufferRobot {
         drive_throughput: f64,
     ) -> Result<Self, MotionError> {
         MotionError::check(
-            braking > 0.0 && braking.is_finite(),
+            braking > 0.0 && braking <= Self::MAX_BRAKING,
             "k_v",
             braking,
-            "a finite braking rate > 0 1/s",
+            format!("a braking rate in (0, {:e}] 1/s", Self::MAX_BRAKING),
+        )?;
+        MotionError::check(
+            v_ref > 0.0 && v_ref <= Self::MAX_RATE,
+            "v_ref",
+            v_ref,
+            format!("a reference speed in (0, {:e}] m/s", Self::MAX_RATE),
         )?;
         for (name, v) in [
-            ("v_ref", v_ref),
             ("R_in", inflow),
             ("U_hat", stand_throughput),
             ("U_bar", drive_throughput),
         ] {
-            MotionError::check(v.is_finite(), name, v, "a finite value")?;
+            MotionError::check(
+                (0.0..=Self::MAX_RATE).contains(&v),
+                name,
+                v,
+                format!("a rate in [0, {:e}]", Self::MAX_RATE),
+            )?;
         }
         Ok(BufferRobot {
             braking,

@@ -30,6 +30,9 @@ struct Parameters {
 }
 
 impl Problem {
+    /// The longest sample time, s.
+    pub const MAX_TAU_S: f64 = 100.0;
+
     /// The problem with sample time `tau` (s), `Q = diag(state_weights)` (each `>= 0`),
     /// `R = input_weight > 0` and discount `eta` in `(0, 1)`.
     pub fn new(
@@ -134,10 +137,10 @@ impl TryFrom<Parameters> for Problem {
             p.robot.drive_throughput,
         )?;
         MotionError::check(
-            p.tau_s > 0.0 && p.tau_s.is_finite(),
+            p.tau_s > 0.0 && p.tau_s <= Self::MAX_TAU_S,
             "tau",
             p.tau_s,
-            "a finite sample time > 0 s",
+            format!("a sample time in (0, {}] s", Self::MAX_TAU_S),
         )?;
         for w in p.state_weights {
             MotionError::check(w >= 0.0 && w.is_finite(), "Q", w, "finite weights >= 0")?;
