@@ -43,7 +43,7 @@ fn solve(c: &mut Criterion) {
     let controller =
         Controller::new(dp.problem().clone(), dp.relaxation(), 60, table).expect("valid");
     let x = State::from([0.3, 1.2, -0.1, 1.0, 1.0]);
-    for rule in [Rule::Lookahead, Rule::FirstMode] {
+    for rule in Rule::ALL {
         let controller = controller.clone().with_rule(rule);
         c.bench_function(&format!("controller decision, {rule:?}"), |b| {
             b.iter(|| controller.decide(black_box(&x)))

@@ -2,8 +2,8 @@
 
 use camp_motion::MotionError;
 use camp_motion::hybrid::{
-    BufferRobot, Candidate, Controller, Health, Impulse, Matrix, Mode, Plant, Problem, Pruning,
-    Relaxation, RelaxedDp, Rule, Simulation, State,
+    BufferRobot, Candidate, Controller, Decision, Health, Impulse, Law, Matrix, Mode, Plant,
+    Problem, Pruning, RecedingHorizon, Relaxation, RelaxedDp, Rule, Simulation, State,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -232,6 +232,11 @@ fn the_controller_round_trips_through_json_and_bad_files_are_refused() {
     let err = serde_json::from_str::<Controller>(&bad_alpha).unwrap_err();
     assert!(err.to_string().contains("alpha_hi = 0.5"), "{err}");
     assert!(serde_json::from_str::<Controller>("{\"problem\": 3}").is_err());
+    // Files written before the rules were renamed name the sequence rule `first_mode`.
+    let sequence = serde_json::to_string(&controller.clone().with_rule(Rule::Sequence)).unwrap();
+    let old: Controller =
+        serde_json::from_str(&sequence.replace("\"sequence\"", "\"first_mode\"")).unwrap();
+    assert_eq!(old.rule(), Rule::Sequence);
 }
 
 #[test]
@@ -268,7 +273,7 @@ fn the_buffer_guard_stops_the_robot_standing_at_an_empty_buffer() {
     // At z = 0 standing would drain the buffer below zero, which (5.1) forbids: both rules
     // drive there, whatever their table prefers.
     let (controller, _) = shipped();
-    for rule in [Rule::Lookahead, Rule::FirstMode] {
+    for rule in Rule::ALL {
         let c = controller.clone().with_rule(rule);
         for delta in [-2.0, -0.5, 0.0, 0.5] {
             let x = State::from([delta, 0.0, 0.0, 0.0, 1.0]);
@@ -279,6 +284,141 @@ fn the_buffer_guard_stops_the_robot_standing_at_an_empty_buffer() {
             );
         }
     }
+}
+
+/// A run of `law` from rest with an empty buffer on its nominal plant.
+fn from_rest(law: &dyn Law, duration_s: f64, substeps: usize) -> camp_motion::hybrid::Trajectory {
+    let plant = Plant {
+        robot: *law.problem().robot(),
+        stand_noise_std: 0.0,
+        impulses: Vec::new(),
+    };
+    Simulation {
+        duration_s,
+        substeps,
+        seed: 1,
+    }
+    .run(law, &plant, [0.0; 4])
+    .expect("a simulation")
+}
+
+#[test]
+fn no_rule_depends_on_how_finely_the_buffer_is_integrated() {
+    // The buffer moves by +-0.1 a sample; summed over 1 or 50 substeps it lands a few ulps
+    // either side of the 0.1 grid. The guard must decide alike, so every rule's whole run is
+    // the same at every substep count: the same cycle and the same cost (5.1).
+    let (controller, _) = shipped();
+    for rule in Rule::ALL {
+        let law = controller.clone().with_rule(rule);
+        let runs: Vec<_> = [1, 3, 7, 20, 50]
+            .into_iter()
+            .map(|n| {
+                let run = from_rest(&law, 120.0, n);
+                let cycle = run.limit_cycle(60.0, 120.0).expect("a cycle");
+                (n, cycle.period_range_s, run.discounted_cost(law.problem()))
+            })
+            .collect();
+        for (n, range, cost) in &runs[1..] {
+            let (_, range1, cost1) = runs[0];
+            assert!(
+                (range.0 - range1.0).abs() < 1e-9 && (range.1 - range1.1).abs() < 1e-9,
+                "{rule:?}: periods {range:?} at {n} substeps, {range1:?} at 1"
+            );
+            assert!((cost - cost1).abs() <= 1e-9 * cost1, "{rule:?}: {runs:?}");
+        }
+    }
+}
+
+#[test]
+fn the_thesis_law_is_5_4_with_the_cheapest_matrix_substituted() {
+    // u = -(R + eta G' P* G)^-1 eta G' P* Phi x with the driving (Phi, G), computed here from
+    // the table directly, wherever P*'s first mode is to drive.
+    let (controller, _) = shipped();
+    let law = controller.clone().with_rule(Rule::Thesis);
+    let problem = controller.problem();
+    let (phi, gamma) = problem.sampled(Mode::Drive);
+    let mut checked = 0;
+    for x in states(400, 7) {
+        if x[3] < 0.0 || !problem.admissible(Mode::Stand, &x) {
+            continue;
+        }
+        let p_star = controller
+            .candidates()
+            .iter()
+            .min_by(|a, b| a.cost(&x).total_cmp(&b.cost(&x)))
+            .expect("a table");
+        let decision = law.decide(&x);
+        assert_eq!(decision.mode, p_star.mode);
+        if p_star.mode == Mode::Drive {
+            let eta = problem.eta();
+            let curvature = problem.r() + eta * (gamma.transpose() * p_star.p * gamma)[(0, 0)];
+            let u = -eta * (gamma.transpose() * p_star.p * phi * x)[(0, 0)] / curvature;
+            assert!(
+                (decision.u - u).abs() <= 1e-9 * (1.0 + u.abs()),
+                "{u} vs {decision:?}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 20, "only {checked} driving states");
+}
+
+#[test]
+fn the_cost_of_standing_still_has_its_closed_form() {
+    // A law that always stands, from rest with an empty buffer: v stays 0, the buffer stays
+    // empty, Delta = -v_ref t and Delta_I = -v_ref t^2 / 2, so (5.1) is a plain sum.
+    struct Stand(Problem);
+    impl Law for Stand {
+        fn problem(&self) -> &Problem {
+            &self.0
+        }
+        fn decide(&self, _: &State) -> Decision {
+            Decision {
+                mode: Mode::Stand,
+                u: 0.0,
+            }
+        }
+    }
+    let law = Stand(Problem::thesis(robot()));
+    let run = from_rest(&law, 10.0, 20);
+    let (tau, eta) = (0.1, 0.9f64);
+    let expected: f64 = (0..100)
+        .map(|n| {
+            let t = n as f64 * tau;
+            eta.powi(n) * (t * t + (t * t / 2.0).powi(2))
+        })
+        .sum();
+    let cost = run.discounted_cost(law.problem());
+    assert!(
+        (cost - expected).abs() <= 1e-9 * expected,
+        "{cost} vs {expected}"
+    );
+}
+
+#[test]
+fn the_receding_horizon_reference_costs_no_more_than_any_rule() {
+    // The reference enumerates sequences under the exact buffer, so from rest it should do at
+    // least as well as any rule reading the relaxed table (whose matrices are only within
+    // [alpha_lo, alpha_hi] of the truth). A short horizon keeps the test quick; its ordering
+    // already holds there, and a longer one only lowers the reference's cost.
+    let (controller, _) = shipped();
+    let reference = RecedingHorizon::new(controller.problem().clone(), 30, 2).expect("valid");
+    let best = from_rest(&reference, 30.0, 1).discounted_cost(controller.problem());
+    let costs: Vec<f64> = Rule::ALL
+        .into_iter()
+        .map(|rule| {
+            from_rest(&controller.clone().with_rule(rule), 30.0, 1)
+                .discounted_cost(controller.problem())
+        })
+        .collect();
+    for (rule, cost) in Rule::ALL.iter().zip(&costs) {
+        assert!(
+            best <= *cost,
+            "{rule:?}: {cost} below the reference's {best}"
+        );
+    }
+    // The thesis' literal law weighs u by 1 / alpha_lo = 2 too much: it is the costliest.
+    assert!(costs[2] > costs[0] && costs[2] > costs[1], "{costs:?}");
 }
 
 #[cfg(feature = "sdp")]

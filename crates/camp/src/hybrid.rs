@@ -5,9 +5,9 @@ use std::time::Instant;
 
 use anyhow::Result;
 use camp_motion::hybrid::{
-    BufferRobot, Candidate, Controller, Health, Impulse, Mode, Plant, Problem, PruneCounts,
-    PruneMethod, Pruning, Relaxation, RelaxationCheck, RelaxedDp, Rule, Simulation, SinePath,
-    State, Trajectory,
+    BufferRobot, Candidate, Controller, Health, Impulse, Law, MAX_HORIZON, MAX_SWITCHES, Mode,
+    Plant, Problem, PruneCounts, PruneMethod, Pruning, RecedingHorizon, Relaxation,
+    RelaxationCheck, RelaxedDp, Rule, Simulation, SinePath, State, Trajectory,
 };
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use rand::{RngExt, SeedableRng};
@@ -33,6 +33,10 @@ pub enum HybridCommand {
     /// How the closed loop varies with the iteration and the pruning tolerance: the controller
     /// of every iteration in a range, simulated and checked.
     Spread(SpreadArgs),
+    /// Every rule reading the table beside a near-optimal reference (receding-horizon
+    /// enumeration of switching sequences, the buffer modelled exactly): period, stop fraction,
+    /// the cost (5.1) from the start, and each law's gap to the reference.
+    Compare(CompareArgs),
 }
 
 /// The model and cost (L1483: k_v = 100, R = 1, Q = diag(1, 0, 1, 5, 0), tau = 0.1 s).
@@ -108,17 +112,21 @@ pub enum Method {
 /// How the controller reads its table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum RuleArg {
-    /// One step of value iteration through the table (robust; the default).
+    /// One step of value iteration through the table (the default: the cheapest cycle).
     Lookahead,
-    /// The thesis' rule: first mode and gain of the cheapest kept sequence.
-    FirstMode,
+    /// The first mode of the cheapest kept sequence and that sequence's stored gain.
+    Sequence,
+    /// The thesis' literal law: the first mode of the cheapest kept sequence P*, and (5.4)
+    /// with P* and R.
+    Thesis,
 }
 
 impl From<RuleArg> for Rule {
     fn from(r: RuleArg) -> Self {
         match r {
             RuleArg::Lookahead => Rule::Lookahead,
-            RuleArg::FirstMode => Rule::FirstMode,
+            RuleArg::Sequence => Rule::Sequence,
+            RuleArg::Thesis => Rule::Thesis,
         }
     }
 }
@@ -412,13 +420,11 @@ pub struct ControllerArgs {
     /// about ten seconds).
     #[arg(long)]
     pub controller: Option<PathBuf>,
-    /// Read the table by this rule instead of the file's.
-    #[arg(long, value_enum)]
-    pub rule: Option<RuleArg>,
 }
 
 impl ControllerArgs {
-    fn load(&self) -> Result<Controller> {
+    /// The controller, read by `rule` if given, else by the file's rule.
+    fn load(&self, rule: Option<RuleArg>) -> Result<Controller> {
         let controller = match &self.controller {
             Some(path) => load_controller(path)?,
             None => {
@@ -428,7 +434,7 @@ impl ControllerArgs {
                 ship(&dp, solver.rule.into(), &tables)?.0
             }
         };
-        Ok(match self.rule {
+        Ok(match rule {
             Some(rule) => controller.with_rule(rule.into()),
             None => controller,
         })
@@ -452,37 +458,68 @@ pub fn load_controller(path: &Path) -> Result<Controller> {
         .map_err(|e| BadInput(format!("{}: not a camp controller: {e}", path.display())).into())
 }
 
-/// Arguments of `camp hybrid simulate`.
-#[derive(Debug, Args)]
-pub struct SimulateArgs {
-    #[command(flatten)]
-    pub source: ControllerArgs,
+/// How long, how finely and from where a closed loop runs.
+#[derive(Debug, Clone, Args)]
+pub struct RunArgs {
     /// Duration, s.
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, default_value_t = 60.0, value_parser = flags::above(0.0, 1e5))]
     pub duration: f64,
     /// Integration steps per controller sample.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = flags::count(1..=1000))]
     pub substeps: usize,
-    /// Data added to the buffer at a time, as TIME:DATA (repeatable; Fig 5.5: 40:5).
-    #[arg(long, value_parser = parse_impulse)]
-    pub impulse: Vec<Impulse>,
-    /// Std of white Gaussian noise on U_hat, drawn every sample (Fig 5.6: 2).
-    #[arg(long, default_value_t = 0.0)]
-    pub stand_noise_std: f64,
-    /// Seed of the noise.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
     /// Initial (Delta, v, Delta_I, z).
     #[arg(
         long,
         value_delimiter = ',',
         allow_negative_numbers = true,
-        default_value = "0,0,0,0"
+        default_value = "0,0,0,0",
+        value_parser = flags::real(-1e6, 1e6)
     )]
     pub x0: Vec<f64>,
     /// Measure the limit cycle from this time, s (until the first impulse or the end).
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = 20.0, value_parser = flags::real(0.0, 1e5))]
     pub settle: f64,
+}
+
+impl RunArgs {
+    fn x0(&self) -> Result<[f64; 4]> {
+        self.x0.as_slice().try_into().map_err(|_| {
+            BadInput(format!(
+                "--x0 needs 4 values (Delta, v, Delta_I, z), got {}",
+                self.x0.len()
+            ))
+            .into()
+        })
+    }
+
+    fn simulation(&self, seed: u64) -> Simulation {
+        Simulation {
+            duration_s: self.duration,
+            substeps: self.substeps,
+            seed,
+        }
+    }
+}
+
+/// Arguments of `camp hybrid simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub source: ControllerArgs,
+    /// Read the table by this rule instead of the file's.
+    #[arg(long, value_enum)]
+    pub rule: Option<RuleArg>,
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// Data added to the buffer at a time, as TIME:DATA (repeatable; Fig 5.5: 40:5).
+    #[arg(long, value_parser = parse_impulse)]
+    pub impulse: Vec<Impulse>,
+    /// Std of white Gaussian noise on U_hat, drawn every sample (Fig 5.6: 2).
+    #[arg(long, default_value_t = 0.0, value_parser = flags::real(0.0, 1e3))]
+    pub stand_noise_std: f64,
+    /// Seed of the noise.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
     /// Sinusoidal reference path in the plane for Fig 5.4, as AMPLITUDE,WAVELENGTH in m.
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub sine: Option<Vec<f64>>,
@@ -524,6 +561,10 @@ struct SimulateOut {
     max_abs_delta_m: f64,
     max_buffer: f64,
     longest_stop_s: f64,
+    /// (5.1) from the initial state, summed at the controller's samples.
+    discounted_cost: f64,
+    /// (5.1)'s stage cost per second over the limit cycle's whole cycles.
+    mean_stage_cost_per_s: Option<f64>,
     controller_iterations: usize,
     rule: Rule,
 }
@@ -542,12 +583,7 @@ struct SampleRow {
 }
 
 fn simulate(args: &SimulateArgs) -> Result<()> {
-    let x0: [f64; 4] = args.x0.as_slice().try_into().map_err(|_| {
-        BadInput(format!(
-            "--x0 needs 4 values (Delta, v, Delta_I, z), got {}",
-            args.x0.len()
-        ))
-    })?;
+    let x0 = args.run.x0()?;
     let path = match &args.sine {
         Some(s) if !(s.len() == 2 && s[0].is_finite() && s[1] > 0.0 && s[1].is_finite()) => {
             return Err(BadInput(format!(
@@ -558,28 +594,26 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
         Some(s) => Some((s[0], s[1])),
         None => (!args.path_plot.is_empty()).then_some((2.0, 20.0)),
     };
-    let controller = args.source.load()?;
+    let controller = args.source.load(args.rule)?;
     let plant = Plant {
         robot: *controller.problem().robot(),
         stand_noise_std: args.stand_noise_std,
         impulses: args.impulse.clone(),
     };
-    let run = Simulation {
-        duration_s: args.duration,
-        substeps: args.substeps,
-        seed: args.seed,
-    }
-    .run(&controller, &plant, x0)?;
+    let run = args
+        .run
+        .simulation(args.seed)
+        .run(&controller, &plant, x0)?;
     let until = args
         .impulse
         .iter()
         .map(|i| i.time_s)
-        .fold(args.duration, f64::min);
-    let cycle = run.limit_cycle(args.settle, until);
+        .fold(args.run.duration, f64::min);
+    let cycle = run.limit_cycle(args.run.settle, until);
     let v_ref = controller.problem().robot().v_ref;
     let sine = path
         .map(|(a, w)| {
-            let extent = (v_ref.abs() * args.duration + run.max_abs_delta() + w).max(w);
+            let extent = (v_ref.abs() * args.run.duration + run.max_abs_delta() + w).max(w);
             SinePath::new(a, w, extent)
         })
         .transpose()?;
@@ -620,6 +654,8 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
         max_abs_delta_m: run.max_abs_delta(),
         max_buffer: run.max_buffer(),
         longest_stop_s: run.longest_stop_s(),
+        discounted_cost: run.discounted_cost(controller.problem()),
+        mean_stage_cost_per_s: cycle.map(|c| run.mean_stage_cost_per_s(controller.problem(), &c)),
         controller_iterations: controller.iterations(),
         rule: controller.rule(),
     };
@@ -628,14 +664,16 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
     }
     {
         emit(&format!(
-            "limit cycle: {}; max |Delta| {:.2} m, max buffer {:.2}, longest stop {:.1} s\n",
+            "limit cycle: {}; max |Delta| {:.2} m, max buffer {:.2}, longest stop {:.1} s; \
+             cost (5.1) from the start {:.2}\n",
             cycle.map_or("none".into(), |c| format!(
                 "period {:.2} s ({} cycles), stop fraction {:.3}",
                 c.period_s, c.cycles, c.stop_fraction
             )),
             out.max_abs_delta_m,
             out.max_buffer,
-            out.longest_stop_s
+            out.longest_stop_s,
+            out.discounted_cost
         ))?;
     }
     Ok(())
@@ -720,6 +758,9 @@ const RGB_GREY: plotters::style::RGBColor = plotters::style::RGBColor(120, 120, 
 pub struct LawArgs {
     #[command(flatten)]
     pub source: ControllerArgs,
+    /// Read the table by this rule instead of the file's.
+    #[arg(long, value_enum)]
+    pub rule: Option<RuleArg>,
     /// Range of Delta, m, as LOW,HIGH.
     #[arg(long, allow_hyphen_values = true, default_value = "-10,10", value_parser = flags::interval(-1e6, 1e6))]
     pub delta: (f64, f64),
@@ -758,7 +799,7 @@ struct LawOut {
 
 fn law(args: &LawArgs) -> Result<()> {
     let (d, z) = (args.delta, args.buffer);
-    let controller = args.source.load()?;
+    let controller = args.source.load(args.rule)?;
     let n = args.resolution;
     let at = |(lo, hi): (f64, f64), i: usize| lo + (hi - lo) * i as f64 / (n - 1) as f64;
     let mut rows = Vec::with_capacity(n * n);
@@ -854,6 +895,7 @@ struct SpreadRow {
     stop_fraction: Option<f64>,
     longest_stop_s: f64,
     max_abs_delta_m: f64,
+    discounted_cost: f64,
 }
 
 #[derive(Debug, Serialize)]
@@ -863,6 +905,8 @@ struct SpreadSummary {
     controllers: usize,
     healthy: usize,
     healthy_period_range_s: Option<(f64, f64)>,
+    /// The median over the healthy tables of the cost (5.1) from rest with an empty buffer.
+    healthy_median_cost: Option<f64>,
 }
 
 fn spread(args: &SpreadArgs) -> Result<()> {
@@ -885,7 +929,7 @@ fn spread(args: &SpreadArgs) -> Result<()> {
         let dp = solver.relaxed_dp(problem.clone())?;
         let (tables, _) = iterate(&dp, args.to);
         for (i, table) in tables.iter().enumerate().skip(args.from - 1) {
-            for rule in [Rule::Lookahead, Rule::FirstMode] {
+            for rule in Rule::ALL {
                 let c = Controller::new(problem.clone(), dp.relaxation(), i + 1, table.clone())?
                     .with_rule(rule);
                 let h = Health::assess(&c, HEALTH_RUN_S)?;
@@ -899,6 +943,7 @@ fn spread(args: &SpreadArgs) -> Result<()> {
                     stop_fraction: h.cycle.map(|c| c.stop_fraction),
                     longest_stop_s: h.longest_stop_s,
                     max_abs_delta_m: h.max_abs_delta_m,
+                    discounted_cost: h.discounted_cost,
                 });
             }
         }
@@ -908,7 +953,7 @@ fn spread(args: &SpreadArgs) -> Result<()> {
     }
     let mut summary = Vec::new();
     for &tolerance in &args.tolerances {
-        for rule in [Rule::Lookahead, Rule::FirstMode] {
+        for rule in Rule::ALL {
             let mine: Vec<&SpreadRow> = rows
                 .iter()
                 .filter(|r| r.tolerance == tolerance && r.rule == rule)
@@ -918,9 +963,16 @@ fn spread(args: &SpreadArgs) -> Result<()> {
                 .filter(|r| r.healthy)
                 .filter_map(|r| r.period_s)
                 .collect();
+            let mut costs: Vec<f64> = mine
+                .iter()
+                .filter(|r| r.healthy)
+                .map(|r| r.discounted_cost)
+                .collect();
+            costs.sort_by(f64::total_cmp);
             summary.push(SpreadSummary {
                 tolerance,
                 rule,
+                healthy_median_cost: costs.get(costs.len() / 2).copied(),
                 controllers: mine.len(),
                 healthy: mine.iter().filter(|r| r.healthy).count(),
                 healthy_period_range_s: (!periods.is_empty()).then(|| {
@@ -935,16 +987,122 @@ fn spread(args: &SpreadArgs) -> Result<()> {
     if args.json {
         return print_json(&summary);
     }
-    let mut text = String::from("tolerance  rule        healthy  period of the healthy (s)\n");
+    let mut text =
+        String::from("tolerance  rule        healthy  period of the healthy (s)  median J(x0)\n");
     for s in &summary {
         text += &format!(
-            "{:<10e} {:<11} {:>3}/{:<3}  {}\n",
+            "{:<10e} {:<11} {:>3}/{:<3}  {:<25}  {}\n",
             s.tolerance,
             format!("{:?}", s.rule),
             s.healthy,
             s.controllers,
             s.healthy_period_range_s
-                .map_or("-".into(), |(a, b)| format!("{a:.1} - {b:.1}"))
+                .map_or("-".into(), |(a, b)| format!("{a:.1} - {b:.1}")),
+            s.healthy_median_cost
+                .map_or("-".into(), |c| format!("{c:.2}"))
+        );
+    }
+    emit(&text)
+}
+
+/// Arguments of `camp hybrid compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub source: ControllerArgs,
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// Horizon of the reference law, in controller samples.
+    #[arg(long, default_value_t = 50, value_parser = flags::count(1..=MAX_HORIZON))]
+    pub horizon: usize,
+    /// Most switches per sequence the reference enumerates.
+    #[arg(long, default_value_t = 3, value_parser = flags::count(0..=MAX_SWITCHES))]
+    pub max_switches: usize,
+    /// Print JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// One law's closed loop under the common model and cost.
+#[derive(Debug, Serialize)]
+struct CompareRow {
+    law: String,
+    period_s: Option<f64>,
+    stop_fraction: Option<f64>,
+    discounted_cost: f64,
+    mean_stage_cost_per_s: Option<f64>,
+    /// `J / J_reference - 1`, per cent.
+    cost_gap_percent: f64,
+    elapsed_s: f64,
+}
+
+/// Runs `law` on its own nominal plant and measures it (the gap is filled in later).
+fn measure(name: String, law: &dyn Law, args: &RunArgs) -> Result<CompareRow> {
+    let plant = Plant {
+        robot: *law.problem().robot(),
+        stand_noise_std: 0.0,
+        impulses: Vec::new(),
+    };
+    let started = Instant::now();
+    let run = args.simulation(1).run(law, &plant, args.x0()?)?;
+    let cycle = run.limit_cycle(args.settle, args.duration);
+    Ok(CompareRow {
+        law: name,
+        period_s: cycle.map(|c| c.period_s),
+        stop_fraction: cycle.map(|c| c.stop_fraction),
+        discounted_cost: run.discounted_cost(law.problem()),
+        mean_stage_cost_per_s: cycle.map(|c| run.mean_stage_cost_per_s(law.problem(), &c)),
+        cost_gap_percent: 0.0,
+        elapsed_s: started.elapsed().as_secs_f64(),
+    })
+}
+
+fn compare(args: &CompareArgs) -> Result<()> {
+    let controller = args.source.load(None)?;
+    let reference = RecedingHorizon::new(
+        controller.problem().clone(),
+        args.horizon,
+        args.max_switches,
+    )?;
+    let bar = crate::progress::bar(None, "{spinner} {msg} [{elapsed}]");
+    let mut rows = Vec::new();
+    for rule in Rule::ALL {
+        bar.set_message(format!("{rule:?}"));
+        let law = controller.clone().with_rule(rule);
+        rows.push(measure(
+            format!("{rule:?}").to_lowercase(),
+            &law,
+            &args.run,
+        )?);
+    }
+    bar.set_message("the receding-horizon reference");
+    let name = format!(
+        "reference (horizon {}, <= {} switches)",
+        args.horizon, args.max_switches
+    );
+    rows.push(measure(name, &reference, &args.run)?);
+    bar.finish_and_clear();
+    let best = rows.last().map_or(f64::NAN, |r| r.discounted_cost);
+    for row in &mut rows {
+        row.cost_gap_percent = 100.0 * (row.discounted_cost / best - 1.0);
+    }
+    if args.json {
+        return print_json(&rows);
+    }
+    let mut text = format!(
+        "{:<36} {:>9} {:>6} {:>10} {:>11} {:>8}\n",
+        "law", "period s", "stand", "J(x0)", "cost per s", "gap"
+    );
+    for r in &rows {
+        text += &format!(
+            "{:<36} {:>9} {:>6} {:>10.2} {:>11} {:>7.1}%\n",
+            r.law,
+            r.period_s.map_or("-".into(), |p| format!("{p:.2}")),
+            r.stop_fraction.map_or("-".into(), |f| format!("{f:.2}")),
+            r.discounted_cost,
+            r.mean_stage_cost_per_s
+                .map_or("-".into(), |c| format!("{c:.2}")),
+            r.cost_gap_percent
         );
     }
     emit(&text)
@@ -957,6 +1115,7 @@ pub fn run(command: &HybridCommand) -> Result<()> {
         HybridCommand::Simulate(args) => simulate(args),
         HybridCommand::Law(args) => law(args),
         HybridCommand::Spread(args) => spread(args),
+        HybridCommand::Compare(args) => compare(args),
     }
 }
 

@@ -48,7 +48,14 @@ fn solve_writes_a_controller_that_simulate_and_law_read() {
         ],
         dir.path(),
     ));
-    for field in ["period_s", "stop_fraction", "max_abs_delta_m", "max_buffer"] {
+    for field in [
+        "period_s",
+        "stop_fraction",
+        "max_abs_delta_m",
+        "max_buffer",
+        "discounted_cost",
+        "mean_stage_cost_per_s",
+    ] {
         assert!(run[field].is_number(), "{field}: {run}");
     }
     assert!(
@@ -84,7 +91,7 @@ fn solve_writes_a_controller_that_simulate_and_law_read() {
                     "--duration",
                     "1e9",
                 ],
-                "duration = 1000000000",
+                "--duration <DURATION>'",
             ),
             (
                 &[
@@ -107,10 +114,50 @@ fn solve_writes_a_controller_that_simulate_and_law_read() {
                     "c.json",
                     "--stand-noise-std=-1",
                 ],
-                "stand_noise_std = -1",
+                "--stand-noise-std <STAND_NOISE_STD>'",
             ),
         ],
     );
+    // Every rule beside the receding-horizon reference, under one model and one cost.
+    let compared = json(&camp(
+        &[
+            "hybrid",
+            "compare",
+            "--controller",
+            "c.json",
+            "--duration",
+            "20",
+            "--settle",
+            "5",
+            "--horizon",
+            "20",
+            "--max-switches",
+            "2",
+            "--json",
+        ],
+        dir.path(),
+    ));
+    let rows = compared.as_array().expect("one row a law");
+    let laws: Vec<&str> = rows.iter().filter_map(|r| r["law"].as_str()).collect();
+    assert_eq!(laws[..3], ["lookahead", "sequence", "thesis"]);
+    assert!(laws[3].starts_with("reference (horizon 20"), "{laws:?}");
+    assert_eq!(rows[3]["cost_gap_percent"], 0.0);
+    let thesis = json(&camp(
+        &[
+            "hybrid",
+            "simulate",
+            "--controller",
+            "c.json",
+            "--rule",
+            "thesis",
+            "--duration",
+            "20",
+            "--json",
+        ],
+        dir.path(),
+    ));
+    assert_eq!(thesis["rule"], "thesis");
+    assert_eq!(thesis["discounted_cost"], rows[2]["discounted_cost"]);
     let stand = law["stand_fraction"].as_f64().expect("a fraction");
     assert!(
         stand > 0.0 && stand < 1.0,

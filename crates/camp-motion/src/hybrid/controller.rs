@@ -30,22 +30,40 @@ struct Table {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Rule {
-    /// The thesis' rule: the first mode and gain of `P* = argmin x' P x`.
-    FirstMode,
     /// One step of value iteration (5.2) through the table.
     #[default]
     Lookahead,
+    /// The first mode of `P* = argmin x' P x` and the optimal first gain of `P*`'s own
+    /// switching sequence, stored beside it (the look-up table of feedback gains the thesis
+    /// suggests for a small robot, consistent with the `alpha_lo` scale of the matrices).
+    #[serde(alias = "first_mode")]
+    Sequence,
+    /// The thesis' literal law (L1445-1447): the first mode of `P*`, and
+    /// `u = -(R + eta Gamma' P* Gamma)^-1 eta Gamma' P* Phi x`, i.e. (5.4) with `P*` substituted
+    /// for `P[n+1]`. Since `P* ~ alpha_lo V*`, this weighs `u` by `1 / alpha_lo` more than (5.1).
+    Thesis,
 }
 
-/// What the controller decides at a state.
+impl Rule {
+    /// Every rule, the default first.
+    pub const ALL: [Rule; 3] = [Rule::Lookahead, Rule::Sequence, Rule::Thesis];
+}
+
+/// What a control law decides at a state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Decision {
     /// `sigma`.
     pub mode: Mode,
     /// The acceleration `u`, m/s^2 (0 when standing).
     pub u: f64,
-    /// The index of `P*` in the table.
-    pub index: usize,
+}
+
+/// A state-triggered control law of chapter 5: a mode and an input at every sample.
+pub trait Law {
+    /// The problem it controls.
+    fn problem(&self) -> &Problem;
+    /// The mode and input at `x`.
+    fn decide(&self, x: &State) -> Decision;
 }
 
 impl Controller {
@@ -68,6 +86,14 @@ impl Controller {
     /// The problem it was computed for.
     pub fn problem(&self) -> &Problem {
         &self.table.problem
+    }
+
+    /// The mode and input at `x`, by its rule.
+    pub fn decide(&self, x: &State) -> Decision {
+        match self.rule() {
+            Rule::Lookahead => self.look_ahead(x),
+            Rule::Sequence | Rule::Thesis => self.first_mode(x),
+        }
     }
 
     /// The relaxation it was computed with.
@@ -104,14 +130,6 @@ impl Controller {
         self.table.rule
     }
 
-    /// The mode and input at `x`.
-    pub fn decide(&self, x: &State) -> Decision {
-        match self.rule() {
-            Rule::FirstMode => self.first_mode(x),
-            Rule::Lookahead => self.look_ahead(x),
-        }
-    }
-
     /// `argmin_{sigma, u} { eta V_k(f(x, u, sigma)) + alpha_lo l(x, u) }` (5.2) over the table,
     /// with the stage cost on the scale of the table's matrices (see [`Candidate`]).
     fn look_ahead(&self, x: &State) -> Decision {
@@ -119,7 +137,7 @@ impl Controller {
         let alpha = self.relaxation().lower();
         let modes: Vec<Mode> = Mode::BOTH
             .into_iter()
-            .filter(|&m| self.admissible(m, x))
+            .filter(|&m| problem.admissible(m, x))
             .collect();
         let mut best = (f64::INFINITY, Mode::Drive, 0);
         for (index, c) in self.candidates().iter().enumerate() {
@@ -137,35 +155,30 @@ impl Controller {
                 -(problem.backup(&self.candidates()[index].p, mode, alpha).1 * x)[(0, 0)]
             }
         };
-        Decision { mode, u, index }
+        Decision { mode, u }
     }
 
-    /// The first mode and gain of the cheapest admissible sequence.
+    /// The first mode of the cheapest admissible sequence `P*`, with the gain `rule` gives it.
     fn first_mode(&self, x: &State) -> Decision {
-        let index = self.best(x);
-        let c = &self.candidates()[index];
-        let u = match c.mode {
-            Mode::Stand => 0.0,
-            Mode::Drive => -(c.gain * x)[(0, 0)],
+        let c = &self.candidates()[self.best(x)];
+        let gain = match (c.mode, self.rule()) {
+            (Mode::Stand, _) => {
+                return Decision {
+                    mode: Mode::Stand,
+                    u: 0.0,
+                };
+            }
+            (Mode::Drive, Rule::Thesis) => self.problem().backup(&c.p, Mode::Drive, 1.0).1,
+            (Mode::Drive, _) => c.gain,
         };
         Decision {
-            mode: c.mode,
-            u,
-            index,
+            mode: Mode::Drive,
+            u: -(gain * x)[(0, 0)],
         }
     }
 
-    /// The buffer constraint of (5.1), `z >= 0` at the next sample: standing with a nearly empty
-    /// buffer would drain it below zero, so only driving is allowed there. (The value function
-    /// is computed without the constraint; without this guard its minimizer can choose to stand
-    /// forever at `z = 0` while the robot falls behind.)
-    pub fn admissible(&self, mode: Mode, x: &State) -> bool {
-        let (phi, _) = self.problem().sampled(mode);
-        (phi.row(3) * x)[(0, 0)] >= 0.0
-    }
-
     fn best(&self, x: &State) -> usize {
-        let allowed = Mode::BOTH.map(|m| self.admissible(m, x));
+        let allowed = Mode::BOTH.map(|m| self.problem().admissible(m, x));
         self.candidates()
             .iter()
             .enumerate()
@@ -182,6 +195,16 @@ impl Controller {
             .iter()
             .position(|c| c.mode == Mode::Drive)
             .unwrap_or(0)
+    }
+}
+
+impl Law for Controller {
+    fn problem(&self) -> &Problem {
+        Controller::problem(self)
+    }
+
+    fn decide(&self, x: &State) -> Decision {
+        Controller::decide(self, x)
     }
 }
 

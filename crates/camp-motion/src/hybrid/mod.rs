@@ -8,12 +8,15 @@
 //! - [`RelaxedDp`]: Algorithm 5.1, value iteration over both modes that keeps only the
 //!   switching sequences the value function needs, within the factors of [`Relaxation`]; the
 //!   pruning test is an LMI decided by [`Pruning`].
-//! - [`Controller`]: the lookup table the iteration leaves (matrices, first modes, gains).
+//! - [`Controller`]: the lookup table the iteration leaves (matrices, first modes, gains), read
+//!   by one of three [`Rule`]s; [`RecedingHorizon`]: a near-optimal reference law that
+//!   enumerates switching sequences with the buffer modelled exactly. Both are a [`Law`].
 //! - [`Simulation`]: the continuous plant with the buffer floor, throughput noise and buffer
 //!   impulses; [`Trajectory::limit_cycle`] measures what it settles into.
 
 mod controller;
 mod game;
+mod horizon;
 mod model;
 mod path;
 mod problem;
@@ -22,7 +25,8 @@ mod relaxed;
 mod riccati;
 mod simulate;
 
-pub use controller::{Controller, Decision, Rule};
+pub use controller::{Controller, Decision, Law, Rule};
+pub use horizon::{MAX_HORIZON, MAX_SWITCHES, RecedingHorizon};
 pub use model::{BufferRobot, Matrix, Mode, STATE, State};
 pub use path::SinePath;
 pub use problem::{Gain, Problem};

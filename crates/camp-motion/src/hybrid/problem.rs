@@ -87,6 +87,19 @@ impl Problem {
         &self.sampled[mode as usize]
     }
 
+    /// The buffer constraint of (5.1), `z >= 0` at the next sample, for `mode` at `x`.
+    ///
+    /// The value function is computed without the constraint, so a law must check it: without
+    /// this guard a minimizer can choose to stand for ever at `z = 0` while the robot falls
+    /// behind. The buffer moves by `(R_in - U) tau` a sample, so a buffer that should land
+    /// exactly on 0 may land an ulp below it; the comparison forgives rounding on the scale
+    /// of the two terms, so that the decision does not depend on how the buffer was summed.
+    pub fn admissible(&self, mode: Mode, x: &State) -> bool {
+        let (phi, _) = self.sampled(mode);
+        let change = phi[(3, 4)] * x[4];
+        x[3] + change >= -1e-9 * (x[3].abs() + change.abs())
+    }
+
     /// The stage cost `l(x, u)`.
     pub fn stage_cost(&self, x: &State, u: f64) -> f64 {
         (x.transpose() * self.q() * x)[(0, 0)] + self.r() * u * u

@@ -3,7 +3,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use serde::Serialize;
 
-use super::{BufferRobot, Candidate, Controller, Mode, Problem, Relaxation, Rule, State};
+use super::{BufferRobot, Candidate, Controller, Law, Mode, Problem, Relaxation, Rule, State};
 use crate::MotionError;
 
 /// The simulated robot: its true parameters, which may differ from the controller's model,
@@ -77,17 +77,32 @@ pub struct Sample {
 pub struct Trajectory {
     /// The samples, the first at `t = 0`.
     pub samples: Vec<Sample>,
+    /// Samples per controller sample: `samples[n * substeps]` is the state at `t = n tau`.
+    pub substeps: usize,
+}
+
+impl Sample {
+    /// The augmented state `(Delta, v, Delta_I, z, 1)`.
+    pub fn state(&self) -> State {
+        State::from([
+            self.delta_m,
+            self.speed_m_s,
+            self.delta_integral,
+            self.buffer,
+            1.0,
+        ])
+    }
 }
 
 impl Simulation {
-    /// Runs `controller` on `plant` from `x0 = (Delta, v, Delta_I, z)`.
+    /// Runs the law `controller` on `plant` from `x0 = (Delta, v, Delta_I, z)`.
     ///
     /// The controller acts every `tau` with zero-order hold. Between its samples the dynamics
     /// are integrated exactly over each substep: the motion by the matrix exponential, the buffer
     /// as `z <- max(0, z + (R_in - U) h)`, which is exact for a constant rate.
     pub fn run(
         &self,
-        controller: &Controller,
+        controller: &(impl Law + ?Sized),
         plant: &Plant,
         x0: [f64; 4],
     ) -> Result<Trajectory, MotionError> {
@@ -109,6 +124,9 @@ impl Simulation {
             plant.stand_noise_std,
             "a finite standard deviation >= 0",
         )?;
+        for v in x0 {
+            MotionError::check(v.is_finite(), "x0", v, "a finite initial state")?;
+        }
         for i in &plant.impulses {
             MotionError::check(i.time_s >= 0.0, "impulse time", i.time_s, "a time >= 0 s")?;
             MotionError::check(
@@ -171,13 +189,18 @@ impl Simulation {
         }
         let last = out.last().map_or((Mode::Drive, 0.0), |s| (s.mode, s.u));
         out.push(record(samples_n as f64 * tau, &x, last.0, last.1));
-        Ok(Trajectory { samples: out })
+        Ok(Trajectory {
+            samples: out,
+            substeps: self.substeps,
+        })
     }
 }
 
 /// The periodic motion a run settles into.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LimitCycle {
+    /// The first and last stop onsets measured, s: the cycles lie between them.
+    pub span_s: (f64, f64),
     /// Mean time between the starts of consecutive stops, s.
     pub period_s: f64,
     /// Smallest and largest of those times, s.
@@ -213,6 +236,7 @@ impl Trajectory {
             .map(|w| w[1].time_s - w[0].time_s)
             .sum();
         Some(LimitCycle {
+            span_s: (self.samples[first].time_s, self.samples[last].time_s),
             period_s: span / periods.len() as f64,
             period_range_s: (
                 periods.iter().copied().fold(f64::INFINITY, f64::min),
@@ -221,6 +245,37 @@ impl Trajectory {
             stop_fraction: standing / span,
             cycles: periods.len(),
         })
+    }
+
+    /// The states and the inputs decided at the controller's samples, `t = n tau`, `n < N`
+    /// (the run's final state, at `N tau`, has no decision of its own).
+    pub fn decisions(&self) -> impl Iterator<Item = &Sample> {
+        let decided = self.samples.len().saturating_sub(1);
+        self.samples[..decided].iter().step_by(self.substeps.max(1))
+    }
+
+    /// The cost (5.1) of the run from its first state, `sum_n eta^n l(x[n], u[n])` over the
+    /// controller's samples (a run of `n` samples leaves out at most `eta^n` of the tail).
+    pub fn discounted_cost(&self, problem: &Problem) -> f64 {
+        let mut weight = 1.0;
+        let mut total = 0.0;
+        for s in self.decisions() {
+            total += weight * problem.stage_cost(&s.state(), s.u);
+            weight *= problem.eta();
+        }
+        total
+    }
+
+    /// The stage cost of (5.1) per second over the whole cycles of `cycle`: the sum of
+    /// `l(x[n], u[n])` over the controller's samples in them, divided by their duration.
+    pub fn mean_stage_cost_per_s(&self, problem: &Problem, cycle: &LimitCycle) -> f64 {
+        let (from, to) = cycle.span_s;
+        let total: f64 = self
+            .decisions()
+            .filter(|s| s.time_s >= from - 1e-9 && s.time_s < to - 1e-9)
+            .map(|s| problem.stage_cost(&s.state(), s.u))
+            .sum();
+        total / (to - from)
     }
 
     /// `max |Delta|` over the run, m.
@@ -275,7 +330,9 @@ pub struct Health {
     pub longest_stop_s: f64,
     /// `max |Delta|` over the second half, m.
     pub max_abs_delta_m: f64,
-    /// Whether all of the above are sound.
+    /// The cost (5.1) of the run from rest with an empty buffer.
+    pub discounted_cost: f64,
+    /// Whether the cycle and the stops are sound.
     pub healthy: bool,
 }
 
@@ -340,6 +397,7 @@ impl Health {
             balanced_stop_fraction: balanced,
             longest_stop_s,
             max_abs_delta_m,
+            discounted_cost: run.discounted_cost(controller.problem()),
             healthy,
         })
     }
