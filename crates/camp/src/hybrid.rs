@@ -135,16 +135,16 @@ impl From<RuleArg> for Rule {
 #[derive(Debug, Clone, Args)]
 pub struct SolverArgs {
     /// Relaxation alpha_hi (> 1).
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = 2.0, value_parser = flags::above(1.0, 1e3))]
     pub alpha: f64,
     /// Relaxation alpha_lo (in (0, 1); default 1 / alpha).
-    #[arg(long)]
+    #[arg(long, value_parser = flags::open(0.0, 1.0))]
     pub alpha_lo: Option<f64>,
     /// Iterations of relaxed DP.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, value_parser = flags::count(1..=10_000))]
     pub iterations: usize,
     /// Relative tolerance of the pruning test.
-    #[arg(long, default_value_t = 1e-9)]
+    #[arg(long, default_value_t = 1e-9, value_parser = flags::real(0.0, 0.1))]
     pub tolerance: f64,
     /// How the pruning test is decided.
     #[arg(long, value_enum, default_value_t = Method::CuttingPlanes)]
@@ -156,13 +156,6 @@ pub struct SolverArgs {
 
 impl SolverArgs {
     fn relaxed_dp(&self, problem: Problem) -> Result<RelaxedDp> {
-        if self.iterations == 0 || self.iterations > 10_000 {
-            return Err(BadInput(format!(
-                "--iterations must be in 1..=10000, got {}",
-                self.iterations
-            ))
-            .into());
-        }
         let relaxation = Relaxation::new(self.alpha_lo.unwrap_or(1.0 / self.alpha), self.alpha)?;
         let method = match self.method {
             Method::CuttingPlanes => PruneMethod::CuttingPlanes,
@@ -193,7 +186,7 @@ pub struct SolveArgs {
     #[command(flatten)]
     pub solver: SolverArgs,
     /// States sampled to check the relaxation inequality (5.5).
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = 2000, value_parser = flags::count(1..=100_000))]
     pub check_states: usize,
     /// Seed of the sampled states.
     #[arg(long, default_value_t = 1)]
@@ -541,14 +534,11 @@ fn parse_impulse(text: &str) -> Result<Impulse, String> {
     let (t, d) = text
         .split_once(':')
         .ok_or_else(|| format!("expected TIME:DATA, got '{text}'"))?;
-    let number = |s: &str| {
-        s.trim()
-            .parse::<f64>()
-            .map_err(|_| format!("'{s}' in '{text}' is not a number"))
-    };
+    let number =
+        |s: &str, lo: f64, hi: f64| flags::real(lo, hi)(s).map_err(|e| format!("in '{text}': {e}"));
     Ok(Impulse {
-        time_s: number(t)?,
-        data: number(d)?,
+        time_s: number(t, 0.0, 1e5)?,
+        data: number(d, -1e6, 1e6)?,
     })
 }
 
@@ -585,9 +575,10 @@ struct SampleRow {
 fn simulate(args: &SimulateArgs) -> Result<()> {
     let x0 = args.run.x0()?;
     let path = match &args.sine {
-        Some(s) if !(s.len() == 2 && s[0].is_finite() && s[1] > 0.0 && s[1].is_finite()) => {
+        Some(s) if !(s.len() == 2 && s[0].abs() <= 1e3 && s[1] > 0.0 && s[1] <= 1e4) => {
             return Err(BadInput(format!(
-                "--sine needs a finite amplitude and a wavelength > 0 m, got {s:?}"
+                "--sine needs AMPLITUDE,WAVELENGTH with |amplitude| <= 1000 m and a wavelength \
+                 in (0, 10000] m, got {s:?}"
             ))
             .into());
         }
@@ -865,16 +856,16 @@ pub struct SpreadArgs {
     #[command(flatten)]
     pub model: ModelArgs,
     /// Relaxation alpha_hi (alpha_lo = 1 / alpha).
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = 2.0, value_parser = flags::above(1.0, 1e3))]
     pub alpha: f64,
     /// First iteration whose controller is simulated.
-    #[arg(long, default_value_t = 60)]
+    #[arg(long, default_value_t = 60, value_parser = flags::count(1..=10_000))]
     pub from: usize,
-    /// Last iteration.
-    #[arg(long, default_value_t = 100)]
+    /// Last iteration (at least --from).
+    #[arg(long, default_value_t = 100, value_parser = flags::count(1..=10_000))]
     pub to: usize,
     /// Pruning tolerances, comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "1e-6,1e-9,1e-12")]
+    #[arg(long, value_delimiter = ',', default_value = "1e-6,1e-9,1e-12", value_parser = flags::real(0.0, 0.1))]
     pub tolerances: Vec<f64>,
     /// Write every (tolerance, iteration, rule) as CSV here.
     #[arg(short, long)]
@@ -910,9 +901,9 @@ struct SpreadSummary {
 }
 
 fn spread(args: &SpreadArgs) -> Result<()> {
-    if args.from == 0 || args.from > args.to || args.to > 10_000 {
+    if args.from > args.to {
         return Err(BadInput(format!(
-            "--from and --to need 1 <= from <= to <= 10000, got {} and {}",
+            "--from must not exceed --to, got {} and {}",
             args.from, args.to
         ))
         .into());

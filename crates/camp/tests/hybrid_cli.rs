@@ -173,7 +173,7 @@ fn bad_settings_and_files_exit_2_with_a_reason() {
     assert_bad_input(
         dir.path(),
         &[
-            (&["hybrid", "solve", "--alpha", "1"], "alpha_hi = 1"),
+            (&["hybrid", "solve", "--alpha", "1"], "--alpha <ALPHA>'"),
             (
                 &["hybrid", "solve", "--eta", "1.5"],
                 "--eta <ETA>': expected a number in (0, 1)",
