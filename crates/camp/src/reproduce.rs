@@ -2,19 +2,21 @@
 //! camp's.
 //!
 //! The report is built the way a reader would rebuild it: by running camp's own commands
-//! (child processes of this binary, one per core at a time) and reading their `--json` output, the
-//! contract of DESIGN.md. Every number in the report names the command that produced it, so
+//! (child processes of this binary, one per core at a time) and reading their `--json` output,
+//! the contract of docs/formats.md. Every number in the report names the command that produced it, so
 //! each can be rerun and checked alone.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::sync::{Condvar, Mutex};
+use std::process::{Command, Output, Stdio};
+use std::sync::{Condvar, Mutex, PoisonError};
 use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow};
 use clap::Args;
 use indicatif::ProgressBar;
+use nix::sys::signal::{Signal, kill};
+use nix::unistd::Pid;
 use serde_json::Value;
 
 use crate::{BadInput, emit};
@@ -31,7 +33,7 @@ pub struct ReproduceArgs {
     #[arg(long)]
     pub quick: bool,
     /// Commands run at once [default: the number of cores].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = crate::flags::count(1..=256))]
     pub jobs: Option<usize>,
 }
 
@@ -94,16 +96,24 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
     let data = |name: &str| out.join(format!("data/{name}")).display().to_string();
     let words = |s: &str| s.split_whitespace().map(String::from).collect::<Vec<_>>();
     let join = |parts: &[Vec<String>]| parts.concat();
-    let (trials, bench_trials, iterations) = if quick {
-        ("40", "20", "60")
+    let (trials, bench_trials, iterations, horizon) = if quick {
+        ("40", "20", "60", "30")
     } else {
-        ("200", "100", "100")
+        ("200", "100", "100", "50")
     };
     let step = |id, what, args: Vec<String>| Step {
         id,
         what,
         args,
         after: &[],
+    };
+    // Chapter 5's steps read the one table that relaxed DP ships.
+    let controller = data("controller.json");
+    let table_step = |id, what, args: Vec<String>| Step {
+        id,
+        what,
+        args: join(&[args, vec!["--controller".into(), controller.clone()]]),
+        after: &["relaxed_dp"],
     };
     let plan_args = |file: &str, extra: &str, name: &str, figures: &[Vec<String>]| {
         Ok::<_, anyhow::Error>(join(&[
@@ -228,16 +238,17 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
             "relaxed_dp",
             "Fig 5.2: relaxed dynamic programming",
             join(&[
-                words(&format!("hybrid solve --iterations {iterations} --json")),
+                words(&format!("hybrid solve --iterations {iterations} --json -o")),
+                vec![controller.clone()],
                 fig("fig5_2_sizes"),
             ]),
         ),
-        step(
+        table_step(
             "law",
             "Fig 5.3: the control law",
             join(&[words("hybrid law"), fig("fig5_3_law")]),
         ),
-        step(
+        table_step(
             "plane",
             "Fig 5.4: the robot on a sinusoidal path",
             join(&[
@@ -245,7 +256,7 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
                 figure("--path-plot", "fig5_4_plane"),
             ]),
         ),
-        step(
+        table_step(
             "limit_cycle",
             "Fig 5.5: the limit cycle and an impulse of data",
             join(&[
@@ -253,7 +264,19 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
                 fig("fig5_5_cycle"),
             ]),
         ),
-        step(
+        table_step(
+            "limit_cycle_thesis",
+            "Fig 5.5: the limit cycle under the thesis' literal law",
+            words("hybrid simulate --rule thesis --duration 120 --json"),
+        ),
+        table_step(
+            "laws",
+            "Section 5.2: each law's cost beside a near-optimal reference",
+            words(&format!(
+                "hybrid compare --duration 30 --settle 10 --horizon {horizon} --max-switches 3 --json"
+            )),
+        ),
+        table_step(
             "noise",
             "Fig 5.6: noisy stand throughput",
             join(&[
@@ -359,11 +382,52 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
     Ok(steps)
 }
 
+/// The process ids of the steps now running, so that an interrupt can stop them too.
+static RUNNING: Mutex<Vec<u32>> = Mutex::new(Vec::new());
+
+/// On SIGINT or SIGTERM, passes an interrupt on to the running steps before exiting as
+/// interrupted (130), so that none goes on writing into the report.
+fn forward_interrupts() -> Result<()> {
+    ctrlc::set_handler(|| {
+        let running = RUNNING.lock().unwrap_or_else(PoisonError::into_inner);
+        for &pid in running.iter() {
+            if let Ok(pid) = i32::try_from(pid) {
+                // A step that has just ended is no longer there to be told: nothing to do.
+                let _ = kill(Pid::from_raw(pid), Signal::SIGINT);
+            }
+        }
+        std::process::exit(130);
+    })
+    .context("installing the interrupt handler")
+}
+
+/// Starts `exe` with `args`, registered in [`RUNNING`] while it runs, and collects its output.
+fn run_registered(exe: &Path, args: &[String]) -> std::io::Result<Output> {
+    // Spawning under the lock: the handler either sees the child or exits before it starts.
+    let child = {
+        let mut running = RUNNING.lock().unwrap_or_else(PoisonError::into_inner);
+        let child = Command::new(exe)
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()?;
+        running.push(child.id());
+        child
+    };
+    let id = child.id();
+    let output = child.wait_with_output();
+    RUNNING
+        .lock()
+        .unwrap_or_else(PoisonError::into_inner)
+        .retain(|&p| p != id);
+    output
+}
+
 /// Runs one step's command; a step that passes `--json` must print JSON.
 fn run_step(exe: &Path, step: &Step) -> Done {
     let clock = Instant::now();
     let seconds = || clock.elapsed().as_secs_f64();
-    match Command::new(exe).args(&step.args).output() {
+    match run_registered(exe, &step.args) {
         Ok(out) if out.status.success() => {
             let json = serde_json::from_slice(&out.stdout).ok();
             let error = (json.is_none() && step.args.iter().any(|a| a == "--json"))
@@ -844,19 +908,54 @@ fn rows(r: &Results) -> Vec<Row> {
          pruning tolerance's (1e-6 to 1e-12 keep the same sets, docs/hybrid.md).",
         "relaxed_dp",
     );
-    let period = r.num("limit_cycle", "/period_s");
     let fraction = r.num("limit_cycle", "/stop_fraction");
+    let thesis_period = r.num("limit_cycle_thesis", "/period_s");
     push(
         5,
-        "Fig 5.5: period of the limit cycle (s)",
+        "Fig 5.5: period of the limit cycle under the thesis' literal law (s)",
         "5.6".into(),
-        fmt(period, 1),
-        period.map_or("?".into(), |p| format!("{:+.1} s", p - 5.6)),
-        "The rates fix the duty, not the period: across camp's healthy controller tables \
-         (lookahead rule, the one shipped) it spans 1.9-3.8 s, and three details the thesis \
-         leaves open (the -v_ref term, the buffer guard, the gain in (5.4)) differ \
-         (docs/hybrid.md).",
-        "limit_cycle",
+        fmt(thesis_period, 1),
+        thesis_period.map_or("?".into(), |p| format!("{:+.1} s", p - 5.6)),
+        "The law as printed: P*'s first mode, and (5.4) with P* for P[n+1] and the full R. \
+         P* is about alpha_lo times the cost-to-go, so this weighs u twice as hard as (5.1) \
+         does: a lazier, longer and costlier cycle, most plausibly the thesis' own. Its \
+         period varies with the iteration of the table (docs/hybrid.md).",
+        "limit_cycle_thesis",
+    );
+    let law = |name: &str| {
+        r.json("laws")?
+            .as_array()?
+            .iter()
+            .find(|row| row["law"].as_str().is_some_and(|l| l.starts_with(name)))
+    };
+    let summary = |row: Option<&Value>| {
+        row.map_or("?".into(), |row| {
+            format!(
+                "{} s, J = {}",
+                fmt(row["period_s"].as_f64(), 1),
+                fmt(row["discounted_cost"].as_f64(), 2)
+            )
+        })
+    };
+    push(
+        5,
+        "Fig 5.5: period and cost (5.1) from rest of camp's default law, beside a near-optimal \
+         reference",
+        "5.6 s (no cost reported)".into(),
+        format!(
+            "lookahead {}; reference {}",
+            summary(law("lookahead")),
+            summary(law("reference"))
+        ),
+        law("lookahead")
+            .and_then(|row| row["cost_gap_percent"].as_f64())
+            .map_or("?".into(), |g| format!("{g:+.1} % above the reference")),
+        "The reference enumerates every switching sequence of the horizon with up to 3 \
+         switches under the exactly modelled buffer, and applies the first step of the best \
+         (receding horizon): near-optimal, since longer horizons and more switches lower its \
+         cost by under 0.1 %. camp's default reads the table by one step of value iteration \
+         and is within a few per cent of it; the thesis' law is further off (docs/hybrid.md).",
+        "laws",
     );
     push(
         5,
@@ -1198,8 +1297,8 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     let steps = steps(&args.out, args.quick)?;
     let jobs = args
         .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(2, |n| n.get()))
-        .max(1);
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(2, |n| n.get()));
+    forward_interrupts()?;
     let bar = crate::progress::bar(
         Some(steps.len() as u64),
         "{bar:30} {pos}/{len} commands [{elapsed}] {wide_msg}",
