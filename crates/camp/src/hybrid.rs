@@ -410,7 +410,7 @@ fn plot_sizes(path: &Path, rows: &[SizeRow], (alpha, eta): (f64, f64), thesis: b
 #[derive(Debug, Clone, Args)]
 pub struct ControllerArgs {
     /// A controller written by `camp hybrid solve -o` (default: solve with its defaults first,
-    /// about ten seconds).
+    /// which takes seconds).
     #[arg(long)]
     pub controller: Option<PathBuf>,
 }

@@ -28,8 +28,8 @@ pub struct ReproduceArgs {
     /// missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Smaller Monte Carlo runs and benchmarks (well under a minute on 2 cores); the default
-    /// run takes about two minutes.
+    /// Smaller Monte Carlo runs, benchmarks and chapter 5 horizons: about half the full run's
+    /// time.
     #[arg(long)]
     pub quick: bool,
     /// Commands run at once [default: the number of cores].
@@ -713,7 +713,7 @@ fn rows(r: &Results) -> Vec<Row> {
         ),
         nominal2.map_or("?".into(), |n| format!("{:+.4} (kappa = 2)", n - 0.11)),
         "The thesis' throughput numbers follow a BER 3 dB better than the formula it states \
-         (DESIGN.md); with kappa = 2 they agree to the thesis' two digits.",
+         (docs/stopping.md); with kappa = 2 they agree to the thesis' two digits.",
         "throughput",
     );
     let g = gain("throughput", "1A");
@@ -766,7 +766,7 @@ fn rows(r: &Results) -> Vec<Row> {
         list(&open, 0),
         differences(&open, &[150.0, 100.0, 40.0, 13.0], 0, " points"),
         "camp evaluates (4.2) exactly for the threshold policy with Pb = Q(sqrt(4 gamma)), \
-         the BER that matches the thesis' row (DESIGN.md); the point left at 6 dB (39.5 \
+         the BER that matches the thesis' row (docs/timed.md); the point left at 6 dB (39.5 \
          against 40) is not traced, as the thesis does not say how it computed the row.",
         "table_4_1",
     );
@@ -1192,7 +1192,7 @@ fn markdown(steps: &[Step], done: &[Done], rows: &[Row], out: &Path, header: &st
     let mut md = String::from("# camp against the thesis: the reproduction report\n\n");
     md += header;
     md += "\n\nEvery number below was computed by the command named in its row (listed at the \
-           end, with its time); the thesis' values are from its text and DESIGN.md. Times \
+           end, with its time); the thesis' values are from its text and figures. Times \
            compare Matlab on 2012 laptops with Rust on a shared 2-core machine, so only their \
            order of magnitude means anything.\n";
     for (chapter, title) in CHAPTERS {

@@ -32,7 +32,7 @@ impl Mode {
 ///
 /// The printed `A_0`, `A_1` lack the `-v_ref` of `d Delta / dt = v - v_ref` although the text
 /// says `v` is the absolute speed (it decays to 0 when standing); camp puts `-v_ref` in column 5
-/// of row 1 (DESIGN.md).
+/// of row 1.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BufferRobot {

@@ -10,7 +10,7 @@
 //! PSD cone, to cross-check the default.
 //!
 //! Both work on the congruence `D (.) D` with `D = diag(P_hi)^(-1/2)`, so the tolerance is
-//! relative: the value matrices are badly conditioned (DESIGN.md), and the test must not
+//! relative: the value matrices are badly conditioned, and the test must not
 //! depend on the units of the state.
 
 use nalgebra::SVector;
