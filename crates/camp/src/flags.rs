@@ -8,36 +8,45 @@ use std::ops::RangeInclusive;
 /// A parser of real numbers in `[lo, hi]`; NaN is always refused, infinities unless a bound
 /// is infinite.
 pub fn real(lo: f64, hi: f64) -> impl Fn(&str) -> Result<f64, String> + Clone + Send + Sync {
-    move |text| {
-        let v = number(text)?;
-        if (lo..=hi).contains(&v) {
-            Ok(v)
-        } else {
-            Err(format!("expected a number in [{lo}, {hi}], got {v}"))
-        }
-    }
+    range(lo, hi, Ends::Closed)
 }
 
 /// A parser of real numbers in `(lo, hi]`: `lo` itself is refused (e.g. a duration of 0 s).
 pub fn above(lo: f64, hi: f64) -> impl Fn(&str) -> Result<f64, String> + Clone + Send + Sync {
-    move |text| {
-        let v = number(text)?;
-        if v > lo && v <= hi {
-            Ok(v)
-        } else {
-            Err(format!("expected a number in ({lo}, {hi}], got {v}"))
-        }
-    }
+    range(lo, hi, Ends::LowOpen)
 }
 
 /// A parser of real numbers in the open interval `(lo, hi)` (e.g. a discount factor).
 pub fn open(lo: f64, hi: f64) -> impl Fn(&str) -> Result<f64, String> + Clone + Send + Sync {
+    range(lo, hi, Ends::Open)
+}
+
+/// Which ends of a range belong to it.
+#[derive(Debug, Clone, Copy)]
+enum Ends {
+    Closed,
+    LowOpen,
+    Open,
+}
+
+fn range(
+    lo: f64,
+    hi: f64,
+    ends: Ends,
+) -> impl Fn(&str) -> Result<f64, String> + Clone + Send + Sync {
     move |text| {
         let v = number(text)?;
-        if v > lo && v < hi {
+        let (inside, left, right) = match ends {
+            Ends::Closed => (lo <= v && v <= hi, '[', ']'),
+            Ends::LowOpen => (lo < v && v <= hi, '(', ']'),
+            Ends::Open => (lo < v && v < hi, '(', ')'),
+        };
+        if inside {
             Ok(v)
         } else {
-            Err(format!("expected a number in ({lo}, {hi}), got {v}"))
+            Err(format!(
+                "expected a number in {left}{lo}, {hi}{right}, got {v}"
+            ))
         }
     }
 }
