@@ -19,5 +19,6 @@ pub mod outage;
 pub mod plan;
 pub mod rrt;
 pub mod scenario;
+pub mod schema;
 pub mod verify;
 pub mod world;

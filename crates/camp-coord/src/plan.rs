@@ -1,4 +1,4 @@
-//! Plan files (JSON, the contract in DESIGN.md): what a planner found, and the timed
+//! Plan files (JSON, described in docs/formats.md): what a planner found, and the timed
 //! trajectories a plan becomes under speed bounds.
 
 use serde::{Deserialize, Serialize};
@@ -16,7 +16,8 @@ pub struct Plan {
     /// Configurations from the start to the goal (empty unless solved): entry `i` is robot
     /// `i`'s distance along its path, m. The plan is the straight moves between them.
     pub waypoints: Vec<Vec<f64>>,
-    /// What it took.
+    /// What it took (optional in a file: another tool's plan need not say).
+    #[serde(default)]
     pub stats: PlanStats,
     /// Exact method: where the plan changes topology.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -54,21 +55,51 @@ pub enum PlanStatus {
     GaveUp,
 }
 
-/// The planners.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+/// The planner that made a plan: camp's two by name, any other tool's by the name it gives,
+/// kept as written.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(from = "String", into = "String")]
 pub enum Method {
-    /// The RRT of Section 6.3.
+    /// The RRT of Section 6.3 (`rrt`).
     Rrt,
-    /// The exact cell decomposition of Section 6.4.
+    /// The exact cell decomposition of Section 6.4 (`exact`).
     Exact,
+    /// Another planner.
+    Other(String),
+}
+
+impl From<String> for Method {
+    fn from(name: String) -> Self {
+        match name.as_str() {
+            "rrt" => Method::Rrt,
+            "exact" => Method::Exact,
+            _ => Method::Other(name),
+        }
+    }
+}
+
+impl From<Method> for String {
+    fn from(method: Method) -> Self {
+        method.to_string()
+    }
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Method::Rrt => "rrt",
+            Method::Exact => "exact",
+            Method::Other(name) => name,
+        })
+    }
 }
 
 /// What a planner did; fields that do not apply to a method are left out.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct PlanStats {
-    /// Wall time, s.
-    pub seconds: f64,
+    /// Wall time, s (left out by `camp plan --no-timing`, so that runs compare byte for byte).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seconds: Option<f64>,
     /// RRT vertices.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub nodes: Option<usize>,
@@ -255,7 +286,7 @@ mod tests {
             method: Method::Rrt,
             waypoints: vec![vec![0.0, 0.0], vec![1.0, 2.0]],
             stats: PlanStats {
-                seconds: 0.5,
+                seconds: Some(0.5),
                 nodes: Some(3),
                 ..PlanStats::default()
             },
@@ -270,5 +301,15 @@ mod tests {
             "{text}"
         );
         assert_eq!(serde_json::from_str::<Plan>(&text).unwrap(), plan);
+        // Another tool's plan: any method name, kept as given; no stats needed.
+        let foreign = r#"{"status":"solved","method":"my-planner 2.1","waypoints":[[0.0]]}"#;
+        let plan: Plan = serde_json::from_str(foreign).unwrap();
+        assert_eq!(plan.method, Method::Other("my-planner 2.1".into()));
+        assert_eq!(plan.stats, PlanStats::default());
+        assert!(
+            serde_json::to_string(&plan)
+                .unwrap()
+                .contains(r#""method":"my-planner 2.1""#)
+        );
     }
 }

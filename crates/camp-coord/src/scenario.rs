@@ -1,13 +1,15 @@
 //! Scenario files: the robots' paths and the obstacles, in TOML or JSON of one shape (the
-//! contract in DESIGN.md), and the random corridor scenarios of the experiment of Figs 6.8-6.11.
+//! format is described in docs/formats.md), and the random corridor scenarios of the
+//! experiment of Figs 6.8-6.11.
 
 use std::f64::consts::TAU;
 
 use rand::{Rng, RngExt};
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
 
-use crate::connectivity::Connectivity;
-use crate::geometry::{Point, Polygon, PolygonError, Polyline, PolylineError};
+use crate::connectivity::{Connectivity, MAX_ROBOTS};
+use crate::geometry::{MAX_COORDINATE, Point, Polygon, PolygonError, Polyline, PolylineError};
+use crate::schema::{self, MissingFields, Required};
 use crate::world::{World, WorldError};
 
 /// A scenario as written in a file.
@@ -29,6 +31,7 @@ pub struct Scenario {
 #[serde(deny_unknown_fields)]
 pub struct Robot {
     /// Polyline vertices, m.
+    #[serde(deserialize_with = "path")]
     pub path: Vec<Point>,
 }
 
@@ -37,7 +40,48 @@ pub struct Robot {
 #[serde(deny_unknown_fields)]
 pub struct Obstacle {
     /// Its vertices, m; the last joins the first.
+    #[serde(deserialize_with = "polygon")]
     pub polygon: Vec<Point>,
+}
+
+/// The fields a scenario file must have (the others have defaults).
+pub const REQUIRED: &Required = &[
+    ("", &["robots"]),
+    ("robots", &["path"]),
+    ("obstacles", &["polygon"]),
+];
+
+fn path<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Point>, D::Error> {
+    points(d, "path")
+}
+
+fn polygon<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Point>, D::Error> {
+    points(d, "polygon")
+}
+
+/// Reads the list of points `field` (for `deserialize_with`): each exactly `[x, y]`, so that
+/// a third coordinate is refused rather than dropped.
+pub fn points<'de, D: Deserializer<'de>>(d: D, field: &str) -> Result<Vec<Point>, D::Error> {
+    Vec::<Vec<f64>>::deserialize(d)?
+        .iter()
+        .enumerate()
+        .map(|(i, p)| planar(p, &format!("{field}[{i}]")))
+        .collect()
+}
+
+/// Reads the point `field` (for `deserialize_with`): exactly `[x, y]`.
+pub fn point<'de, D: Deserializer<'de>>(d: D, field: &str) -> Result<Point, D::Error> {
+    planar(&Vec::<f64>::deserialize(d)?, field)
+}
+
+fn planar<E: serde::de::Error>(p: &[f64], field: &str) -> Result<Point, E> {
+    match *p {
+        [x, y] => Ok([x, y]),
+        _ => Err(E::custom(format!(
+            "{field}: a point is [x, y] in metres, got {} numbers {p:?}",
+            p.len()
+        ))),
+    }
 }
 
 /// The two spellings of a scenario.
@@ -81,8 +125,11 @@ pub enum ScenarioError {
         /// What is wrong.
         error: PolygonError,
     },
+    /// Required fields are missing.
+    #[error(transparent)]
+    Missing(#[from] MissingFields),
     /// Paths and obstacles do not make a world.
-    #[error("{0}")]
+    #[error(transparent)]
     World(#[from] WorldError),
     /// The start or goal configuration is in outage, so the problem has no solution.
     #[error(
@@ -102,12 +149,14 @@ pub enum ScenarioError {
 impl Scenario {
     /// Reads a scenario from text in `format`.
     pub fn parse(text: &str, format: Format) -> Result<Scenario, ScenarioError> {
-        match format {
-            Format::Toml => toml::from_str(text).map_err(|e| ScenarioError::Syntax(e.to_string())),
-            Format::Json => {
-                serde_json::from_str(text).map_err(|e| ScenarioError::Syntax(e.to_string()))
-            }
-        }
+        let parsed = match format {
+            Format::Toml => toml::from_str(text).map_err(|e| e.to_string()),
+            Format::Json => serde_json::from_str(text).map_err(|e| e.to_string()),
+        };
+        parsed.map_err(|e| {
+            schema::all_missing(&e, text, format, REQUIRED)
+                .map_or(ScenarioError::Syntax(e), ScenarioError::Missing)
+        })
     }
 
     /// The scenario as TOML.
@@ -195,16 +244,123 @@ impl Default for Corridors {
     }
 }
 
+/// The most triangles a corridor scenario holds.
+pub const MAX_TRIANGLES: usize = 10_000;
+
+/// The narrowest spacing of corridor paths, m: a thousand times the clearance a path keeps
+/// from a triangle ([`crate::world::MIN_CLEARANCE`]).
+pub const MIN_SPACING: f64 = 1e-3;
+
+/// The most scenarios [`Corridors::generate`] draws before it gives up. Unlucky parameters
+/// need many (triangles of 90 % of the spacing clear both paths in about half their
+/// orientations, so ten of them in one draw of two thousand); impossible ones need a bound.
+pub const MAX_DRAWS: usize = 100_000;
+
+/// Why corridor parameters cannot give a scenario.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CorridorError {
+    /// A parameter is outside its range.
+    #[error("{field} must be {expected}, got {value}")]
+    Value {
+        /// The field of [`Corridors`].
+        field: &'static str,
+        /// Its range, in words.
+        expected: String,
+        /// What it is.
+        value: f64,
+    },
+    /// Every draw was refused.
+    #[error(
+        "none of {draws} random scenarios could be used: {disconnected} had the start or goal \
+         configuration disconnected by a triangle, {blocked} had a triangle on or within \
+         1e-6 m of a path (triangles of side base * spacing_m with centres from margin_m to \
+         length_m - margin_m must fit between the paths and leave the ends in sight)"
+    )]
+    NoDraw {
+        /// Draws made.
+        draws: usize,
+        /// Refused for a disconnected start or goal.
+        disconnected: usize,
+        /// Refused for a triangle touching or crossing a path.
+        blocked: usize,
+    },
+}
+
 impl Corridors {
-    /// A random scenario whose start and goal are connected (the draw is repeated until they
-    /// are, as the thesis assumes of every instance).
-    pub fn generate(&self, rng: &mut impl Rng) -> Scenario {
-        loop {
+    /// Checks every parameter's range, and that the scenario fits within
+    /// [`MAX_COORDINATE`].
+    pub fn check(&self) -> Result<(), CorridorError> {
+        let value = |field, ok: bool, expected: String, value: f64| {
+            if ok {
+                Ok(())
+            } else {
+                Err(CorridorError::Value {
+                    field,
+                    expected,
+                    value,
+                })
+            }
+        };
+        let n = self.paths;
+        value(
+            "paths",
+            (2..=MAX_ROBOTS).contains(&n),
+            format!("2 to {MAX_ROBOTS}"),
+            n as f64,
+        )?;
+        let widest = MAX_COORDINATE / (n - 1) as f64;
+        value(
+            "spacing_m",
+            (MIN_SPACING..=widest).contains(&self.spacing_m),
+            format!(
+                "within [{MIN_SPACING}, {widest}] m for {n} paths (all within {MAX_COORDINATE:e} m)"
+            ),
+            self.spacing_m,
+        )?;
+        value(
+            "length_m",
+            self.length_m > 0.0 && self.length_m <= MAX_COORDINATE,
+            format!("within (0, {MAX_COORDINATE:e}] m"),
+            self.length_m,
+        )?;
+        value(
+            "triangles",
+            self.triangles <= MAX_TRIANGLES,
+            format!("at most {MAX_TRIANGLES}"),
+            self.triangles as f64,
+        )?;
+        value(
+            "base",
+            self.base > 0.0 && self.base < 1.0,
+            "a fraction of the spacing in (0, 1)".into(),
+            self.base,
+        )?;
+        value(
+            "margin_m",
+            self.margin_m >= 0.0 && 2.0 * self.margin_m <= self.length_m,
+            format!("within [0, {}] m (half of length_m)", 0.5 * self.length_m),
+            self.margin_m,
+        )
+    }
+
+    /// A random scenario whose start and goal are connected: the draw is repeated until they
+    /// are, as the thesis assumes of every instance, at most [`MAX_DRAWS`] times.
+    pub fn generate(&self, rng: &mut impl Rng) -> Result<Scenario, CorridorError> {
+        self.check()?;
+        let (mut disconnected, mut blocked) = (0, 0);
+        for _ in 0..MAX_DRAWS {
             let scenario = self.draw(rng);
-            if scenario.world().is_ok() {
-                return scenario;
+            match scenario.world() {
+                Ok(_) => return Ok(scenario),
+                Err(ScenarioError::Disconnected { .. }) => disconnected += 1,
+                Err(_) => blocked += 1,
             }
         }
+        Err(CorridorError::NoDraw {
+            draws: MAX_DRAWS,
+            disconnected,
+            blocked,
+        })
     }
 
     fn draw(&self, rng: &mut impl Rng) -> Scenario {
@@ -219,7 +375,7 @@ impl Corridors {
         let side = self.base * self.spacing_m;
         // The circumradius: corners at side / sqrt(3) from the centre.
         let radius = side / 3f64.sqrt();
-        let corridors = self.paths.saturating_sub(1).max(1);
+        let corridors = self.paths - 1;
         let obstacles = (0..corridors)
             .flat_map(|k| {
                 let here = self.triangles / corridors + usize::from(k < self.triangles % corridors);
@@ -322,6 +478,110 @@ polygon = [[3.0, 0.8], [4.0, 0.8], [3.5, 1.5]]
     }
 
     #[test]
+    fn a_third_coordinate_is_refused_naming_the_field_not_dropped() {
+        let toml = FIG_6_4.replacen("[6.0, 0.0]", "[6.0, 0.0, 5.0]", 1);
+        let e = Scenario::parse(&toml, Format::Toml)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("path[1]: a point is [x, y] in metres, got 3 numbers [6.0, 0.0, 5.0]")
+                && e.contains("line 4"),
+            "{e}"
+        );
+        let json = r#"{"robots": [{"path": [[0, 0], [1, 0]]}], "obstacles": [{"polygon": [[0, 1], [1], [1, 2]]}]}"#;
+        let e = Scenario::parse(json, Format::Json).unwrap_err().to_string();
+        assert!(
+            e.contains("polygon[1]: a point is [x, y] in metres, got 1 numbers [1.0]"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn every_missing_field_is_reported_at_once() {
+        let text = "[[robots]]\n[[robots]]\npath = [[0.0, 0.0], [1.0, 0.0]]\n[[obstacles]]\n";
+        let e = Scenario::parse(text, Format::Toml).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "robots[0] (line 1): missing path; obstacles[0] (line 4): missing polygon"
+        );
+        let e = Scenario::parse("name = \"x\"\n", Format::Toml)
+            .unwrap_err()
+            .to_string();
+        assert_eq!(e, "top level: missing robots");
+    }
+
+    #[test]
+    fn the_required_fields_are_exactly_those_serde_requires() {
+        // Each field's text in a file that has the required fields and no others.
+        let text_of = |field: &str| match field {
+            "robots" => "robots = [{path = [[0.0, 0.0], [1.0, 0.0]]}]\n",
+            "path" => "path = [[0.0, 0.0], [1.0, 0.0]]",
+            "polygon" => "polygon = []",
+            other => panic!("no text for {other}"),
+        };
+        let full = format!(
+            "{}obstacles = [{{{}}}]\n",
+            text_of("robots"),
+            text_of("polygon")
+        );
+        assert!(toml::from_str::<Scenario>(&full).is_ok());
+        for field in REQUIRED.iter().flat_map(|(_, fields)| fields.iter()) {
+            let cut = full.replace(text_of(field), "");
+            let e = toml::from_str::<Scenario>(&cut).unwrap_err().to_string();
+            assert!(
+                e.contains(&format!("missing field `{field}`")),
+                "{field}: {e}"
+            );
+        }
+    }
+
+    #[test]
+    fn corridor_parameters_are_checked_and_impossible_ones_give_up() {
+        let bad = [
+            Corridors {
+                triangles: usize::MAX,
+                ..Corridors::default()
+            },
+            Corridors {
+                spacing_m: 1e-6,
+                ..Corridors::default()
+            },
+            Corridors {
+                spacing_m: 1e6,
+                ..Corridors::default()
+            },
+            Corridors {
+                paths: 1,
+                ..Corridors::default()
+            },
+            Corridors {
+                margin_m: 6.0,
+                ..Corridors::default()
+            },
+        ];
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        for spec in bad {
+            assert!(
+                matches!(spec.generate(&mut rng), Err(CorridorError::Value { .. })),
+                "{spec:?}"
+            );
+        }
+        // Triangles 23 m wide on 10 m paths always hide the start or the goal.
+        let wide = Corridors {
+            spacing_m: 100.0,
+            ..Corridors::default()
+        };
+        assert_eq!(
+            wide.generate(&mut rng),
+            Err(CorridorError::NoDraw {
+                draws: MAX_DRAWS,
+                disconnected: MAX_DRAWS,
+                blocked: 0
+            })
+        );
+    }
+
+    #[test]
     fn corridor_scenarios_keep_their_triangles_between_the_paths() {
         let spec = Corridors {
             base: 0.5,
@@ -329,7 +589,7 @@ polygon = [[3.0, 0.8], [4.0, 0.8], [3.5, 1.5]]
         };
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         for _ in 0..20 {
-            let s = spec.generate(&mut rng);
+            let s = spec.generate(&mut rng).expect("a valid spec");
             assert_eq!((s.robots.len(), s.obstacles.len()), (5, 8));
             assert!(s.world().is_ok());
             for (i, o) in s.obstacles.iter().enumerate() {

@@ -15,6 +15,8 @@
 //! special cases for robots touching obstacles) and shares with it only the robots' motion
 //! along their paths and the notion of connectivity.
 
+use std::time::Instant;
+
 use crate::connectivity::{Connectivity, Links};
 use crate::geometry::{Motion, Point, Polygon, cross, orient, quadratic_roots};
 use crate::outage::RESOLUTION;
@@ -69,9 +71,10 @@ pub enum PlanError {
     },
     /// The group is disconnected somewhere on the plan.
     #[error(
-        "outage on segment {segment} (waypoints {segment} -> {}), {fraction:.9} of the way: \
-         robots {cut_off:?} are cut off from robot 0 at {configuration:?}",
-        segment + 1
+        "outage on segment {segment} (waypoints {segment} -> {}), {fraction:.9} of the way, at \
+         {configuration:?}: {}",
+        segment + 1,
+        lost(cut_off, down)
     )]
     Outage {
         /// The straight piece, by its first waypoint.
@@ -83,7 +86,47 @@ pub enum PlanError {
         /// The robots robot 0 cannot reach (under general connectivity; under local
         /// connectivity possibly none, when only the locality is lost).
         cut_off: Vec<usize>,
+        /// Under local connectivity, the neighbour links that are down there.
+        down: Vec<DownLink>,
     },
+}
+
+/// A neighbour link that is down, and what blocks it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DownLink {
+    /// The two robots.
+    pub robots: [usize; 2],
+    /// The obstacles whose interiors the line of sight crosses (none when it only grazes one
+    /// at an instant of a change).
+    pub obstacles: Vec<usize>,
+}
+
+/// What an outage breaks, in words.
+fn lost(cut_off: &[usize], down: &[DownLink]) -> String {
+    let links: Vec<String> = down
+        .iter()
+        .map(|d| {
+            let [i, j] = d.robots;
+            match d.obstacles.as_slice() {
+                [] => format!("{i}-{j} (grazing an obstacle)"),
+                [k] => format!("{i}-{j} (blocked by obstacle {k})"),
+                ks => format!("{i}-{j} (blocked by obstacles {ks:?})"),
+            }
+        })
+        .collect();
+    let links = if links.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "neighbour links {} are down, more than local connectivity (Definition 6.4.1) allows",
+            links.join(", ")
+        )
+    };
+    match (cut_off.is_empty(), links.is_empty()) {
+        (false, true) => format!("robots {cut_off:?} are cut off from robot 0"),
+        (false, false) => format!("robots {cut_off:?} are cut off from robot 0; {links}"),
+        _ => links,
+    }
 }
 
 /// Checks that `waypoints` is a plan for `world` (from the start to the goal) whose every
@@ -115,36 +158,62 @@ impl<'w> Verifier<'w> {
 
     /// Checks a whole plan, as [`verify`] does.
     pub fn plan(&self, waypoints: &[Vec<f64>]) -> Result<Verified, PlanError> {
+        self.plan_until(waypoints, None)
+            .map(|v| v.expect("without a deadline the check runs to the end"))
+    }
+
+    /// Checks a whole plan unless `deadline` passes first (then `Ok(None)`): a planner's time
+    /// budget can include the check of its plan.
+    pub fn plan_until(
+        &self,
+        waypoints: &[Vec<f64>],
+        deadline: Option<Instant>,
+    ) -> Result<Option<Verified>, PlanError> {
         check_shape(self.world, waypoints)?;
         let mut tests = 0;
-        for (segment, pair) in waypoints.windows(2).enumerate() {
-            tests += self
-                .segment(&pair[0], &pair[1])
-                .map_err(|e| e.on_segment(segment))?;
+        let single = [waypoints[0].clone(), waypoints[0].clone()];
+        let pairs = if waypoints.len() == 1 {
+            &single[..]
+        } else {
+            waypoints
+        };
+        for (segment, pair) in pairs.windows(2).enumerate() {
+            match self
+                .segment_until(&pair[0], &pair[1], deadline)
+                .map_err(|e| e.on_segment(segment))?
+            {
+                Some(t) => tests += t,
+                None => return Ok(None),
+            }
         }
-        if let [only] = waypoints {
-            tests += self.segment(only, only)?;
-        }
-        Ok(Verified {
+        Ok(Some(Verified {
             segments: waypoints.len().saturating_sub(1),
             tests,
-        })
+        }))
     }
 
     /// Whether the configuration `x` is connected (the exact static test).
     pub fn free(&self, x: &[f64]) -> bool {
-        self.static_test(x).is_ok()
+        self.notion.holds(&self.graph_at(x))
     }
 }
 
+/// How far a waypoint may lie past either end of its robot's path, as a fraction of the
+/// path's length: rounding in another tool's arithmetic, not a different plan (about four
+/// million ulps of the length, whatever its scale).
+pub const END_TOLERANCE: f64 = 1e-9;
+
 /// Checks that `waypoints` is a plan for `world`: a waypoint per step, one entry per robot
-/// within its path, from the start to the goal. Says nothing of connectivity.
+/// within its path, from the start to the goal, each within [`END_TOLERANCE`] of the path's
+/// length on either side. Says nothing of connectivity.
 pub fn check_shape(world: &World, waypoints: &[Vec<f64>]) -> Result<(), PlanError> {
     let robots = world.paths().len();
     let (first, last) = match (waypoints.first(), waypoints.last()) {
         (Some(f), Some(l)) => (f, l),
         _ => return Err(PlanError::Empty),
     };
+    let lengths = world.goal();
+    let slack: Vec<f64> = lengths.iter().map(|l| END_TOLERANCE * l).collect();
     for (waypoint, point) in waypoints.iter().enumerate() {
         if point.len() != robots {
             return Err(PlanError::Dimension {
@@ -153,19 +222,24 @@ pub fn check_shape(world: &World, waypoints: &[Vec<f64>]) -> Result<(), PlanErro
                 robots,
             });
         }
-        for (robot, (&value, path)) in point.iter().zip(world.paths()).enumerate() {
-            if !(0.0..=path.length()).contains(&value) {
+        for (robot, &value) in point.iter().enumerate() {
+            let (length, tol) = (lengths[robot], slack[robot]);
+            if !(-tol..=length + tol).contains(&value) {
                 return Err(PlanError::OffPath {
                     waypoint,
                     robot,
                     value,
-                    length: path.length(),
+                    length,
                 });
             }
         }
     }
-    let goal = world.goal();
-    let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-9);
+    let close = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .zip(&slack)
+            .all(|((x, y), tol)| (x - y).abs() <= *tol)
+    };
     if !close(first, &vec![0.0; robots]) {
         return Err(PlanError::Endpoint {
             which: "first",
@@ -173,11 +247,11 @@ pub fn check_shape(world: &World, waypoints: &[Vec<f64>]) -> Result<(), PlanErro
             expected: vec![0.0; robots],
         });
     }
-    if !close(last, &goal) {
+    if !close(last, &lengths) {
         return Err(PlanError::Endpoint {
             which: "last",
             got: last.clone(),
-            expected: goal,
+            expected: lengths,
         });
     }
     Ok(())
@@ -296,8 +370,15 @@ impl Verifier<'_> {
         self.solids.iter().all(|s| s.misses(a, b))
     }
 
-    /// The exact test at one configuration; on failure the robots cut off from robot 0.
-    fn static_test(&self, x: &[f64]) -> Result<(), Vec<usize>> {
+    /// The obstacles whose interiors the segment `a b` crosses.
+    fn blockers(&self, a: Point, b: Point) -> Vec<usize> {
+        (0..self.solids.len())
+            .filter(|&k| !self.solids[k].misses(a, b))
+            .collect()
+    }
+
+    /// The links among the robots at `x`, by the exact static test.
+    fn graph_at(&self, x: &[f64]) -> Links {
         let positions = self.world.positions(x);
         let n = positions.len();
         let mut graph = Links::empty(n);
@@ -308,30 +389,55 @@ impl Verifier<'_> {
                 }
             }
         }
-        self.judge(&graph)
+        graph
     }
 
-    fn judge(&self, graph: &Links) -> Result<(), Vec<usize>> {
-        if self.notion.holds(graph) {
-            return Ok(());
-        }
+    /// The outage at `x`, a `fraction` of the way along segment 0, where the links are
+    /// `graph`: who is cut off, and which neighbour links are down and why.
+    fn outage(&self, fraction: f64, x: Vec<f64>, graph: &Links) -> PlanError {
         let reached = graph.reached_from(0);
-        Err((0..graph.robots())
-            .filter(|&r| reached >> r & 1 == 0)
-            .collect())
+        let n = graph.robots();
+        let down = if self.notion == Connectivity::Local {
+            let p = self.world.positions(&x);
+            (0..n.saturating_sub(1))
+                .filter(|&i| !graph.has(i, i + 1))
+                .map(|i| DownLink {
+                    robots: [i, i + 1],
+                    obstacles: self.blockers(p[i], p[i + 1]),
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        PlanError::Outage {
+            segment: 0,
+            fraction,
+            configuration: x,
+            cut_off: (0..n).filter(|&r| reached >> r & 1 == 0).collect(),
+            down,
+        }
     }
 
     /// Checks that every point of the straight piece from `x` to `y` is connected, its ends
     /// by the exact static test; returns the number of configurations tested. An outage is
     /// reported on segment 0.
     pub fn segment(&self, x: &[f64], y: &[f64]) -> Result<usize, PlanError> {
+        self.segment_until(x, y, None)
+            .map(|t| t.expect("without a deadline the check runs to the end"))
+    }
+
+    /// [`Verifier::segment`], unless `deadline` passes first (then `Ok(None)`).
+    fn segment_until(
+        &self,
+        x: &[f64],
+        y: &[f64],
+        deadline: Option<Instant>,
+    ) -> Result<Option<usize>, PlanError> {
         for (fraction, end) in [(0.0, x), (1.0, y)] {
-            self.static_test(end).map_err(|cut_off| PlanError::Outage {
-                segment: 0,
-                fraction,
-                configuration: end.to_vec(),
-                cut_off,
-            })?;
+            let graph = self.graph_at(end);
+            if !self.notion.holds(&graph) {
+                return Err(self.outage(fraction, end.to_vec(), &graph));
+            }
         }
         let n = x.len();
         let paths = self.world.paths();
@@ -346,6 +452,9 @@ impl Verifier<'_> {
         let mut free: Vec<(usize, usize, Vec<[f64; 2]>)> = Vec::new();
         for i in 0..n {
             for j in i + 1..n {
+                if deadline.is_some_and(|d| Instant::now() >= d) {
+                    return Ok(None);
+                }
                 let mut cuts: Vec<f64> = vec![0.0, 1.0];
                 cuts.extend(&breaks[i]);
                 cuts.extend(&breaks[j]);
@@ -397,38 +506,30 @@ impl Verifier<'_> {
         // A failing run of probes is an outage unless it fits within the resolution.
         let (mut tests, mut last_pass, mut failing) = (0, 0.0, None);
         for g in probes.chain([f64::INFINITY]) {
-            let verdict = if g.is_finite() {
+            let mut graph = Links::empty(n);
+            // Past the end: y itself passed the static test.
+            let holds = !g.is_finite() || {
                 tests += 1;
-                let mut graph = Links::empty(n);
                 for (i, j, intervals) in &free {
                     if intervals.iter().any(|iv| iv[0] <= g && g <= iv[1]) {
                         graph.insert(*i, *j);
                     }
                 }
-                self.judge(&graph)
-            } else {
-                Ok(()) // y itself passed the static test
+                self.notion.holds(&graph)
             };
-            match verdict {
-                Err(cut_off) => {
-                    failing.get_or_insert((g, cut_off));
-                }
-                Ok(()) => {
-                    if let Some((at, cut_off)) = failing.take()
-                        && g.min(1.0) - last_pass >= RESOLUTION
-                    {
-                        return Err(PlanError::Outage {
-                            segment: 0,
-                            fraction: at,
-                            configuration: x.iter().zip(&d).map(|(a, b)| a + at * b).collect(),
-                            cut_off,
-                        });
-                    }
-                    last_pass = g;
-                }
+            if !holds {
+                failing.get_or_insert((g, graph));
+                continue;
             }
+            if let Some((at, graph)) = failing.take()
+                && g.min(1.0) - last_pass >= RESOLUTION
+            {
+                let configuration = x.iter().zip(&d).map(|(a, b)| a + at * b).collect();
+                return Err(self.outage(at, configuration, &graph));
+            }
+            last_pass = g;
         }
-        Ok(tests + 2)
+        Ok(Some(tests + 2))
     }
 }
 
@@ -440,12 +541,14 @@ impl PlanError {
                 fraction,
                 configuration,
                 cut_off,
+                down,
                 ..
             } => PlanError::Outage {
                 segment,
                 fraction,
                 configuration,
                 cut_off,
+                down,
             },
             other => other,
         }
@@ -515,6 +618,67 @@ mod tests {
             }
             other => panic!("expected an outage, got {other:?}"),
         }
+    }
+
+    #[test]
+    fn a_local_outage_names_the_neighbour_links_down_and_their_obstacles() {
+        // Abreast, robots 0 and 1 lose sight of each other under the block between them.
+        let world = World::new(
+            vec![line(0.0, 10.0), line(2.0, 10.0), line(4.0, 10.0)],
+            vec![block(4.0, 6.0, 0.5, 1.5)],
+        )
+        .unwrap();
+        let plan = [vec![0.0; 3], vec![10.0; 3]];
+        match verify(&world, &plan, Connectivity::Local) {
+            Err(e @ PlanError::Outage { .. }) => {
+                let PlanError::Outage { ref down, .. } = e else {
+                    unreachable!()
+                };
+                assert_eq!(
+                    down,
+                    &vec![DownLink {
+                        robots: [0, 1],
+                        obstacles: vec![0]
+                    }]
+                );
+                assert!(
+                    e.to_string()
+                        .contains("neighbour links 0-1 (blocked by obstacle 0) are down"),
+                    "{e}"
+                );
+            }
+            other => panic!("expected an outage, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn ends_within_a_relative_tolerance_pass_on_both_sides() {
+        let world = World::new(vec![line(0.0, 10.0)], vec![]).unwrap();
+        let ulp = |x: f64, k: i64| f64::from_bits((x.to_bits() as i64 + k) as u64);
+        for last in [ulp(10.0, 1), ulp(10.0, -1000), 10.0 + 9e-9, 10.0 - 9e-9] {
+            assert!(verify(&world, &[vec![0.0], vec![last]], Connectivity::General).is_ok());
+        }
+        assert!(matches!(
+            verify(
+                &world,
+                &[vec![0.0], vec![10.0 + 1e-7]],
+                Connectivity::General
+            ),
+            Err(PlanError::OffPath { .. })
+        ));
+        assert!(matches!(
+            verify(
+                &world,
+                &[vec![0.0], vec![10.0 - 1e-7]],
+                Connectivity::General
+            ),
+            Err(PlanError::Endpoint { which: "last", .. })
+        ));
+        // A deadline already past stops the check before it is done.
+        let plan = [vec![0.0], vec![10.0]];
+        let v = Verifier::new(&world, Connectivity::General);
+        assert_eq!(v.plan_until(&plan, Some(Instant::now())).unwrap(), None);
+        assert!(v.plan_until(&plan, None).unwrap().is_some());
     }
 
     #[test]

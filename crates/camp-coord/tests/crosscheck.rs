@@ -33,6 +33,7 @@ fn exact_and_rrt_never_contradict_each_other() {
         };
         let world = spec
             .generate(&mut rng)
+            .expect("the parameters give a scenario")
             .world()
             .expect("the generator draws valid worlds");
         if !world.free(&vec![0.0; paths], Connectivity::Local)

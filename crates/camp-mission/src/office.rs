@@ -7,7 +7,8 @@
 //! the base station.
 
 use camp_coord::geometry::Point;
-use camp_coord::scenario::{Obstacle, Robot, Scenario, ScenarioError};
+use camp_coord::scenario::{self, Format, Obstacle, Robot, Scenario, ScenarioError};
+use camp_coord::schema::{self, MissingFields, Required};
 use camp_coord::world::World;
 use camp_radio::RadioError;
 use camp_radio::field::{Composite, PlaneWaves, Shadowing};
@@ -15,7 +16,7 @@ use camp_radio::link::{LinkBudget, Transceiver};
 use camp_radio::utility::Throughput;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use serde::Deserialize;
+use serde::{Deserialize, Deserializer};
 
 /// Why a mission file cannot be used.
 #[derive(Debug, thiserror::Error)]
@@ -23,8 +24,11 @@ pub enum MissionError {
     /// Not TOML of the right shape.
     #[error("{0}")]
     Syntax(String),
+    /// Required fields are missing.
+    #[error(transparent)]
+    Missing(#[from] MissingFields),
     /// The paths and walls are not a scenario camp can plan.
-    #[error("{0}")]
+    #[error(transparent)]
     Scenario(#[from] ScenarioError),
     /// A field holds a value outside its range.
     #[error("{field} must be {expected}, got {value}")]
@@ -41,7 +45,7 @@ pub enum MissionError {
     BaseLinks(usize),
     /// The radio parameters do not make a link.
     #[error("radio: {0}")]
-    Radio(#[from] RadioError),
+    Radio(RadioError),
 }
 
 /// A mission file as written.
@@ -52,6 +56,7 @@ pub struct MissionFile {
     #[serde(default)]
     pub name: String,
     /// Where the base station stands, m.
+    #[serde(deserialize_with = "base_station")]
     pub base_station: Point,
     /// The radio link to it.
     #[serde(default)]
@@ -72,6 +77,7 @@ pub struct MissionFile {
 #[serde(deny_unknown_fields)]
 pub struct MissionRobot {
     /// Its path, polyline vertices in m: the route through the rooms it patrols.
+    #[serde(deserialize_with = "path")]
     pub path: Vec<Point>,
     /// Whether it carries the link to the base station (exactly one robot does).
     #[serde(default)]
@@ -82,6 +88,21 @@ pub struct MissionRobot {
     /// The fastest it can drive, to catch up with its reference, m/s (default: twice
     /// `speed_m_per_s`).
     pub max_speed_m_per_s: Option<f64>,
+}
+
+/// The fields a mission file must have (the others have defaults).
+pub const REQUIRED: &Required = &[
+    ("", &["base_station", "robots"]),
+    ("robots", &["path"]),
+    ("obstacles", &["polygon"]),
+];
+
+fn base_station<'de, D: Deserializer<'de>>(d: D) -> Result<Point, D::Error> {
+    scenario::point(d, "base_station")
+}
+
+fn path<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Point>, D::Error> {
+    scenario::points(d, "path")
 }
 
 fn default_speed() -> f64 {
@@ -154,9 +175,13 @@ pub struct Office {
 pub type RadioMap = Composite<[f64; 2], PlaneWaves>;
 
 impl MissionFile {
-    /// Reads a mission file (TOML).
+    /// Reads a mission file (TOML); every missing field is reported at once.
     pub fn parse(text: &str) -> Result<MissionFile, MissionError> {
-        toml::from_str(text).map_err(|e| MissionError::Syntax(e.to_string()))
+        toml::from_str(text).map_err(|e| {
+            let e = e.to_string();
+            schema::all_missing(&e, text, Format::Toml, REQUIRED)
+                .map_or(MissionError::Syntax(e), MissionError::Missing)
+        })
     }
 
     /// The checked mission.
@@ -270,14 +295,16 @@ impl Office {
             tx_power_dbm: r.tx_power_dbm,
             ..Transceiver::TMOTE_SKY
         };
-        let budget = LinkBudget::new(&radio, r.path_loss_exponent)?;
+        let budget = LinkBudget::new(&radio, r.path_loss_exponent).map_err(MissionError::Radio)?;
         let mut rng = ChaCha8Rng::seed_from_u64(r.seed);
-        let shadowing = Shadowing::draw(r.shadowing_db, r.shadowing_decorrelation_m, &mut rng)?;
+        let shadowing = Shadowing::draw(r.shadowing_db, r.shadowing_decorrelation_m, &mut rng)
+            .map_err(MissionError::Radio)?;
         if let Some(k) = fading_stream {
             rng = ChaCha8Rng::seed_from_u64(r.seed);
             rng.set_stream(k.wrapping_add(1));
         }
-        let fading = PlaneWaves::draw(1.0, radio.wavelength(), r.waves, &mut rng)?;
+        let fading = PlaneWaves::draw(1.0, radio.wavelength(), r.waves, &mut rng)
+            .map_err(MissionError::Radio)?;
         Ok(Composite::new(budget, self.base_station, shadowing, fading))
     }
 
@@ -361,12 +388,67 @@ mod tests {
                 OFFICE.replacen("base_station = ", "base_statoin = ", 1),
                 "unknown field `base_statoin`",
             ),
+            (
+                OFFICE.replacen(
+                    "base_station = [-6.0, 5.0]",
+                    "base_station = [-6.0, 5.0, 1.0]",
+                    1,
+                ),
+                "base_station: a point is [x, y] in metres, got 3 numbers [-6.0, 5.0, 1.0]",
+            ),
+            (
+                OFFICE.replacen(
+                    "[[0.5, 5.0], [15.5, 5.0]]",
+                    "[[0.5, 5.0, 0.0], [15.5, 5.0]]",
+                    1,
+                ),
+                "path[0]: a point is [x, y] in metres, got 3 numbers",
+            ),
         ];
         for (text, message) in cases {
             let error = MissionFile::parse(&text)
                 .and_then(|m| m.office())
                 .expect_err("refused");
             assert!(error.to_string().contains(message), "{error}");
+        }
+    }
+
+    #[test]
+    fn every_missing_field_is_reported_at_once_with_its_tables_line() {
+        let text = "name = \"bare\"\n[radio]\nseed = 2\n[[robots]]\nbase_link = true\n\
+                    [[obstacles]]\n[[obstacles]]\npolygon = []\n";
+        let error = MissionFile::parse(text).expect_err("fields are missing");
+        assert_eq!(
+            error.to_string(),
+            "top level: missing base_station; robots[0] (line 4): missing path; \
+             obstacles[0] (line 6): missing polygon"
+        );
+    }
+
+    #[test]
+    fn the_required_fields_are_exactly_those_serde_requires() {
+        // Each field's text in a mission that has the required fields and no others.
+        let text_of = |field: &str| match field {
+            "base_station" => "base_station = [0.0, 0.0]\n",
+            "robots" => "robots = [{path = [[0.0, 0.0], [1.0, 0.0]]}]\n",
+            "path" => "path = [[0.0, 0.0], [1.0, 0.0]]",
+            "polygon" => "polygon = []",
+            other => panic!("no text for {other}"),
+        };
+        let full = format!(
+            "{}{}obstacles = [{{{}}}]\n",
+            text_of("base_station"),
+            text_of("robots"),
+            text_of("polygon")
+        );
+        assert!(toml::from_str::<MissionFile>(&full).is_ok());
+        for field in REQUIRED.iter().flat_map(|(_, fields)| fields.iter()) {
+            let cut = full.replace(text_of(field), "");
+            let e = toml::from_str::<MissionFile>(&cut).expect_err("a field is missing");
+            assert!(
+                e.to_string().contains(&format!("missing field `{field}`")),
+                "{field}: {e}"
+            );
         }
     }
 }

@@ -10,15 +10,18 @@ use camp_coord::cells;
 use camp_coord::connectivity::Connectivity;
 use camp_coord::outage::ExactDetector;
 use camp_coord::rrt::{self, Budget, Status};
-use camp_coord::verify::verify;
+use camp_coord::verify::Verifier;
 use clap::{Args, Subcommand, ValueEnum};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use crate::coord::{CorridorArgs, RrtArgs, VariantArg, solve, time_limit};
-use crate::plot::histogram;
-use crate::{BadInput, csv_of, emit, print_json, write_output};
+use crate::coord::{
+    CorridorArgs, DEFAULT_TIME_LIMIT_S, MAX_TIME_LIMIT_S, RrtArgs, VariantArg, corridor_error,
+    deadline, gave_up, left, solve,
+};
+use crate::plot::{figure_file, histogram};
+use crate::{check_outputs, csv_of, emit, flags, print_json, write_output};
 
 /// Experiments.
 #[derive(Debug, Subcommand)]
@@ -35,33 +38,39 @@ pub enum BenchCommand {
 #[derive(Debug, Args)]
 pub struct ExactBenchArgs {
     /// Parallel paths, comma-separated for a sweep.
-    #[arg(long, value_delimiter = ',', default_values_t = [6])]
+    #[arg(long, value_delimiter = ',', default_values_t = [6],
+          value_parser = flags::count(2..=camp_coord::connectivity::MAX_ROBOTS))]
     pub paths: Vec<usize>,
     /// Triangles in all, spread over the corridors, comma-separated for a sweep.
-    #[arg(long, value_delimiter = ',', default_values_t = [10])]
+    #[arg(long, value_delimiter = ',', default_values_t = [10],
+          value_parser = flags::count(0..=camp_coord::scenario::MAX_TRIANGLES))]
     pub obstacles: Vec<usize>,
     /// Triangle side as a fraction of the 1 m path spacing.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = 0.5, value_parser = flags::open(0.0, 1.0))]
     pub base: f64,
     /// Path length, m.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, value_parser = flags::real(2.0, 1e6))]
     pub length: f64,
     /// Trials per combination.
-    #[arg(long, default_value_t = 20)]
-    pub trials: u64,
+    #[arg(long, default_value_t = 20, value_parser = flags::count(1..=MAX_TRIALS))]
+    pub trials: usize,
     /// Trial t's scenario comes from stream t of this seed.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Give up on a trial after this many seconds.
-    #[arg(long)]
-    pub time_limit: Option<f64>,
+    /// Give up on a trial after this many seconds of planning and verifying.
+    #[arg(long, default_value_t = DEFAULT_TIME_LIMIT_S,
+          value_parser = flags::above(0.0, MAX_TIME_LIMIT_S))]
+    pub time_limit: f64,
     /// Also run the bidirectional RRT under local connectivity with this node budget, and
     /// count contradictions (an RRT plan where the exact method says infeasible).
-    #[arg(long)]
+    #[arg(long, value_parser = flags::count(2..=crate::coord::MAX_NODES))]
     pub crosscheck: Option<usize>,
     #[command(flatten)]
     pub out: OutputArgs,
 }
+
+/// The most trials of an experiment.
+const MAX_TRIALS: usize = 1_000_000;
 
 /// One exact trial.
 #[derive(Debug, Clone, Serialize)]
@@ -123,25 +132,25 @@ pub struct PlanBenchArgs {
     #[arg(long, value_enum, default_value_t = Suite::Small)]
     pub suite: Suite,
     /// Trials.
-    #[arg(long, default_value_t = 100)]
-    pub trials: u64,
+    #[arg(long, default_value_t = 100, value_parser = flags::count(1..=MAX_TRIALS))]
+    pub trials: usize,
     /// One scenario for every trial, so the spread is the RRT's alone (Figs 6.10, 6.11).
     #[arg(long)]
     pub same_scenario: bool,
     /// Parallel paths in each scenario.
-    #[arg(long, default_value_t = 5)]
+    #[arg(long, default_value_t = 5,
+          value_parser = flags::count(2..=camp_coord::connectivity::MAX_ROBOTS))]
     pub paths: usize,
     /// Path length, m (with 1 m spacing).
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, value_parser = flags::above(0.0, 1e6))]
     pub length: f64,
     /// No triangle centre closer than this to either end of the paths, m.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = flags::real(0.0, 1e6))]
     pub margin: f64,
     #[command(flatten)]
     pub rrt: RrtArgs,
-    /// Write a histogram of the solution times here (SVG, or PNG by the extension; repeat for
-    /// more files).
-    #[arg(long)]
+    /// Write a histogram of the solution times here (.svg or .png; repeat for more files).
+    #[arg(long, value_parser = figure_file)]
     pub plot: Vec<PathBuf>,
     #[command(flatten)]
     pub out: OutputArgs,
@@ -214,9 +223,14 @@ fn mean(v: &[f64]) -> f64 {
 }
 
 fn plan(args: &PlanBenchArgs) -> Result<()> {
-    if args.trials == 0 {
-        return Err(BadInput("--trials must be at least 1".into()).into());
-    }
+    let outputs: Vec<(&str, &std::path::Path)> = args
+        .plot
+        .iter()
+        .map(|p| ("--plot", p.as_path()))
+        .chain(args.out.csv.iter().map(|p| ("--csv", p.as_path())))
+        .collect();
+    check_outputs(&[], &outputs)?;
+    let trials = args.trials as u64;
     let corridors = CorridorArgs {
         paths: args.paths,
         spacing: 1.0,
@@ -232,39 +246,59 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
         output: None,
     }
     .corridors()?;
-    args.rrt.settings()?;
     let bar = crate::progress::bar(
-        Some(args.trials),
+        Some(trials),
         "{bar:30} {pos}/{len} trials, {msg} [{elapsed}]",
     );
     let mut rows = Vec::new();
-    for trial in 0..args.trials {
+    for trial in 0..trials {
         // Trial t's scenario comes from stream t of the seed (stream 0 for every trial with
         // --same-scenario); its RRT from seed + t.
         let stream = if args.same_scenario { 0 } else { trial };
         let mut rng = ChaCha8Rng::seed_from_u64(args.rrt.seed);
         rng.set_stream(stream);
-        let world = corridors.generate(&mut rng).world()?;
+        let world = corridors
+            .generate(&mut rng)
+            .map_err(corridor_error)?
+            .world()?;
         let mut rrt = args.rrt.clone();
         rrt.seed = args.rrt.seed.wrapping_add(trial);
-        let outcome = solve(&world, &rrt, false)?;
-        let s = outcome.stats;
-        rows.push(Trial {
-            trial,
-            scenario_seed: stream,
-            rrt_seed: rrt.seed,
-            solved: outcome.status == Status::Solved,
-            exhausted: match outcome.exhausted {
-                None => "",
-                Some(Budget::Nodes) => "nodes",
-                Some(Budget::Time) => "time",
+        let row = match solve(&world, &rrt, false) {
+            Ok(outcome) => {
+                let s = outcome.stats;
+                Trial {
+                    trial,
+                    scenario_seed: stream,
+                    rrt_seed: rrt.seed,
+                    solved: outcome.status == Status::Solved,
+                    exhausted: match outcome.exhausted {
+                        None => "",
+                        Some(Budget::Nodes) => "nodes",
+                        Some(Budget::Time) => "time",
+                    },
+                    seconds: s.seconds,
+                    nodes: s.nodes,
+                    iterations: s.iterations,
+                    outage_queries: s.outage_queries,
+                    waypoints: outcome.waypoints.len(),
+                }
+            }
+            // The time ran out while verifying a plan: not solved within the budget.
+            Err(e) if gave_up(&e).is_some() => Trial {
+                trial,
+                scenario_seed: stream,
+                rrt_seed: rrt.seed,
+                solved: false,
+                exhausted: "time",
+                seconds: rrt.time_limit,
+                nodes: 0,
+                iterations: 0,
+                outage_queries: 0,
+                waypoints: 0,
             },
-            seconds: s.seconds,
-            nodes: s.nodes,
-            iterations: s.iterations,
-            outage_queries: s.outage_queries,
-            waypoints: outcome.waypoints.len(),
-        });
+            Err(e) => return Err(e),
+        };
+        rows.push(row);
         let solved = rows.iter().filter(|r| r.solved).count();
         bar.inc(1);
         bar.set_message(format!("{solved} solved"));
@@ -287,9 +321,9 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
     let summary = Summary {
         suite: format!("{:?}", args.suite).to_lowercase(),
         variant: format!("{:?}", args.rrt.variant).to_lowercase(),
-        trials: args.trials,
+        trials,
         solved: seconds.len() as u64,
-        success_rate: seconds.len() as f64 / args.trials as f64,
+        success_rate: seconds.len() as f64 / trials as f64,
         median_seconds: quantile(&seconds, 0.5),
         mean_seconds: mean(&seconds),
         p95_seconds: quantile(&seconds, 0.95),
@@ -351,10 +385,14 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
 }
 
 fn exact(args: &ExactBenchArgs) -> Result<()> {
-    if args.trials == 0 {
-        return Err(BadInput("--trials must be at least 1".into()).into());
-    }
-    let time_limit = time_limit(args.time_limit)?;
+    let outputs: Vec<(&str, &std::path::Path)> = args
+        .out
+        .csv
+        .iter()
+        .map(|p| ("--csv", p.as_path()))
+        .collect();
+    check_outputs(&[], &outputs)?;
+    let trials = args.trials as u64;
     let combinations: Vec<(usize, usize)> = args
         .paths
         .iter()
@@ -377,30 +415,36 @@ fn exact(args: &ExactBenchArgs) -> Result<()> {
         specs.push(corridors);
     }
     let bar = crate::progress::bar(
-        Some(args.trials * combinations.len() as u64),
+        Some(trials * combinations.len() as u64),
         "{bar:30} {pos}/{len} trials, {msg} [{elapsed}]",
     );
-    let settings = cells::Settings {
-        time_limit,
-        max_cells: None,
-    };
     let mut rows = Vec::new();
     let mut summaries = Vec::new();
     for (&(paths, obstacles), spec) in combinations.iter().zip(&specs) {
         let first = rows.len();
-        for trial in 0..args.trials {
+        for trial in 0..trials {
             let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
             rng.set_stream(trial);
-            let world = spec.generate(&mut rng).world()?;
+            let world = spec.generate(&mut rng).map_err(corridor_error)?.world()?;
             let local = |x: &[f64]| world.free(x, Connectivity::Local);
             if !local(&vec![0.0; paths]) || !local(&world.goal()) {
                 bar.inc(1);
                 continue;
             }
-            let out = cells::plan(&world, &settings, |_| {})?;
-            if out.status == cells::Status::Solved {
-                verify(&world, &out.waypoints, Connectivity::Local)
-                    .context("an exact plan failed the verifier (a bug in camp)")?;
+            // The time limit counts the search and the check of its plan.
+            let deadline = deadline(args.time_limit);
+            let settings = cells::Settings {
+                time_limit: Some(left(deadline)),
+                max_cells: None,
+            };
+            let mut out = cells::plan(&world, &settings, |_| {})?;
+            if out.status == cells::Status::Solved
+                && Verifier::new(&world, Connectivity::Local)
+                    .plan_until(&out.waypoints, Some(deadline))
+                    .context("an exact plan failed the verifier (a bug in camp)")?
+                    .is_none()
+            {
+                out.status = cells::Status::GaveUp(cells::Budget::Time);
             }
             let rrt = match args.crosscheck {
                 None => "",

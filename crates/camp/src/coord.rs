@@ -2,15 +2,18 @@
 //! given paths connected by line of sight (thesis chapter 6).
 
 use std::path::{Path, PathBuf};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use camp_coord::cells;
-use camp_coord::connectivity::Connectivity;
+use camp_coord::connectivity::{Connectivity, MAX_ROBOTS};
+use camp_coord::geometry::MAX_COORDINATE;
 use camp_coord::outage::ExactDetector;
 use camp_coord::plan::{Method, Plan, PlanStats, PlanStatus, state_at, timed};
 use camp_coord::rrt::{self, Outcome, Settings, Status, Variant};
-use camp_coord::scenario::{Corridors, Format, Scenario};
+use camp_coord::scenario::{
+    CorridorError, Corridors, Format, MAX_TRIANGLES, MIN_SPACING, Scenario,
+};
 use camp_coord::verify::{PlanError, Verifier};
 use camp_coord::world::World;
 use clap::{Args, Subcommand, ValueEnum};
@@ -18,8 +21,10 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
+use crate::flags;
+use crate::plot::figure_file;
 use crate::plot::scene::{self, Look, Snapshot};
-use crate::{BadInput, Unsolved, csv_of, emit, print_json, write_output};
+use crate::{BadInput, Unsolved, check_outputs, csv_of, emit, print_json, write_output};
 
 /// Reads a scenario file; every complaint names the file.
 pub fn read_scenario(path: &Path) -> Result<Scenario> {
@@ -58,19 +63,26 @@ pub fn load_plan(path: &Path) -> Result<Plan> {
     Ok(plan)
 }
 
+/// The slowest top speed a robot may have, m/s: with it and [`MAX_COORDINATE`], every plan's
+/// duration is finite and sensible.
+pub const MIN_SPEED: f64 = 1e-3;
+/// The fastest top speed, m/s.
+pub const MAX_SPEED: f64 = 1e3;
+
 /// The robots' top speeds.
 #[derive(Debug, Clone, Args)]
 pub struct SpeedArgs {
-    /// Every robot's top speed, m/s.
-    #[arg(long, default_value_t = 1.0, conflicts_with = "speeds")]
+    /// Every robot's top speed, m/s (1e-3 to 1e3).
+    #[arg(long, default_value_t = 1.0, conflicts_with = "speeds",
+          value_parser = flags::real(MIN_SPEED, MAX_SPEED))]
     pub speed: f64,
-    /// Each robot's top speed, m/s, comma-separated.
-    #[arg(long, value_delimiter = ',')]
+    /// Each robot's top speed, m/s, comma-separated (each 1e-3 to 1e3).
+    #[arg(long, value_delimiter = ',', value_parser = flags::real(MIN_SPEED, MAX_SPEED))]
     pub speeds: Option<Vec<f64>>,
 }
 
 impl SpeedArgs {
-    /// One positive speed per robot of `n`.
+    /// One speed per robot of `n`.
     pub fn resolve(&self, n: usize) -> Result<Vec<f64>> {
         let speeds = self.speeds.clone().unwrap_or_else(|| vec![self.speed; n]);
         if speeds.len() != n {
@@ -79,9 +91,6 @@ impl SpeedArgs {
                 speeds.len()
             ))
             .into());
-        }
-        if let Some(v) = speeds.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
-            return Err(BadInput(format!("speeds must be positive m/s, got {v}")).into());
         }
         Ok(speeds)
     }
@@ -147,23 +156,32 @@ pub struct RrtArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Give up once the tree holds this many vertices (the thesis' bound).
-    #[arg(long, default_value_t = 50_000)]
+    #[arg(long, default_value_t = 50_000, value_parser = flags::count(2..=MAX_NODES))]
     pub max_nodes: usize,
-    /// Give up after this many seconds (both methods).
-    #[arg(long)]
-    pub time_limit: Option<f64>,
+    /// Give up after this many seconds of planning and verifying the plan (both methods).
+    #[arg(long, default_value_t = DEFAULT_TIME_LIMIT_S,
+          value_parser = flags::above(0.0, MAX_TIME_LIMIT_S))]
+    pub time_limit: f64,
     /// The connectivity the group must keep [default: general; the exact method keeps local].
     #[arg(long, value_enum)]
     pub connectivity: Option<ConnectivityArg>,
 }
 
-/// A `--time-limit` in seconds, checked.
-pub fn time_limit(seconds: Option<f64>) -> Result<Option<Duration>> {
-    match seconds {
-        None => Ok(None),
-        Some(s) if s.is_finite() && s > 0.0 => Ok(Some(Duration::from_secs_f64(s))),
-        Some(s) => Err(BadInput(format!("--time-limit must be positive seconds, got {s}")).into()),
-    }
+/// The largest `--max-nodes`.
+pub const MAX_NODES: usize = 100_000_000;
+/// The largest `--time-limit`, s (about 11.6 days).
+pub const MAX_TIME_LIMIT_S: f64 = 1e6;
+/// The `--time-limit` unless given, s: a search that would run for hours ends with exit 4.
+pub const DEFAULT_TIME_LIMIT_S: f64 = 300.0;
+
+/// The moment a `--time-limit` of `seconds` from now runs out.
+pub fn deadline(seconds: f64) -> Instant {
+    Instant::now() + Duration::from_secs_f64(seconds)
+}
+
+/// What is left of the time until `deadline`.
+pub fn left(deadline: Instant) -> Duration {
+    deadline.saturating_duration_since(Instant::now())
 }
 
 impl RrtArgs {
@@ -173,24 +191,16 @@ impl RrtArgs {
             .map_or(Connectivity::General, Connectivity::from)
     }
 
-    /// The search settings, checked.
-    pub fn settings(&self) -> Result<Settings> {
-        let time_limit = time_limit(self.time_limit)?;
-        if self.max_nodes < 2 {
-            return Err(BadInput(format!(
-                "--max-nodes must be at least 2, got {}",
-                self.max_nodes
-            ))
-            .into());
-        }
-        Ok(Settings {
+    /// The search settings, with the time left until `deadline`.
+    pub fn settings(&self, deadline: Instant) -> Settings {
+        Settings {
             variant: self.variant.into(),
             max_nodes: self.max_nodes,
-            time_limit,
+            time_limit: Some(left(deadline)),
             seed: self.seed,
             shortcut: self.shortcut,
             ..Settings::default()
-        })
+        }
     }
 }
 
@@ -205,37 +215,45 @@ pub struct PlanArgs {
     #[command(flatten, next_help_heading = "Search")]
     pub rrt: RrtArgs,
     /// Exact method: give up after expanding this many cells.
-    #[arg(long)]
+    #[arg(long, value_parser = flags::count(1..=MAX_NODES))]
     pub max_cells: Option<usize>,
     /// Exact method: write the explored cell graph here, as Graphviz DOT for a `.dot` or `.gv`
     /// file and JSON otherwise, with the reason when the instance is infeasible.
     #[arg(long)]
     pub explain: Option<PathBuf>,
-    /// Write the plan (JSON) here.
+    /// Write the plan (JSON) here; without it the plan goes to stdout and the summary to
+    /// stderr.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Draw the plan as snapshots of the robots and their lines of sight (Figs 6.6, 6.14): at
-    /// every switch of topology for the exact method, at --snapshots instants for the RRT (SVG,
-    /// or PNG by the extension; repeat for more files).
-    #[arg(long, value_name = "FILE")]
+    /// every switch of topology for the exact method, at --snapshots instants for the RRT
+    /// (.svg or .png; repeat for more files).
+    #[arg(long, value_name = "FILE", value_parser = figure_file)]
     pub plot: Vec<PathBuf>,
     /// RRT plans: how many evenly spaced instants --plot draws (1: the middle one), with every
     /// robot at 1 m/s at most.
-    #[arg(long, default_value_t = 8, value_name = "N")]
+    #[arg(long, default_value_t = 8, value_name = "N", value_parser = flags::count(1..=100))]
     pub snapshots: usize,
     /// Draw the configuration space of 2 or 3 robots: the plan through the sampled C-obstacles
-    /// (Fig 6.5; SVG, or PNG by the extension; repeat for more files).
-    #[arg(long, value_name = "FILE")]
+    /// (Fig 6.5; .svg or .png; repeat for more files). Skipped, with a warning, for other
+    /// numbers of robots.
+    #[arg(long, value_name = "FILE", value_parser = figure_file)]
     pub plot_cspace: Vec<PathBuf>,
-    /// Print the plan as JSON on stdout instead of a summary.
+    /// Print the plan as JSON on stdout also with --output (the summary then goes to stderr).
     #[arg(long)]
     pub json: bool,
+    /// Leave the wall times out of the plan (`stats.seconds`), so that runs with one seed
+    /// write identical files.
+    #[arg(long)]
+    pub no_timing: bool,
 }
 
-/// Runs the RRT on `world`, with a progress bar if `progress`, and checks any plan it returns with the
-/// independent verifier (a failure there is a bug, not bad input).
+/// Runs the RRT on `world`, with a progress bar if `progress`, and checks any plan it returns
+/// with the independent verifier within the same time limit (a failure there is a bug, not bad
+/// input; running out of time there gives up).
 pub fn solve(world: &World, args: &RrtArgs, progress: bool) -> Result<Outcome> {
-    let settings = args.settings()?;
+    let deadline = deadline(args.time_limit);
+    let settings = args.settings(deadline);
     let notion = args.notion();
     let verifier = checked_ends(world, notion)?;
     let template = "{bar:30} {pos}/{len} nodes, {msg} [{elapsed}]";
@@ -251,11 +269,39 @@ pub fn solve(world: &World, args: &RrtArgs, progress: bool) -> Result<Outcome> {
     });
     bar.finish_and_clear();
     if outcome.status == Status::Solved {
-        verifier
-            .plan(&outcome.waypoints)
-            .context("the RRT's plan failed the independent verification (a bug in camp)")?;
+        verified(&verifier, &outcome.waypoints, deadline, "the RRT")?;
     }
     Ok(outcome)
+}
+
+/// Checks a planner's plan with the independent verifier before `deadline`: a failure is a bug
+/// in camp (exit 1), the deadline passing is a budget run out (exit 4).
+fn verified(
+    verifier: &Verifier,
+    waypoints: &[Vec<f64>],
+    deadline: Instant,
+    planner: &str,
+) -> Result<()> {
+    match verifier.plan_until(waypoints, Some(deadline)) {
+        Ok(Some(_)) => Ok(()),
+        Ok(None) => Err(Unsolved::GaveUp(format!(
+            "gave up: the time limit ran out while verifying {planner}'s plan of {} waypoints \
+             (the limit counts planning and verifying; raise --time-limit)",
+            waypoints.len()
+        ))
+        .into()),
+        Err(e) => Err(anyhow::Error::from(e).context(format!(
+            "{planner}'s plan failed the independent verification (a bug in camp)"
+        ))),
+    }
+}
+
+/// The message of `error` if it is a budget that ran out.
+pub fn gave_up(error: &anyhow::Error) -> Option<String> {
+    match error.downcast_ref::<Unsolved>() {
+        Some(Unsolved::GaveUp(message)) => Some(message.clone()),
+        _ => None,
+    }
 }
 
 /// The verifier of `notion`, once the start and goal configurations pass it.
@@ -279,9 +325,19 @@ fn checked_ends(world: &World, notion: Connectivity) -> Result<Verifier<'_>> {
 
 /// `camp plan`.
 pub fn plan(args: &PlanArgs) -> Result<()> {
+    let mut outputs: Vec<(&str, &Path)> = Vec::new();
+    outputs.extend(args.output.iter().map(|p| ("--output", p.as_path())));
+    outputs.extend(args.explain.iter().map(|p| ("--explain", p.as_path())));
+    outputs.extend(args.plot.iter().map(|p| ("--plot", p.as_path())));
+    outputs.extend(
+        args.plot_cspace
+            .iter()
+            .map(|p| ("--plot-cspace", p.as_path())),
+    );
+    check_outputs(&[("the scenario", &args.scenario)], &outputs)?;
     let world = load_scenario(&args.scenario)?;
-    check_figures(&world, args)?;
-    let (plan, verdict) = match args.method {
+    let cspace = check_figures(&world, args)?;
+    let (mut plan, verdict) = match args.method {
         MethodArg::Rrt => {
             if args.explain.is_some() || args.max_cells.is_some() {
                 return Err(
@@ -292,35 +348,34 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
         }
         MethodArg::Exact => plan_exact(&world, args)?,
     };
+    if args.no_timing {
+        plan.stats.seconds = None;
+    }
     let text = serde_json::to_string_pretty(&plan)? + "\n";
     if let Some(path) = &args.output {
         write_output(Some(path), text.as_bytes())?;
     }
-    if args.json {
+    let json_out = args.output.is_none() || args.json;
+    if json_out {
         emit(&text)?;
     }
     if plan.status == PlanStatus::Solved {
-        draw_plan(&world, &plan, args)?;
+        draw_plan(&world, &plan, args, cspace)?;
     }
     match verdict {
-        Ok(summary) if !args.json => emit(&summary),
-        Ok(_) => Ok(()),
+        Ok(summary) if json_out => {
+            eprint!("{summary}");
+            Ok(())
+        }
+        Ok(summary) => emit(&summary),
         Err(unsolved) => Err(unsolved.into()),
     }
 }
 
-/// The figure flags, checked before a search that may be long: counts, and folders to write in.
-fn check_figures(world: &World, args: &PlanArgs) -> Result<()> {
+/// The figure flags, checked before a search that may be long: folders to write in, and
+/// whether the configuration space can be drawn (2 or 3 robots; otherwise a warning).
+fn check_figures(world: &World, args: &PlanArgs) -> Result<bool> {
     let n = world.paths().len();
-    if !args.plot_cspace.is_empty() && !(2..=3).contains(&n) {
-        return Err(BadInput(format!(
-            "--plot-cspace draws 2 or 3 robots; this scenario has {n}"
-        ))
-        .into());
-    }
-    if args.snapshots == 0 {
-        return Err(BadInput("--snapshots must be at least 1".into()).into());
-    }
     for path in args.plot.iter().chain(&args.plot_cspace) {
         if let Some(folder) = path.parent().filter(|p| !p.as_os_str().is_empty())
             && !folder.is_dir()
@@ -333,36 +388,51 @@ fn check_figures(world: &World, args: &PlanArgs) -> Result<()> {
             .into());
         }
     }
-    Ok(())
+    let cspace = (2..=3).contains(&n);
+    if !cspace && !args.plot_cspace.is_empty() {
+        eprintln!(
+            "warning: --plot-cspace draws 2 or 3 robots; this scenario has {n}, so {} is not \
+             drawn",
+            args.plot_cspace
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    Ok(cspace)
 }
 
-/// The figures `camp plan --plot` and `--plot-cspace` ask for.
-fn draw_plan(world: &World, plan: &Plan, args: &PlanArgs) -> Result<()> {
+/// The figures `camp plan --plot` and `--plot-cspace` (if `cspace`) ask for.
+fn draw_plan(world: &World, plan: &Plan, args: &PlanArgs, cspace: bool) -> Result<()> {
     let n = world.paths().len();
     let name = args.scenario.file_name().map_or_else(
         || args.scenario.display().to_string(),
         |f| f.to_string_lossy().into(),
     );
+    let exact = plan.method == Method::Exact;
     if !args.plot.is_empty() {
-        let (shots, title) = match plan.method {
-            Method::Exact => (
+        let (shots, title) = if exact {
+            (
                 switch_snapshots(world, plan),
                 format!("{name}: the exact plan at each switch of topology"),
-            ),
-            Method::Rrt => (
+            )
+        } else {
+            (
                 timed_snapshots(world, &plan.waypoints, args.snapshots),
                 format!("{name}: the RRT's plan (red dashes: blocked lines of sight)"),
-            ),
+            )
         };
         for path in &args.plot {
             scene::snapshots(path, &title, world, &shots, 4)?;
         }
     }
-    let notion = match plan.method {
-        Method::Exact => Connectivity::Local,
-        Method::Rrt => args.rrt.notion(),
+    let notion = if exact {
+        Connectivity::Local
+    } else {
+        args.rrt.notion()
     };
-    if !args.plot_cspace.is_empty() {
+    if cspace && !args.plot_cspace.is_empty() {
         let grid = if n == 2 { 120 } else { 36 };
         let blocked = crate::view::sample_cspace(world, notion, grid);
         let figure = scene::CSpaceFigure {
@@ -463,8 +533,32 @@ fn switch_snapshots(world: &World, plan: &Plan) -> Vec<Snapshot> {
 /// A plan, and either the summary to print or why there is no plan.
 type Answer = (Plan, std::result::Result<String, Unsolved>);
 
+/// The answer when the time ran out while verifying `method`'s plan: gave up, no waypoints.
+fn unverified(method: Method, seconds: f64, message: String) -> Answer {
+    let plan = Plan {
+        status: PlanStatus::GaveUp,
+        method,
+        waypoints: Vec::new(),
+        stats: PlanStats {
+            seconds: Some(seconds),
+            ..PlanStats::default()
+        },
+        switches: Vec::new(),
+        reason: None,
+    };
+    (plan, Err(Unsolved::GaveUp(message)))
+}
+
 fn plan_rrt(world: &World, args: &RrtArgs) -> Result<Answer> {
-    let outcome = solve(world, args, true)?;
+    let outcome = match solve(world, args, true) {
+        Ok(outcome) => outcome,
+        Err(e) => {
+            return match gave_up(&e) {
+                Some(message) => Ok(unverified(Method::Rrt, args.time_limit, message)),
+                None => Err(e),
+            };
+        }
+    };
     let s = &outcome.stats;
     let plan = Plan {
         status: match outcome.status {
@@ -474,7 +568,7 @@ fn plan_rrt(world: &World, args: &RrtArgs) -> Result<Answer> {
         method: Method::Rrt,
         waypoints: outcome.waypoints.clone(),
         stats: PlanStats {
-            seconds: s.seconds,
+            seconds: Some(s.seconds),
             nodes: Some(s.nodes),
             iterations: Some(s.iterations),
             outage_queries: Some(s.outage_queries),
@@ -517,9 +611,10 @@ fn plan_exact(world: &World, args: &PlanArgs) -> Result<Answer> {
         )
         .into());
     }
+    let deadline = deadline(args.rrt.time_limit);
     let verifier = checked_ends(world, Connectivity::Local)?;
     let settings = cells::Settings {
-        time_limit: time_limit(args.rrt.time_limit)?,
+        time_limit: Some(left(deadline)),
         max_cells: args.max_cells,
     };
     let bar = crate::progress::bar(None, "{spinner} {msg} [{elapsed}]");
@@ -538,10 +633,13 @@ fn plan_exact(world: &World, args: &PlanArgs) -> Result<Answer> {
         e => anyhow::Error::from(e),
     })?;
     bar.finish_and_clear();
-    if outcome.status == cells::Status::Solved {
-        verifier
-            .plan(&outcome.waypoints)
-            .context("the exact plan failed the independent verification (a bug in camp)")?;
+    if outcome.status == cells::Status::Solved
+        && let Err(e) = verified(&verifier, &outcome.waypoints, deadline, "the exact planner")
+    {
+        return match gave_up(&e) {
+            Some(message) => Ok(unverified(Method::Exact, args.rrt.time_limit, message)),
+            None => Err(e),
+        };
     }
     if let Some(path) = &args.explain {
         let explanation = cells::Explanation::of(&outcome);
@@ -566,7 +664,7 @@ fn plan_exact(world: &World, args: &PlanArgs) -> Result<Answer> {
         method: Method::Exact,
         waypoints: outcome.waypoints.clone(),
         stats: PlanStats {
-            seconds: s.seconds,
+            seconds: Some(s.seconds),
             cells_explored: Some(s.cells_explored),
             cells_on_path: Some(s.cells_on_path),
             nearest_cells: Some(s.nearest_cells),
@@ -691,7 +789,7 @@ pub fn verify(args: &VerifyArgs) -> Result<()> {
                     outage: Some(e.to_string()),
                 })?;
             }
-            Err(anyhow::anyhow!("{}: {e}", args.plan.display()))
+            Err(Unsolved::Disconnected(format!("{}: {e}", args.plan.display())).into())
         }
         Err(e) => Err(BadInput(format!("{}: {e}", args.plan.display())).into()),
     }
@@ -706,8 +804,12 @@ pub struct TrajectoryArgs {
     pub plan: PathBuf,
     #[command(flatten)]
     pub speeds: SpeedArgs,
-    /// Write robot_<i>.csv here (time_s, arc_length_m, x_m, y_m, speed_m_per_s).
-    #[arg(short, long)]
+    /// Write robot_<i>.csv here (the folder is created), one row where the robot is at a
+    /// waypoint or passes a vertex of its path: time_s (since the start), arc_length_m (along
+    /// its path), x_m and y_m (its position), speed_m_per_s (its speed from this row until the
+    /// next; 0 on the last row). Between rows it moves at that speed along one straight piece.
+    /// Without it, only a summary is printed.
+    #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,
     /// Print the waypoint times as JSON.
     #[arg(long)]
@@ -725,18 +827,45 @@ pub fn trajectory(args: &TrajectoryArgs) -> Result<()> {
     let world = load_scenario(&args.scenario)?;
     let plan = load_plan(&args.plan)?;
     let speeds = args.speeds.resolve(world.paths().len())?;
-    Verifier::new(&world, Connectivity::General)
-        .plan(&plan.waypoints)
-        .map_err(|e| BadInput(format!("{}: {e}", args.plan.display())))?;
+    let files: Vec<PathBuf> = match &args.output {
+        Some(dir) => (0..speeds.len())
+            .map(|r| dir.join(format!("robot_{r}.csv")))
+            .collect(),
+        None => Vec::new(),
+    };
+    let outputs: Vec<(&str, &Path)> = files.iter().map(|f| ("--output", f.as_path())).collect();
+    check_outputs(
+        &[("the scenario", &args.scenario), ("the plan", &args.plan)],
+        &outputs,
+    )?;
+    let verdict = Verifier::new(&world, Connectivity::General).plan(&plan.waypoints);
+    if let Err(e) = &verdict
+        && !matches!(e, PlanError::Outage { .. })
+    {
+        return Err(BadInput(format!("{}: {e}", args.plan.display())).into());
+    }
+    // The plan has the world's shape: it can be timed.
     let (times, robots) = timed(&world, &plan.waypoints, &speeds);
+    if let Err(
+        e @ PlanError::Outage {
+            segment, fraction, ..
+        },
+    ) = verdict
+    {
+        // (A plan of one waypoint has one time.)
+        let t0 = times[segment];
+        let t = t0 + fraction * (times.get(segment + 1).copied().unwrap_or(t0) - t0);
+        return Err(Unsolved::Disconnected(format!(
+            "{}: {e}; {t:.3} s into the plan at these speeds",
+            args.plan.display()
+        ))
+        .into());
+    }
     if let Some(dir) = &args.output {
         std::fs::create_dir_all(dir)
             .map_err(|e| BadInput(format!("{}: cannot create: {e}", dir.display())))?;
-        for (r, t) in robots.iter().enumerate() {
-            write_output(
-                Some(&dir.join(format!("robot_{r}.csv"))),
-                &csv_of(&t.samples)?,
-            )?;
+        for (file, t) in files.iter().zip(&robots) {
+            write_output(Some(file), &csv_of(&t.samples)?)?;
         }
     }
     let duration_s = times.last().copied().unwrap_or(0.0);
@@ -769,25 +898,25 @@ pub enum ScenarioCommand {
 #[derive(Debug, Clone, Args)]
 pub struct CorridorArgs {
     /// Parallel paths.
-    #[arg(long, default_value_t = 5)]
+    #[arg(long, default_value_t = 5, value_parser = flags::count(2..=MAX_ROBOTS))]
     pub paths: usize,
     /// Distance between neighbouring paths, m.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = flags::real(MIN_SPACING, MAX_COORDINATE))]
     pub spacing: f64,
     /// Path length, m.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, value_parser = flags::above(0.0, MAX_COORDINATE))]
     pub length: f64,
     /// Triangles per corridor.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, value_parser = flags::count(0..=MAX_TRIANGLES))]
     pub triangles: usize,
     /// Triangles in all instead, spread over the corridors as evenly as possible.
-    #[arg(long, conflicts_with = "triangles")]
+    #[arg(long, conflicts_with = "triangles", value_parser = flags::count(0..=MAX_TRIANGLES))]
     pub obstacles: Option<usize>,
     /// Triangle side as a fraction of the spacing (the thesis: 0.2 small, 0.5 large).
-    #[arg(long, default_value_t = 0.2)]
+    #[arg(long, default_value_t = 0.2, value_parser = flags::open(0.0, 1.0))]
     pub base: f64,
     /// No triangle centre closer than this to either end of the paths, m.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = flags::real(0.0, MAX_COORDINATE))]
     pub margin: f64,
     /// The seed.
     #[arg(long, default_value_t = 0)]
@@ -800,53 +929,43 @@ pub struct CorridorArgs {
 impl CorridorArgs {
     /// The generator, checked.
     pub fn corridors(&self) -> Result<Corridors> {
-        let positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(v)
-            } else {
-                Err(BadInput(format!("--{name} must be positive, got {v}")))
-            }
-        };
-        if !(2..=camp_coord::connectivity::MAX_ROBOTS).contains(&self.paths) {
-            return Err(BadInput(format!(
-                "--paths must be 2 to {}, got {}",
-                camp_coord::connectivity::MAX_ROBOTS,
-                self.paths
-            ))
-            .into());
-        }
-        if !(self.base > 0.0 && self.base < 1.0) {
-            return Err(BadInput(format!(
-                "--base must be a fraction of the spacing in (0, 1), got {}",
-                self.base
-            ))
-            .into());
-        }
-        let length_m = positive("length", self.length)?;
-        if !(self.margin >= 0.0 && 2.0 * self.margin <= length_m) {
-            return Err(BadInput(format!(
-                "--margin must be between 0 and half the length ({} m), got {}",
-                0.5 * length_m,
-                self.margin
-            ))
-            .into());
-        }
-        Ok(Corridors {
+        let spec = Corridors {
             paths: self.paths,
-            spacing_m: positive("spacing", self.spacing)?,
-            length_m,
+            spacing_m: self.spacing,
+            length_m: self.length,
             triangles: self.obstacles.unwrap_or(self.triangles * (self.paths - 1)),
             base: self.base,
             margin_m: self.margin,
-        })
+        };
+        spec.check().map_err(corridor_error)?;
+        Ok(spec)
     }
+}
+
+/// A generator's complaint, with the flag that sets the field.
+pub fn corridor_error(error: CorridorError) -> anyhow::Error {
+    let flag = match &error {
+        CorridorError::Value { field, .. } => match *field {
+            "paths" => "--paths",
+            "spacing_m" => "--spacing",
+            "length_m" => "--length",
+            "triangles" => "--triangles or --obstacles",
+            "base" => "--base",
+            _ => "--margin",
+        },
+        CorridorError::NoDraw { .. } => "--spacing, --length, --margin and --base",
+    };
+    BadInput(format!("{error} (set by {flag})")).into()
 }
 
 /// `camp scenario`.
 pub fn scenario(command: &ScenarioCommand) -> Result<()> {
     let ScenarioCommand::Corridors(args) = command;
     let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
-    let mut s = args.corridors()?.generate(&mut rng);
+    let mut s = args
+        .corridors()?
+        .generate(&mut rng)
+        .map_err(corridor_error)?;
     s.name = format!("{} (seed {})", s.name, args.seed);
     write_output(args.output.as_deref(), s.to_toml().as_bytes())
 }

@@ -23,7 +23,7 @@ use crate::coord::looks;
 use crate::plot::scene::{self, Snapshot};
 use crate::plot::{PALETTE, Panel, Series, Style, stacked};
 use crate::view::{Movie, Readout, Station};
-use crate::{BadInput, Unsolved, csv_of, emit, print_json, write_output};
+use crate::{BadInput, Unsolved, check_outputs, csv_of, emit, print_json, write_output};
 
 /// The office of Fig 1.5, built into the binary so that `camp demo` runs anywhere.
 const OFFICE: &str = include_str!("../../../scenarios/office.toml");
@@ -194,8 +194,68 @@ fn mission_error(name: &str, error: MissionRunError) -> anyhow::Error {
     }
 }
 
+/// The files `camp demo` writes in its folder.
+struct Files {
+    summary: PathBuf,
+    runs: PathBuf,
+    /// The base robot's lead and packets, SVG and PNG.
+    tracking: [PathBuf; 2],
+    /// Snapshots of the office, SVG and PNG.
+    office: [PathBuf; 2],
+    /// A viewer page per controller.
+    views: Vec<PathBuf>,
+}
+
+impl Files {
+    fn in_folder(out: &Path, kinds: &[BaseController]) -> Files {
+        let both = |name: &str| {
+            [
+                out.join(format!("{name}.svg")),
+                out.join(format!("{name}.png")),
+            ]
+        };
+        Files {
+            summary: out.join("summary.json"),
+            runs: out.join("runs.csv"),
+            tracking: both("tracking"),
+            office: both("office"),
+            views: kinds
+                .iter()
+                .map(|k| out.join(format!("view-{k}.html")))
+                .collect(),
+        }
+    }
+
+    /// Every file, in the order `summary.json` lists them.
+    fn all(&self) -> Vec<&Path> {
+        [&self.summary, &self.runs]
+            .into_iter()
+            .chain(&self.tracking)
+            .chain(&self.office)
+            .chain(&self.views)
+            .map(PathBuf::as_path)
+            .collect()
+    }
+}
+
 /// `camp demo`.
 pub fn run(args: &DemoArgs) -> Result<()> {
+    let mut kinds = vec![BaseController::Constant];
+    if args.controller.is_empty() {
+        kinds.extend(&BaseController::ALL[1..]);
+    } else {
+        kinds.extend(args.controller.iter().map(|&c| BaseController::from(c)));
+    }
+    kinds.sort();
+    kinds.dedup();
+    let files = Files::in_folder(&args.out, &kinds);
+    let outputs: Vec<(&str, &Path)> = files.all().into_iter().map(|f| ("--out", f)).collect();
+    let inputs: Vec<(&str, &Path)> = args
+        .scenario
+        .iter()
+        .map(|p| ("the mission file", p.as_path()))
+        .collect();
+    check_outputs(&inputs, &outputs)?;
     let (office, name) = read_mission(args)?;
     std::fs::create_dir_all(&args.out).map_err(|e| {
         BadInput(format!(
@@ -213,14 +273,6 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     let mission =
         Mission::plan(office, &FileRoutes, &coordinator).map_err(|e| mission_error(&name, e))?;
     let planning_s = started.elapsed().as_secs_f64();
-    let mut kinds = vec![BaseController::Constant];
-    if args.controller.is_empty() {
-        kinds.extend(&BaseController::ALL[1..]);
-    } else {
-        kinds.extend(args.controller.iter().map(|&c| BaseController::from(c)));
-    }
-    kinds.sort();
-    kinds.dedup();
     // Every controller must suit the mission's speeds and bound before anything runs.
     for &kind in &kinds {
         mission
@@ -265,11 +317,11 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     }
     bar.finish_and_clear();
     let outcomes: Vec<&Outcome> = measured.iter().map(|m| &m.outcome).collect();
-    let outputs = write_outputs(&args.out, &mission, &outcomes)?;
+    write_outputs(&files, &mission, &outcomes)?;
+    let outputs = files.all().into_iter().map(Path::to_path_buf).collect();
     let summary = summarize(args, &mission, planning_s, &measured, outputs);
-    let path = args.out.join("summary.json");
     write_output(
-        Some(&path),
+        Some(&files.summary),
         (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
     )?;
     if args.json {
@@ -352,8 +404,8 @@ fn summarize(
     }
 }
 
-/// `runs.csv`, the figures and a viewer page per run.
-fn write_outputs(out: &Path, mission: &Mission, outcomes: &[&Outcome]) -> Result<Vec<PathBuf>> {
+/// `runs.csv`, the figures and a viewer page per run (one per kind `files` was made for).
+fn write_outputs(files: &Files, mission: &Mission, outcomes: &[&Outcome]) -> Result<()> {
     let base = mission.office.base_robot;
     let utility = mission.office.throughput();
     let mut rows = Vec::new();
@@ -376,9 +428,7 @@ fn write_outputs(out: &Path, mission: &Mission, outcomes: &[&Outcome]) -> Result
             });
         }
     }
-    let csv = out.join("runs.csv");
-    write_output(Some(&csv), &csv_of(&rows)?)?;
-    let mut outputs = vec![out.join("summary.json"), csv];
+    write_output(Some(&files.runs), &csv_of(&rows)?)?;
     let series = |f: &dyn Fn(&Outcome) -> Vec<(f64, f64)>| -> Vec<Series> {
         outcomes
             .iter()
@@ -435,9 +485,9 @@ fn write_outputs(out: &Path, mission: &Mission, outcomes: &[&Outcome]) -> Result
             series: delivered,
         },
     ];
-    for figure in [out.join("tracking.svg"), out.join("tracking.png")] {
+    for figure in &files.tracking {
         stacked(
-            &figure,
+            figure,
             &format!(
                 "{}: the base robot's lead on its reference, and the packets it delivers",
                 mission.office.name
@@ -445,7 +495,6 @@ fn write_outputs(out: &Path, mission: &Mission, outcomes: &[&Outcome]) -> Result
             "time (s)",
             &panels,
         )?;
-        outputs.push(figure);
     }
     let world = &mission.reference.world;
     let last = outcomes.last().expect("the nominal at least");
@@ -460,9 +509,9 @@ fn write_outputs(out: &Path, mission: &Mission, outcomes: &[&Outcome]) -> Result
             }
         })
         .collect();
-    for floor in [out.join("office.svg"), out.join("office.png")] {
+    for floor in &files.office {
         scene::snapshots(
-            &floor,
+            floor,
             &format!(
                 "{}: {} run (robot {base} talks to the base station at ({}, {}))",
                 mission.office.name,
@@ -474,9 +523,8 @@ fn write_outputs(out: &Path, mission: &Mission, outcomes: &[&Outcome]) -> Result
             &shots,
             3,
         )?;
-        outputs.push(floor);
     }
-    for o in outcomes {
+    for (o, page) in outcomes.iter().zip(&files.views) {
         let times: Vec<f64> = o.run.frames.iter().map(|f| f.time_s).collect();
         let positions: Vec<_> = o
             .run
@@ -510,11 +558,9 @@ fn write_outputs(out: &Path, mission: &Mission, outcomes: &[&Outcome]) -> Result
                 values: o.run.frames.iter().map(|f| utility.value(f.snr)).collect(),
             },
         ];
-        let page = out.join(format!("view-{}.html", o.controller));
-        write_output(Some(&page), movie.html()?.as_bytes())?;
-        outputs.push(page);
+        write_output(Some(page), movie.html()?.as_bytes())?;
     }
-    Ok(outputs)
+    Ok(())
 }
 
 fn print_table(s: &Summary, out: &Path) -> Result<()> {

@@ -1,8 +1,8 @@
 //! `camp`: communication-aware motion planning for mobile robots, from the command line.
 //!
 //! The binary is thin: it parses arguments, calls the libraries (`camp-radio`, `camp-motion`,
-//! `camp-coord`, `camp-mission`) and prints. Exit codes: 0 success, 2 bad input or usage,
-//! 3 proven infeasible, 4 budget exhausted, 1 any other failure.
+//! `camp-coord`, `camp-mission`) and prints. Exit codes: see [`EXIT_CODES`] (also in `--help`
+//! and docs/formats.md).
 
 mod bench;
 mod channel;
@@ -25,9 +25,18 @@ use std::process::ExitCode;
 use anyhow::Result;
 use clap::{CommandFactory, Parser, Subcommand};
 
+/// What camp's exit status means, for every command.
+const EXIT_CODES: &str = "Exit codes:
+  0  success
+  1  any other failure (a bug in camp, a numerical failure, an unwritable pipe)
+  2  bad input or usage: a file, field, flag or value camp cannot use (the message names it)
+  3  a proven negative answer: no connected plan exists (camp plan --method exact), or the
+     plan given is not connected (camp verify, camp trajectory)
+  4  a budget ran out before an answer (--time-limit, --max-nodes, --max-cells)";
+
 /// Communication-aware motion planning for mobile robots (Lindhé, KTH 2012), in Rust.
 #[derive(Debug, Parser)]
-#[command(name = "camp", version, propagate_version = true)]
+#[command(name = "camp", version, propagate_version = true, after_help = EXIT_CODES)]
 struct Cli {
     /// No progress bars (they are drawn only when stderr is a terminal anyway).
     #[arg(long, global = true)]
@@ -81,12 +90,16 @@ enum Command {
 #[error("{0}")]
 pub struct BadInput(pub String);
 
-/// A planner that ended without a plan: proved infeasible (exit code 3) or out of budget (4).
+/// A planner that ended without a plan: proved infeasible (exit code 3) or out of budget (4);
+/// or a plan given that is not connected (3).
 #[derive(Debug, thiserror::Error)]
 pub enum Unsolved {
     /// No plan exists.
     #[error("{0}")]
     Infeasible(String),
+    /// The plan given loses connectivity: proven by the verifier.
+    #[error("{0}")]
+    Disconnected(String),
     /// A budget ran out first.
     #[error("{0}")]
     GaveUp(String),
@@ -143,7 +156,7 @@ fn main() -> ExitCode {
 /// infeasible, 4 for a planner out of budget, 1 otherwise.
 fn exit_code(error: &anyhow::Error) -> u8 {
     match error.downcast_ref::<Unsolved>() {
-        Some(Unsolved::Infeasible(_)) => return 3,
+        Some(Unsolved::Infeasible(_) | Unsolved::Disconnected(_)) => return 3,
         Some(Unsolved::GaveUp(_)) => return 4,
         None => {}
     }
@@ -184,6 +197,52 @@ pub fn write_output(path: Option<&std::path::Path>, bytes: &[u8]) -> Result<()> 
     }
 }
 
+/// The file `path` names, for comparing files: canonical if it exists, else its folder's
+/// canonical path joined with its name.
+fn identity(path: &std::path::Path) -> std::path::PathBuf {
+    if let Ok(p) = path.canonicalize() {
+        return p;
+    }
+    let folder = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    match (folder.canonicalize(), path.file_name()) {
+        (Ok(folder), Some(name)) => folder.join(name),
+        _ => path.to_path_buf(),
+    }
+}
+
+/// Refuses to write over a file the command reads, or to write one file twice, before
+/// anything runs. `inputs` are `(what it is, path)`, `outputs` `(flag, path)`; files are
+/// compared on disk, so `s.toml`, `./s.toml` and a link to it are one file.
+pub fn check_outputs(
+    inputs: &[(&str, &std::path::Path)],
+    outputs: &[(&str, &std::path::Path)],
+) -> Result<(), BadInput> {
+    let inputs: Vec<_> = inputs
+        .iter()
+        .map(|(what, p)| (*what, identity(p)))
+        .collect();
+    let mut written: Vec<(&str, std::path::PathBuf)> = Vec::new();
+    for (flag, path) in outputs {
+        let id = identity(path);
+        let shown = path.display();
+        if let Some((what, _)) = inputs.iter().find(|(_, p)| *p == id) {
+            return Err(BadInput(format!(
+                "{flag} {shown} is {what}, which this command reads: refusing to overwrite it"
+            )));
+        }
+        if let Some((other, _)) = written.iter().find(|(_, p)| *p == id) {
+            return Err(BadInput(format!(
+                "{flag} {shown} is also written by {other}: give each output its own file"
+            )));
+        }
+        written.push((flag, id));
+    }
+    Ok(())
+}
+
 /// Prints `value` as pretty JSON on stdout.
 pub fn print_json(value: &impl serde::Serialize) -> Result<()> {
     emit(&(serde_json::to_string_pretty(value)? + "\n"))
@@ -218,6 +277,20 @@ mod tests {
                 assert!(arg.get_help().is_some(), "`{path}`: --{id} has no help");
             }
         }
+    }
+
+    #[test]
+    fn outputs_may_not_be_inputs_or_each_other() {
+        let dir = tempfile::tempdir().expect("a temporary folder");
+        let input = dir.path().join("s.toml");
+        std::fs::write(&input, "").expect("writable");
+        let same = dir.path().join(".").join("s.toml");
+        let fresh = dir.path().join("p.json");
+        let e = check_outputs(&[("the scenario", &input)], &[("--output", &same)]);
+        assert!(e.expect_err("an input").0.contains("is the scenario"));
+        let e = check_outputs(&[], &[("--output", &fresh), ("--plot", &fresh)]);
+        assert!(e.expect_err("twice").0.contains("also written by --output"));
+        assert!(check_outputs(&[("the scenario", &input)], &[("--output", &fresh)]).is_ok());
     }
 
     #[test]

@@ -22,7 +22,7 @@ use clap::Args;
 use serde::Serialize;
 
 use crate::coord::{ConnectivityArg, SpeedArgs, load_plan, read_scenario};
-use crate::{BadInput, emit, write_output};
+use crate::{BadInput, check_outputs, emit, write_output};
 
 /// The page, with `__CAMP_MOVIE__` where the data goes.
 const TEMPLATE: &str = include_str!("../assets/view.html");
@@ -306,6 +306,9 @@ pub fn plan_movie(
 
 /// `camp view`.
 pub fn run(args: &ViewArgs) -> Result<()> {
+    let mut inputs = vec![("the scenario", args.scenario.as_path())];
+    inputs.extend(args.plan.iter().map(|p| ("the plan", p.as_path())));
+    check_outputs(&inputs, &[("--output", &args.output)])?;
     let scenario = read_scenario(&args.scenario)?;
     let world = crate::coord::world_of(&scenario, &args.scenario)?;
     let n = world.paths().len();
@@ -315,13 +318,10 @@ pub fn run(args: &ViewArgs) -> Result<()> {
             let plan = load_plan(file)?;
             check_shape(&world, &plan.waypoints)
                 .map_err(|e| BadInput(format!("{}: {e}", file.display())))?;
-            let method = match plan.method {
-                Method::Rrt => "the RRT",
-                Method::Exact => "the exact planner",
-            };
-            let notion = match plan.method {
-                Method::Rrt => Connectivity::General,
-                Method::Exact => Connectivity::Local,
+            let (method, notion) = match &plan.method {
+                Method::Exact => ("the exact planner".to_string(), Connectivity::Local),
+                Method::Rrt => ("the RRT".to_string(), Connectivity::General),
+                Method::Other(name) => (name.clone(), Connectivity::General),
             };
             (
                 plan.waypoints.clone(),

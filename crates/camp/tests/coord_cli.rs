@@ -81,10 +81,18 @@ fn a_straight_plan_through_an_outage_fails_verification() {
         ),
     )
     .expect("writable");
+    // A proven negative answer, the same for both commands: exit 3.
     let out = camp(&["verify", path_str(&fig), "straight.json"], dir.path());
-    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
     assert!(
         stderr(&out).contains("outage on segment 0"),
+        "{}",
+        stderr(&out)
+    );
+    let out = camp(&["trajectory", path_str(&fig), "straight.json"], dir.path());
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("outage on segment 0") && stderr(&out).contains("s into the plan"),
         "{}",
         stderr(&out)
     );
@@ -201,7 +209,7 @@ fn bad_scenario_files_are_named_with_the_field_and_exit_2() {
                     path_str(&scenario("fig6_4.toml")),
                     "--time-limit=-1",
                 ],
-                "--time-limit must be positive",
+                "invalid value '-1' for '--time-limit",
             ),
         ],
     );
@@ -306,11 +314,11 @@ fn corridor_scenarios_are_written_and_benchmarked() {
         &[
             (
                 &["scenario", "corridors", "--base", "1.5"],
-                "--base must be a fraction",
+                "for '--base <BASE>'",
             ),
             (
                 &["bench", "plan", "--trials", "0"],
-                "--trials must be at least 1",
+                "for '--trials <TRIALS>'",
             ),
         ],
     );
@@ -572,13 +580,474 @@ fn plans_are_drawn_as_snapshots_and_in_configuration_space() {
         dir.path(),
         &[
             (
-                &["plan", path_str(&fig14), "--plot-cspace", "c.svg"],
-                "--plot-cspace draws 2 or 3 robots; this scenario has 4",
-            ),
-            (
                 &["plan", path_str(&fig4), "--plot", "no/such/folder/x.svg"],
                 "no/such/folder/x.svg: cannot write: there is no folder no/such/folder",
             ),
+            (
+                &["plan", path_str(&fig4), "--plot", "x.jpg"],
+                "invalid value 'x.jpg' for '--plot <FILE>': figures are written as .svg or .png",
+            ),
+            (
+                &["plan", path_str(&fig4), "--plot-cspace", "x.pdf"],
+                "'--plot-cspace <FILE>'",
+            ),
         ],
     );
+    assert!(!dir.path().join("x.jpg").exists());
+}
+
+#[test]
+fn a_configuration_space_it_cannot_draw_is_skipped_with_a_warning() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let fig14 = scenario("fig6_14.toml");
+    let out = camp(
+        &[
+            "plan",
+            path_str(&fig14),
+            "--method",
+            "exact",
+            "-o",
+            "p.json",
+            "--plot",
+            "x.svg",
+            "--plot-cspace",
+            "c.svg",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("warning: --plot-cspace draws 2 or 3 robots; this scenario has 4"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(dir.path().join("p.json").exists() && dir.path().join("x.svg").exists());
+    assert!(!dir.path().join("c.svg").exists());
+}
+
+/// `file`'s scenario with every coordinate multiplied by `factor`, written to `dir/name`.
+fn scaled(file: &str, factor: f64, dir: &Path, name: &str) {
+    use camp_coord::scenario::{Format, Scenario};
+    let text = std::fs::read_to_string(scenario(file)).expect("the scenario");
+    let mut s = Scenario::parse(&text, Format::Toml).expect("valid");
+    let scale = |points: &mut Vec<[f64; 2]>| {
+        points
+            .iter_mut()
+            .for_each(|p| *p = [p[0] * factor, p[1] * factor]);
+    };
+    s.robots.iter_mut().for_each(|r| scale(&mut r.path));
+    s.obstacles.iter_mut().for_each(|o| scale(&mut o.polygon));
+    std::fs::write(dir.join(name), s.to_toml()).expect("writable");
+}
+
+#[test]
+fn numbers_too_large_for_a_flag_are_refused_naming_it() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let fig = scenario("fig6_4.toml");
+    let huge = "99999999999999999999";
+    let max = "18446744073709551615";
+    assert_bad_input(
+        dir.path(),
+        &[
+            (
+                &["plan", path_str(&fig), "--time-limit", "1e308"],
+                "for '--time-limit <TIME_LIMIT>'",
+            ),
+            (
+                &["plan", path_str(&fig), "--time-limit", huge],
+                "for '--time-limit <TIME_LIMIT>'",
+            ),
+            (
+                &["bench", "plan", "--time-limit", "1e308"],
+                "for '--time-limit <TIME_LIMIT>'",
+            ),
+            (
+                &["bench", "exact", "--time-limit", huge],
+                "for '--time-limit <TIME_LIMIT>'",
+            ),
+            (
+                &["scenario", "corridors", "--triangles", max],
+                "for '--triangles <TRIANGLES>'",
+            ),
+            (
+                &["scenario", "corridors", "--obstacles", max],
+                "for '--obstacles <OBSTACLES>'",
+            ),
+            (
+                &["scenario", "corridors", "--spacing", "1e-6"],
+                "for '--spacing <SPACING>'",
+            ),
+            (
+                &["scenario", "corridors", "--spacing", "1e6"],
+                "spacing_m must be within [0.001, 250000] m for 5 paths",
+            ),
+            (
+                &[
+                    "trajectory",
+                    path_str(&fig),
+                    "p.json",
+                    "--speeds",
+                    "1e-308,1,1",
+                ],
+                "for '--speeds <SPEEDS>'",
+            ),
+            (
+                &["view", path_str(&fig), "-o", "v.html", "--speed", "1e-308"],
+                "for '--speed <SPEED>'",
+            ),
+        ],
+    );
+}
+
+#[test]
+fn corridors_that_cannot_be_drawn_are_refused_with_the_count_of_draws() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let started = std::time::Instant::now();
+    assert_bad_input(
+        dir.path(),
+        &[(
+            &["scenario", "corridors", "--spacing", "100"],
+            "none of 100000 random scenarios could be used: 100000 had the start or goal \
+             configuration disconnected",
+        )],
+    );
+    assert!(started.elapsed().as_secs() < 60, "{:?}", started.elapsed());
+}
+
+#[test]
+fn coordinates_beyond_the_bound_are_refused_and_those_within_it_plan() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    std::fs::write(
+        dir.path().join("far.toml"),
+        "[[robots]]\npath = [[0.0, 0.0], [10.0, 1e15]]\n[[robots]]\npath = [[0.0, 2.0], [10.0, 2.0]]\n",
+    )
+    .expect("writable");
+    scaled("fig6_4.toml", 1e80, dir.path(), "huge.toml");
+    assert_bad_input(
+        dir.path(),
+        &[
+            (
+                &["plan", "far.toml"],
+                "robots[0].path: vertex 1 at [10.0, 1000000000000000.0] lies beyond +-1e6 m",
+            ),
+            (&["plan", "huge.toml"], "lies beyond +-1e6 m"),
+        ],
+    );
+    // Up to the bound both planners work: Fig 6.4 (9 m) and Fig 6.15 (10 m) scaled by 1e5.
+    scaled("fig6_4.toml", 1e5, dir.path(), "big4.toml");
+    scaled("fig6_15.toml", 1e5, dir.path(), "big15.toml");
+    for args in [
+        &["plan", "big4.toml", "-o", "p4.json", "--quiet"][..],
+        &[
+            "plan",
+            "big15.toml",
+            "--method",
+            "exact",
+            "-o",
+            "p15.json",
+            "--quiet",
+        ],
+    ] {
+        let out = camp(args, dir.path());
+        assert!(out.status.success(), "{args:?}: {}", stderr(&out));
+    }
+    let verdict = json(&camp(
+        &["verify", "big15.toml", "p15.json", "--local", "--json"],
+        dir.path(),
+    ));
+    assert_eq!(verdict["connected"], true);
+}
+
+#[test]
+fn a_third_coordinate_is_refused_naming_file_field_and_value() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let fig = std::fs::read_to_string(scenario("fig6_4.toml")).expect("the scenario");
+    std::fs::write(
+        dir.path().join("z.toml"),
+        fig.replacen("[6.0, 0.0]", "[6.0, 0.0, 5.0]", 1),
+    )
+    .expect("writable");
+    std::fs::write(
+        dir.path().join("z.json"),
+        r#"{"robots": [{"path": [[0, 0, 1], [1, 0]]}]}"#,
+    )
+    .expect("writable");
+    let office = include_str!("../../../scenarios/office.toml");
+    std::fs::write(
+        dir.path().join("station.toml"),
+        office.replacen(
+            "base_station = [-6.0, 5.0]",
+            "base_station = [-6.0, 5.0, 2.0]",
+            1,
+        ),
+    )
+    .expect("writable");
+    assert_bad_input(
+        dir.path(),
+        &[
+            (
+                &["plan", "z.toml"],
+                "path[1]: a point is [x, y] in metres, got 3 numbers [6.0, 0.0, 5.0]",
+            ),
+            (&["plan", "z.json"], "z.json: "),
+            (
+                &["plan", "z.json"],
+                "path[0]: a point is [x, y] in metres, got 3 numbers",
+            ),
+            (
+                &["demo", "--scenario", "station.toml", "--out", "d"],
+                "station.toml: TOML parse error at line 7",
+            ),
+            (
+                &["demo", "--scenario", "station.toml", "--out", "d"],
+                "base_station: a point is [x, y] in metres, got 3 numbers [-6.0, 5.0, 2.0]",
+            ),
+        ],
+    );
+}
+
+#[test]
+fn every_missing_field_of_a_file_is_reported_at_once_with_its_line() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    std::fs::write(
+        dir.path().join("bare.toml"),
+        "name = \"bare\"\n\n[radio]\nseed = 3\n\n[[robots]]\nbase_link = true\n\n[[robots]]\n\
+         path = [[0.0, 0.0], [1.0, 0.0]]\n\n[[obstacles]]\n",
+    )
+    .expect("writable");
+    std::fs::write(
+        dir.path().join("holes.toml"),
+        "[[robots]]\n[[robots]]\npath = [[0.0, 2.0], [1.0, 2.0]]\n[[obstacles]]\n",
+    )
+    .expect("writable");
+    assert_bad_input(
+        dir.path(),
+        &[
+            (
+                &["demo", "--scenario", "bare.toml", "--out", "d"],
+                "bare.toml: top level: missing base_station; robots[0] (line 6): missing path; \
+                 obstacles[0] (line 12): missing polygon",
+            ),
+            (
+                &["plan", "holes.toml"],
+                "holes.toml: robots[0] (line 1): missing path; obstacles[0] (line 4): missing \
+                 polygon",
+            ),
+        ],
+    );
+}
+
+#[test]
+fn outputs_never_overwrite_an_input_or_each_other() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let text = std::fs::read_to_string(scenario("fig6_4.toml")).expect("the scenario");
+    std::fs::write(dir.path().join("s.toml"), &text).expect("writable");
+    let out = camp(&["plan", "s.toml", "-o", "p.json", "--quiet"], dir.path());
+    assert!(out.status.success(), "{}", stderr(&out));
+    let plan = std::fs::read(dir.path().join("p.json")).expect("the plan");
+    std::fs::write(dir.path().join("robot_1.csv"), &plan).expect("writable");
+    std::fs::create_dir(dir.path().join("sub")).expect("a folder");
+    assert_bad_input(
+        dir.path(),
+        &[
+            (
+                &["plan", "s.toml", "-o", "./s.toml"],
+                "--output ./s.toml is the scenario, which this command reads",
+            ),
+            (
+                &["plan", "s.toml", "-o", "x.svg", "--plot", "sub/../x.svg"],
+                "--plot sub/../x.svg is also written by --output",
+            ),
+            (
+                &["view", "s.toml", "p.json", "-o", "p.json"],
+                "--output p.json is the plan, which this command reads",
+            ),
+            (
+                &["trajectory", "s.toml", "robot_1.csv", "-o", "."],
+                "--output ./robot_1.csv is the plan, which this command reads",
+            ),
+            (
+                &["demo", "--scenario", "d/summary.json", "--out", "d"],
+                "--out d/summary.json is the mission file",
+            ),
+        ],
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("s.toml")).expect("kept"),
+        text
+    );
+    assert_eq!(
+        std::fs::read(dir.path().join("p.json")).expect("kept"),
+        plan
+    );
+}
+
+#[test]
+fn a_local_outage_names_the_links_down_and_what_blocks_them() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let fig = scenario("fig6_14.toml");
+    // The RRT keeps general connectivity only; somewhere it breaks local connectivity.
+    let out = camp(
+        &[
+            "plan",
+            path_str(&fig),
+            "--seed",
+            "1",
+            "-o",
+            "p.json",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let out = camp(&["verify", path_str(&fig), "p.json", "--local"], dir.path());
+    let text = stderr(&out);
+    assert_eq!(out.status.code(), Some(3), "{text}");
+    assert!(
+        text.contains("neighbour links ") && text.contains("(blocked by obstacle "),
+        "{text}"
+    );
+    assert!(!text.contains("robots []"), "{text}");
+}
+
+#[test]
+fn plans_without_timing_are_identical_byte_for_byte() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let fig = scenario("fig6_4.toml");
+    for name in ["a.json", "b.json"] {
+        let out = camp(
+            &[
+                "plan",
+                path_str(&fig),
+                "--seed",
+                "5",
+                "--no-timing",
+                "-o",
+                name,
+            ],
+            dir.path(),
+        );
+        assert!(out.status.success(), "{}", stderr(&out));
+    }
+    let a = std::fs::read(dir.path().join("a.json")).expect("written");
+    assert_eq!(
+        a,
+        std::fs::read(dir.path().join("b.json")).expect("written")
+    );
+    let plan: serde_json::Value = serde_json::from_slice(&a).expect("JSON");
+    assert!(plan["stats"].get("seconds").is_none() && plan["stats"]["nodes"].is_number());
+}
+
+#[test]
+fn without_an_output_file_the_plan_goes_to_stdout_and_the_summary_to_stderr() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let out = camp(
+        &["plan", path_str(&scenario("fig6_4.toml")), "--quiet"],
+        dir.path(),
+    );
+    let plan = json(&out);
+    assert_eq!(plan["status"], "solved");
+    assert!(stderr(&out).contains("solved in"), "{}", stderr(&out));
+    let help = camp(&["plan", "--help"], dir.path());
+    let help = String::from_utf8_lossy(&help.stdout);
+    assert!(
+        help.contains("without it the plan goes to stdout"),
+        "{help}"
+    );
+}
+
+#[test]
+fn a_plan_of_another_tool_is_verified_and_shown_under_its_own_name() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let fig = scenario("fig6_4.toml");
+    let plan = json(&camp(&["plan", path_str(&fig), "--quiet"], dir.path()));
+    let foreign = serde_json::json!({
+        "status": "solved",
+        "method": "Their Planner 2.0",
+        "waypoints": plan["waypoints"],
+    });
+    std::fs::write(dir.path().join("theirs.json"), foreign.to_string()).expect("writable");
+    let verdict = json(&camp(
+        &["verify", path_str(&fig), "theirs.json", "--json"],
+        dir.path(),
+    ));
+    assert_eq!(verdict["connected"], true);
+    let out = camp(
+        &["view", path_str(&fig), "theirs.json", "-o", "v.html"],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let html = std::fs::read_to_string(dir.path().join("v.html")).expect("the page");
+    assert!(html.contains("Their Planner 2.0's plan"));
+}
+
+#[test]
+fn the_help_documents_exit_codes_and_the_trajectory_columns() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let help = camp(&["--help"], dir.path());
+    let help = String::from_utf8_lossy(&help.stdout);
+    assert!(
+        help.contains("Exit codes:") && help.contains("3  a proven negative answer"),
+        "{help}"
+    );
+    let help = camp(&["trajectory", "--help"], dir.path());
+    let help = String::from_utf8_lossy(&help.stdout);
+    for column in [
+        "time_s",
+        "arc_length_m",
+        "x_m",
+        "y_m",
+        "speed_m_per_s (its speed from this row until the next",
+    ] {
+        assert!(help.contains(column), "{column}: {help}");
+    }
+}
+
+#[test]
+fn the_time_limit_counts_the_verification_of_the_plan() {
+    // 64 parallel paths with 300 triangles below them all: the exact planner ignores those
+    // (one cell, a few milliseconds) but the verifier checks every pair of robots against each
+    // of them, which takes far longer than the limit.
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let mut text: String = (0..64)
+        .map(|k| format!("[[robots]]\npath = [[0.0, {k}.0], [10.0, {k}.0]]\n"))
+        .collect();
+    for i in 0..300 {
+        let x = f64::from(i) * 0.03;
+        text += &format!(
+            "[[obstacles]]\npolygon = [[{x}, -2.0], [{}, -2.0], [{x}, -1.99]]\n",
+            x + 0.01
+        );
+    }
+    std::fs::write(dir.path().join("below.toml"), text).expect("writable");
+    for method in ["exact", "rrt"] {
+        let started = std::time::Instant::now();
+        let out = camp(
+            &[
+                "plan",
+                "below.toml",
+                "--method",
+                method,
+                "--time-limit",
+                "1",
+                "-o",
+                "p.json",
+                "--quiet",
+            ],
+            dir.path(),
+        );
+        let elapsed = started.elapsed().as_secs_f64();
+        assert_eq!(out.status.code(), Some(4), "{method}: {}", stderr(&out));
+        assert!(
+            stderr(&out).contains("ran out while verifying"),
+            "{method}: {}",
+            stderr(&out)
+        );
+        assert!(elapsed < 6.0, "{method}: {elapsed} s for a limit of 1 s");
+        let plan: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join("p.json")).expect("the plan is written"),
+        )
+        .expect("JSON");
+        assert_eq!(plan["status"], "gave_up");
+    }
 }

@@ -111,10 +111,10 @@ pub struct Outcome {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Error {
     /// The world is not an instance of the restricted problem.
-    #[error("{0}")]
+    #[error(transparent)]
     NotRestricted(#[from] NotRestricted),
     /// The linear-programming solver failed (a numerical failure, not an answer).
-    #[error("{0}")]
+    #[error(transparent)]
     Solver(#[from] SolverFailure),
 }
 

@@ -50,9 +50,45 @@ pub fn quadratic_roots(c0: f64, c1: f64, c2: f64) -> impl Iterator<Item = f64> {
     roots.into_iter().filter(|r| r.is_finite())
 }
 
-/// The first point with an infinite or NaN coordinate.
-fn first_non_finite(points: &[Point]) -> Option<usize> {
-    points.iter().position(|p| !p.iter().all(|c| c.is_finite()))
+/// The largest coordinate a path or obstacle may have, m (on either axis, either sign). At
+/// 1e6 m a double still resolves 1e-10 m, four orders of magnitude below the clearance a path
+/// keeps from an obstacle ([`crate::world::MIN_CLEARANCE`]), so the predicates and the exact
+/// planner's programs keep their meaning; far beyond it they do not (a scenario scaled by 1e8
+/// defeats the solver, and by 1e80 the outage detector).
+pub const MAX_COORDINATE: f64 = 1e6;
+
+/// Why a vertex cannot be a point of camp's plane.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum VertexError {
+    /// A coordinate is infinite or NaN.
+    #[error("vertex {index} has a non-finite coordinate {point:?}")]
+    NotFinite {
+        /// Which vertex.
+        index: usize,
+        /// Its coordinates.
+        point: Point,
+    },
+    /// A coordinate is larger than [`MAX_COORDINATE`] in magnitude.
+    #[error("vertex {index} at {point:?} lies beyond +-{MAX_COORDINATE:e} m on an axis")]
+    TooFar {
+        /// Which vertex.
+        index: usize,
+        /// Its coordinates.
+        point: Point,
+    },
+}
+
+/// The first vertex that is not finite or lies beyond [`MAX_COORDINATE`].
+fn check_vertices(points: &[Point]) -> Result<(), VertexError> {
+    for (index, &point) in points.iter().enumerate() {
+        if !point.iter().all(|c| c.is_finite()) {
+            return Err(VertexError::NotFinite { index, point });
+        }
+        if point.iter().any(|c| c.abs() > MAX_COORDINATE) {
+            return Err(VertexError::TooFar { index, point });
+        }
+    }
+    Ok(())
 }
 
 /// Whether `p`, known to be collinear with `a != b`, lies strictly between them. Exact: it

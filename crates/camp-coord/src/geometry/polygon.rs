@@ -1,4 +1,4 @@
-use super::{Point, first_non_finite, orient, strictly_between};
+use super::{Point, VertexError, check_vertices, orient, strictly_between};
 
 /// A simple polygon (an obstacle), stored counter-clockwise.
 #[derive(Debug, Clone, PartialEq)]
@@ -12,14 +12,9 @@ pub enum PolygonError {
     /// Fewer than three vertices.
     #[error("a polygon needs at least three vertices, got {0}")]
     TooFew(usize),
-    /// A coordinate is infinite or NaN.
-    #[error("vertex {index} has a non-finite coordinate {point:?}")]
-    NotFinite {
-        /// Which vertex.
-        index: usize,
-        /// Its coordinates.
-        point: Point,
-    },
+    /// A vertex is not finite, or too far out.
+    #[error(transparent)]
+    Vertex(#[from] VertexError),
     /// All vertices on one line.
     #[error("the polygon has no area (its vertices are collinear)")]
     Flat,
@@ -40,12 +35,7 @@ impl Polygon {
         if n < 3 {
             return Err(PolygonError::TooFew(n));
         }
-        if let Some(index) = first_non_finite(&vertices) {
-            return Err(PolygonError::NotFinite {
-                index,
-                point: vertices[index],
-            });
-        }
+        check_vertices(&vertices)?;
         let edge = |i: usize| (vertices[i], vertices[(i + 1) % n]);
         for i in 0..n {
             for j in i + 1..n {

@@ -1,4 +1,4 @@
-use super::{Point, first_non_finite};
+use super::{Point, VertexError, check_vertices};
 
 /// A path through the plane, walked by arc length.
 #[derive(Debug, Clone, PartialEq)]
@@ -14,14 +14,9 @@ pub enum PolylineError {
     /// Fewer than two vertices.
     #[error("a path needs at least two vertices, got {0}")]
     TooShort(usize),
-    /// A coordinate is infinite or NaN.
-    #[error("vertex {index} has a non-finite coordinate {point:?}")]
-    NotFinite {
-        /// Which vertex.
-        index: usize,
-        /// Its coordinates.
-        point: Point,
-    },
+    /// A vertex is not finite, or too far out.
+    #[error(transparent)]
+    Vertex(#[from] VertexError),
     /// Two consecutive vertices coincide.
     #[error("vertices {index} and {} coincide at {point:?}", index + 1)]
     Repeated {
@@ -38,12 +33,7 @@ impl Polyline {
         if vertices.len() < 2 {
             return Err(PolylineError::TooShort(vertices.len()));
         }
-        if let Some(index) = first_non_finite(&vertices) {
-            return Err(PolylineError::NotFinite {
-                index,
-                point: vertices[index],
-            });
-        }
+        check_vertices(&vertices)?;
         let mut lengths = Vec::with_capacity(vertices.len());
         lengths.push(0.0);
         for (index, w) in vertices.windows(2).enumerate() {
@@ -183,8 +173,17 @@ mod tests {
         );
         assert!(matches!(
             Polyline::new(vec![[0.0, 0.0], [f64::NAN, 1.0]]),
-            Err(PolylineError::NotFinite { index: 1, .. })
+            Err(PolylineError::Vertex(VertexError::NotFinite {
+                index: 1,
+                ..
+            }))
         ));
+        // Beyond MAX_COORDINATE the predicates lose their meaning: refused, the bound itself not.
+        assert!(matches!(
+            Polyline::new(vec![[0.0, 0.0], [10.0, 1e15]]),
+            Err(PolylineError::Vertex(VertexError::TooFar { index: 1, .. }))
+        ));
+        assert!(Polyline::new(vec![[-1e6, 0.0], [10.0, 1e6]]).is_ok());
         assert!(matches!(
             Polyline::new(vec![[0.0, 0.0], [1.0, 1.0], [1.0, 1.0]]),
             Err(PolylineError::Repeated { index: 1, .. })

@@ -67,20 +67,52 @@ pub const PALETTE: [RGBColor; 6] = [
     RGBColor(23, 190, 207),
 ];
 
-/// Draws with `$draw(area, args..)` into the file `$path`: PNG for a `.png` file, SVG otherwise.
+/// The kinds of file the figures are written as, by extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// `.svg`.
+    Svg,
+    /// `.png`.
+    Png,
+}
+
+impl Kind {
+    /// The kind `path`'s extension names (either case), if camp writes it.
+    pub fn of(path: &Path) -> Option<Kind> {
+        match path.extension().and_then(|e| e.to_str()) {
+            Some(e) if e.eq_ignore_ascii_case("svg") => Some(Kind::Svg),
+            Some(e) if e.eq_ignore_ascii_case("png") => Some(Kind::Png),
+            _ => None,
+        }
+    }
+}
+
+/// A clap parser of figure files: `.svg` or `.png`, so that `--plot x.jpg` is refused by
+/// name instead of written as SVG.
+pub fn figure_file(text: &str) -> Result<std::path::PathBuf, String> {
+    let path = std::path::PathBuf::from(text);
+    match Kind::of(&path) {
+        Some(_) => Ok(path),
+        None => Err(format!("figures are written as .svg or .png, got '{text}'")),
+    }
+}
+
+/// Draws with `$draw(area, args..)` into the file `$path`, PNG or SVG by its extension (any
+/// other is refused).
 macro_rules! render {
     ($path:expr, $size:expr, $draw:ident($($arg:expr),* $(,)?)) => {{
         register_font();
         let path: &Path = $path;
+        let kind = Kind::of(path).ok_or_else(|| {
+            $crate::BadInput(format!("{}: figures are written as .svg or .png", path.display()))
+        })?;
         // An unwritable path is the user's to fix: say so before plotters fails obscurely.
         std::fs::File::create(path).map_err(|e| {
             $crate::BadInput(format!("{}: cannot write: {e}", path.display()))
         })?;
-        match path.extension().and_then(|e| e.to_str()) {
-            Some(e) if e.eq_ignore_ascii_case("png") => {
-                $draw(BitMapBackend::new(path, $size).into_drawing_area(), $($arg),*)
-            }
-            _ => $draw(SVGBackend::new(path, $size).into_drawing_area(), $($arg),*),
+        match kind {
+            Kind::Png => $draw(BitMapBackend::new(path, $size).into_drawing_area(), $($arg),*),
+            Kind::Svg => $draw(SVGBackend::new(path, $size).into_drawing_area(), $($arg),*),
         }
         .with_context(|| format!("drawing {}", path.display()))
     }};

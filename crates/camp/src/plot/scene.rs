@@ -10,7 +10,7 @@ use camp_coord::world::World;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{FONT, PALETTE, axes, legend, register_font, titled};
+use super::{FONT, Kind, PALETTE, axes, legend, register_font, titled};
 
 /// How a line of sight is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -52,6 +52,9 @@ fn bounds(world: &World) -> (f64, f64, f64, f64) {
     )
 }
 
+/// The title's size on the snapshot figures, points.
+const TITLE: u32 = 22;
+
 /// Writes `shots` in a grid of `columns`, each panel near the world's aspect ratio (within
 /// limits, so that long corridors stay readable).
 pub fn snapshots(
@@ -61,17 +64,42 @@ pub fn snapshots(
     shots: &[Snapshot],
     columns: usize,
 ) -> Result<()> {
-    let columns = columns.clamp(1, shots.len().max(1));
-    let rows = shots.len().div_ceil(columns).max(1);
+    let (size, grid) = layout(title, world, shots.len(), columns);
+    render!(path, size, draw_snapshots(title, world, shots, grid))
+}
+
+/// The figure's size in pixels and its grid of panels `(rows, columns)`: panels 460 px wide,
+/// or wider when the title would not fit across them (one snapshot under a long title).
+fn layout(
+    title: &str,
+    world: &World,
+    shots: usize,
+    columns: usize,
+) -> ((u32, u32), (usize, usize)) {
+    register_font();
+    let columns = columns.clamp(1, shots.max(1));
+    let rows = shots.div_ceil(columns).max(1);
     let (x0, x1, y0, y1) = bounds(world);
-    let width = 460u32;
+    let title_width = (FONT, TITLE)
+        .into_font()
+        .box_size(title)
+        .map_or(0, |(w, _)| w + 40);
+    let width = 460u32.max(title_width.div_ceil(columns as u32));
     let height = ((f64::from(width) * (y1 - y0) / (x1 - x0)).clamp(140.0, 700.0)) as u32 + 30;
-    let size = (width * columns as u32, height * rows as u32 + 40);
-    render!(
-        path,
-        size,
-        draw_snapshots(title, world, shots, (rows, columns))
+    (
+        (width * columns as u32, height * rows as u32 + 40),
+        (rows, columns),
     )
+}
+
+/// The polyline `points` as one element per segment: plotters fills a wide polyline as one
+/// polygon, which loses a leg that doubles back on itself (a path into a room and out).
+fn segments(
+    points: impl Iterator<Item = (f64, f64)>,
+    style: ShapeStyle,
+) -> impl Iterator<Item = PathElement<(f64, f64)>> {
+    let points: Vec<(f64, f64)> = points.collect();
+    (1..points.len()).map(move |k| PathElement::new(vec![points[k - 1], points[k]], style))
 }
 
 fn draw_snapshots<DB: DrawingBackend>(
@@ -85,7 +113,7 @@ where
     DB::ErrorType: 'static,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
-    let root = titled(root, title, 22)?;
+    let root = titled(root, title, TITLE)?;
     let (x0, x1, y0, y1) = bounds(world);
     for (shot, area) in shots.iter().zip(root.split_evenly(grid)) {
         let mut chart = ChartBuilder::on(&area)
@@ -100,11 +128,9 @@ where
                 .map_err(err)?;
         }
         for p in world.paths() {
+            let vertices = p.vertices().iter().map(|v| (v[0], v[1]));
             chart
-                .draw_series(LineSeries::new(
-                    p.vertices().iter().map(|v| (v[0], v[1])),
-                    PATH.stroke_width(2),
-                ))
+                .draw_series(segments(vertices, PATH.stroke_width(2)))
                 .map_err(err)?;
         }
         for &([i, j], look) in &shot.links {
@@ -194,7 +220,7 @@ where
         .label("not connected (sampled)")
         .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 16, y + 5)], CELL.filled()));
     chart
-        .draw_series(LineSeries::new(
+        .draw_series(segments(
             f.waypoints.iter().map(|w| (w[0], w[1])),
             PALETTE[0].stroke_width(3),
         ))
@@ -273,4 +299,56 @@ where
     legend(&mut chart)?;
     root.present().map_err(err)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use camp_coord::geometry::Polyline;
+
+    /// The pixels of the path colour in a PNG of one robot on `path`.
+    fn path_pixels(path: Vec<Point>) -> usize {
+        let world =
+            World::new(vec![Polyline::new(path).expect("a path")], vec![]).expect("a world");
+        let shot = Snapshot {
+            caption: String::new(),
+            robots: vec![[-100.0, -100.0]],
+            links: Vec::new(),
+        };
+        let ((w, h), grid) = layout("", &world, 1, 1);
+        let mut buffer = vec![0u8; (w * h * 3) as usize];
+        let area = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
+        draw_snapshots(area, "", &world, &[shot], grid).expect("drawn");
+        buffer
+            .chunks(3)
+            .filter(|p| p == &[PATH.0, PATH.1, PATH.2])
+            .count()
+    }
+
+    #[test]
+    fn a_leg_that_doubles_back_is_drawn_in_png_too() {
+        let there = path_pixels(vec![[0.0, 0.0], [0.0, 5.0], [6.0, 5.0]]);
+        let and_back = path_pixels(vec![[0.0, 0.0], [0.0, 5.0], [6.0, 5.0], [0.0, 5.0]]);
+        assert!(there > 1000, "{there} pixels");
+        assert!(
+            and_back as f64 >= 0.95 * there as f64,
+            "{and_back} of {there} pixels"
+        );
+    }
+
+    #[test]
+    fn one_snapshot_is_as_wide_as_its_title() {
+        let world = World::new(
+            vec![Polyline::new(vec![[0.0, 0.0], [1.0, 0.0]]).expect("a path")],
+            vec![],
+        )
+        .expect("a world");
+        let title = "fig6_4.toml: the RRT's plan (red dashes: blocked lines of sight)";
+        let ((width, _), _) = layout(title, &world, 1, 1);
+        let (text, _) = (FONT, TITLE)
+            .into_font()
+            .box_size(title)
+            .expect("the embedded font");
+        assert!(width > text, "{width} px for a title of {text} px");
+    }
 }
