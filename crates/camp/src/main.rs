@@ -28,7 +28,7 @@ use clap::{CommandFactory, Parser, Subcommand};
 /// What camp's exit status means, for every command.
 const EXIT_CODES: &str = "Exit codes:
   0  success
-  1  any other failure (a bug in camp, a numerical failure, an unwritable pipe)
+  1  any other failure (a bug in camp, a numerical failure, an error writing to stdout)
   2  bad input or usage: a file, field, flag or value camp cannot use (the message names it)
   3  a proven negative answer: no connected plan exists (camp plan --method exact), or the
      plan given is not connected (camp verify, camp trajectory)

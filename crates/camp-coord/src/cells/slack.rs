@@ -1,6 +1,7 @@
-//! Whether cells meet: the linear program of the issue and DESIGN.md. The cells' inequalities
-//! (6.2) are strict, so their common interior is tested by maximising a slack `t` shared by
-//! every line-of-sight row over the box of configurations, and it is nonempty when `t > 0`.
+//! Whether cells meet: a linear program over both cells' rows (docs/coord.md). The cells'
+//! inequalities (6.2) are strict, so their common interior is tested by maximising a slack `t`
+//! shared by every line-of-sight row over the box of configurations, and it is nonempty when
+//! `t > 0`.
 //! The program is always feasible (`t` may be negative) and bounded (`t <= CAP`), so the
 //! solver never has to prove infeasibility, which is where interior-point methods are weakest.
 //! The answer is certified: the maximiser is clamped into the box and its slack recomputed
