@@ -524,15 +524,10 @@ polygon = [[3.0, 0.8], [4.0, 0.8], [3.5, 1.5]]
             text_of("robots"),
             text_of("polygon")
         );
-        assert!(toml::from_str::<Scenario>(&full).is_ok());
-        for field in REQUIRED.iter().flat_map(|(_, fields)| fields.iter()) {
-            let cut = full.replace(text_of(field), "");
-            let e = toml::from_str::<Scenario>(&cut).unwrap_err().to_string();
-            assert!(
-                e.contains(&format!("missing field `{field}`")),
-                "{field}: {e}"
-            );
-        }
+        assert_eq!(
+            schema::matches_serde::<Scenario>(REQUIRED, &full, text_of),
+            Ok(())
+        );
     }
 
     #[test]

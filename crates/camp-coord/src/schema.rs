@@ -125,6 +125,25 @@ pub fn check_json(text: &str, required: &Required) -> Result<(), MissingFields> 
     }
 }
 
+/// Whether `required` lists exactly the fields serde requires of `T`: `full`, a TOML document
+/// with every required field and no other, parses, and without any one of them serde says
+/// that one is missing. `text` gives each required field's text in `full`. For the tests of a
+/// file format, which keep its list and its serde type in step.
+pub fn matches_serde<T: serde::de::DeserializeOwned>(
+    required: &Required,
+    full: &str,
+    text: impl Fn(&str) -> &'static str,
+) -> Result<(), String> {
+    toml::from_str::<T>(full).map_err(|e| format!("the full document: {e}"))?;
+    for field in required.iter().flat_map(|(_, fields)| fields.iter()) {
+        match toml::from_str::<T>(&full.replace(text(field), "")) {
+            Err(e) if e.to_string().contains(&format!("missing field `{field}`")) => {}
+            other => return Err(format!("without {field}: {other:?}", other = other.err())),
+        }
+    }
+    Ok(())
+}
+
 fn check(root: &Node, required: &Required) -> Result<(), MissingFields> {
     let mut missing = Vec::new();
     for &(key, fields) in required {

@@ -675,8 +675,9 @@ mod tests {
             Err(PlanError::Endpoint { which: "last", .. })
         ));
         // A deadline already past stops the check before it is done.
-        let plan = [vec![0.0], vec![10.0]];
-        let v = Verifier::new(&world, Connectivity::General);
+        let pair = World::new(vec![line(0.0, 10.0), line(2.0, 10.0)], vec![]).unwrap();
+        let plan = [vec![0.0, 0.0], vec![10.0, 10.0]];
+        let v = Verifier::new(&pair, Connectivity::General);
         assert_eq!(v.plan_until(&plan, Some(Instant::now())).unwrap(), None);
         assert!(v.plan_until(&plan, None).unwrap().is_some());
     }

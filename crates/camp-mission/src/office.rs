@@ -441,14 +441,9 @@ mod tests {
             text_of("robots"),
             text_of("polygon")
         );
-        assert!(toml::from_str::<MissionFile>(&full).is_ok());
-        for field in REQUIRED.iter().flat_map(|(_, fields)| fields.iter()) {
-            let cut = full.replace(text_of(field), "");
-            let e = toml::from_str::<MissionFile>(&cut).expect_err("a field is missing");
-            assert!(
-                e.to_string().contains(&format!("missing field `{field}`")),
-                "{field}: {e}"
-            );
-        }
+        assert_eq!(
+            schema::matches_serde::<MissionFile>(REQUIRED, &full, text_of),
+            Ok(())
+        );
     }
 }

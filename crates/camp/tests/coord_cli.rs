@@ -15,6 +15,12 @@ fn path_str(p: &Path) -> &str {
     p.to_str().expect("a UTF-8 path")
 }
 
+/// The JSON file `name` a command wrote in `dir`.
+fn written_json(dir: &Path, name: &str) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join(name)).expect("the file is written");
+    serde_json::from_str(&text).expect("JSON")
+}
+
 #[test]
 fn a_plan_is_written_verified_and_timed() {
     let dir = tempfile::tempdir().expect("a temporary folder");
@@ -142,10 +148,7 @@ fn two_robots_that_cannot_pass_a_block_exhaust_the_budget_with_exit_code_4() {
         );
         assert_eq!(out.status.code(), Some(4), "{variant}: {}", stderr(&out));
         assert!(stderr(&out).contains("gave up after"), "{}", stderr(&out));
-        let plan: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(dir.path().join("p.json")).expect("the plan is written"),
-        )
-        .expect("JSON");
+        let plan = written_json(dir.path(), "p.json");
         assert_eq!(plan["status"], "gave_up");
     }
 }
@@ -348,10 +351,7 @@ fn the_exact_method_solves_fig_6_14_and_lists_its_topology_switches() {
         text.contains("solved in") && text.contains("gives up"),
         "{text}"
     );
-    let plan: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(dir.path().join("p.json")).expect("the plan is written"),
-    )
-    .expect("JSON");
+    let plan = written_json(dir.path(), "p.json");
     assert_eq!(plan["method"], "exact");
     let switches = plan["switches"].as_array().expect("switches");
     // Three obstacles, one per corridor: each is passed in a cell without its corridor's link,
@@ -422,16 +422,10 @@ fn instances_infeasible_by_construction_exit_3_with_the_reason() {
             "{}",
             stderr(&out)
         );
-        let plan: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(dir.path().join("p.json")).expect("the plan is written"),
-        )
-        .expect("JSON");
+        let plan = written_json(dir.path(), "p.json");
         assert_eq!(plan["status"], "infeasible");
         assert!(plan["reason"].as_str().expect("a reason").contains(reason));
-        let graph: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(dir.path().join("g.json")).expect("the graph is written"),
-        )
-        .expect("JSON");
+        let graph = written_json(dir.path(), "g.json");
         assert_eq!(graph["status"], "infeasible");
         assert!(graph["cells"].as_array().is_some_and(|c| !c.is_empty()));
     }
@@ -1044,10 +1038,7 @@ fn the_time_limit_counts_the_verification_of_the_plan() {
             stderr(&out)
         );
         assert!(elapsed < 6.0, "{method}: {elapsed} s for a limit of 1 s");
-        let plan: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(dir.path().join("p.json")).expect("the plan is written"),
-        )
-        .expect("JSON");
+        let plan = written_json(dir.path(), "p.json");
         assert_eq!(plan["status"], "gave_up");
     }
 }
