@@ -4,7 +4,7 @@
 //! channel-, time- and state-triggered ones of chapters 3-5) on the same plan and radio map.
 
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use anyhow::Result;
 use camp_coord::rrt::Settings;
@@ -19,7 +19,7 @@ use camp_radio::utility::Utility;
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
-use crate::coord::looks;
+use crate::coord::{DEFAULT_TIME_LIMIT_S, looks};
 use crate::plot::scene::{self, Snapshot};
 use crate::plot::{PALETTE, Panel, Series, Style, stacked};
 use crate::view::{Movie, Readout, Station};
@@ -263,9 +263,11 @@ pub fn run(args: &DemoArgs) -> Result<()> {
             args.out.display()
         ))
     })?;
+    // The same default time limit as camp plan's (the mission's own file may be hard).
     let coordinator = RrtCoordinator {
         settings: Settings {
             seed: args.plan_seed,
+            time_limit: Some(Duration::from_secs_f64(DEFAULT_TIME_LIMIT_S)),
             ..RrtCoordinator::default().settings
         },
     };
