@@ -45,7 +45,10 @@ fn range(
             Ok(v)
         } else {
             Err(format!(
-                "expected a number in {left}{lo}, {hi}{right}, got {v}"
+                "expected a number in {left}{}, {}{right}, got {}",
+                shown(lo),
+                shown(hi),
+                shown(v)
             ))
         }
     }
@@ -82,9 +85,22 @@ pub fn interval(
             Ok((a, b))
         } else {
             Err(format!(
-                "expected LOW,HIGH with {lo} <= LOW < HIGH <= {hi}, got {a},{b}"
+                "expected LOW,HIGH with {} <= LOW < HIGH <= {}, got {},{}",
+                shown(lo),
+                shown(hi),
+                shown(a),
+                shown(b)
             ))
         }
+    }
+}
+
+/// `v` as a person would write it: `1e308`, not three hundred digits.
+fn shown(v: f64) -> String {
+    if v != 0.0 && !(1e-4..1e7).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
     }
 }
 
@@ -112,6 +128,7 @@ mod tests {
             assert!(m(bad).is_err(), "{bad} accepted");
         }
         assert!(real(0.0, f64::INFINITY)("inf").is_ok());
+        assert!(m("1e308").unwrap_err().ends_with("got 1e308"));
         let d = above(0.0, 1e6);
         assert!(d("0").is_err() && d("1e-300").is_ok() && d("1e6").is_ok() && d("2e6").is_err());
         let eta = open(0.0, 1.0);

@@ -15,7 +15,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use crate::plot::{Heatmap, INK, PALETTE, Panel, Series, Style, heatmap, plane, stacked};
-use crate::{BadInput, csv_of, emit, flags, print_json, write_output};
+use crate::{BadInput, check_outputs, csv_of, emit, flags, print_json, write_output};
 
 /// Commands of chapter 5.
 #[derive(Debug, Subcommand)]
@@ -285,7 +285,28 @@ fn sample_states(n: usize, seed: u64) -> Vec<State> {
         .collect()
 }
 
+/// Each file flag as `(flag, path)`: the given `(flag, one path)` and `(flag, many)`.
+fn outputs<'a>(
+    one: &[(&'a str, &'a Option<PathBuf>)],
+    many: &[(&'a str, &'a [PathBuf])],
+) -> Vec<(&'a str, &'a Path)> {
+    let one = one
+        .iter()
+        .filter_map(|(flag, p)| Some((*flag, p.as_deref()?)));
+    let many = many
+        .iter()
+        .flat_map(|(flag, ps)| ps.iter().map(|p| (*flag, p.as_path())));
+    one.chain(many).collect()
+}
+
 fn solve(args: &SolveArgs) -> Result<()> {
+    check_outputs(
+        &[],
+        &outputs(
+            &[("--output", &args.output), ("--csv", &args.csv)],
+            &[("--plot", &args.plot)],
+        ),
+    )?;
     let dp = args.solver.relaxed_dp(args.model.problem()?)?;
     let started = Instant::now();
     let (tables, counts) = iterate(&dp, args.solver.iterations);
@@ -416,6 +437,15 @@ pub struct ControllerArgs {
 }
 
 impl ControllerArgs {
+    /// The controller file, if one is read, as an input no output may overwrite.
+    fn inputs(&self) -> Vec<(&str, &Path)> {
+        self.controller
+            .as_deref()
+            .map(|p| ("the controller", p))
+            .into_iter()
+            .collect()
+    }
+
     /// The controller, read by `rule` if given, else by the file's rule.
     fn load(&self, rule: Option<RuleArg>) -> Result<Controller> {
         let controller = match &self.controller {
@@ -573,6 +603,13 @@ struct SampleRow {
 }
 
 fn simulate(args: &SimulateArgs) -> Result<()> {
+    check_outputs(
+        &args.source.inputs(),
+        &outputs(
+            &[("--output", &args.output)],
+            &[("--plot", &args.plot), ("--path-plot", &args.path_plot)],
+        ),
+    )?;
     let x0 = args.run.x0()?;
     let path = match &args.sine {
         Some(s) if !(s.len() == 2 && s[0].abs() <= 1e3 && s[1] > 0.0 && s[1] <= 1e4) => {
@@ -789,6 +826,10 @@ struct LawOut {
 }
 
 fn law(args: &LawArgs) -> Result<()> {
+    check_outputs(
+        &args.source.inputs(),
+        &outputs(&[("--output", &args.output)], &[("--plot", &args.plot)]),
+    )?;
     let (d, z) = (args.delta, args.buffer);
     let controller = args.source.load(args.rule)?;
     let n = args.resolution;
@@ -901,6 +942,7 @@ struct SpreadSummary {
 }
 
 fn spread(args: &SpreadArgs) -> Result<()> {
+    check_outputs(&[], &outputs(&[("--output", &args.output)], &[]))?;
     if args.from > args.to {
         return Err(BadInput(format!(
             "--from must not exceed --to, got {} and {}",

@@ -112,6 +112,28 @@ fn solve_writes_a_controller_that_simulate_and_law_read() {
                     "simulate",
                     "--controller",
                     "c.json",
+                    "-o",
+                    "c.json",
+                ],
+                "refusing to overwrite",
+            ),
+            (
+                &[
+                    "hybrid",
+                    "law",
+                    "--controller",
+                    "c.json",
+                    "--plot",
+                    "./c.json",
+                ],
+                "refusing to overwrite",
+            ),
+            (
+                &[
+                    "hybrid",
+                    "simulate",
+                    "--controller",
+                    "c.json",
                     "--stand-noise-std=-1",
                 ],
                 "--stand-noise-std <STAND_NOISE_STD>'",
