@@ -9,8 +9,9 @@ use crate::special::{gamma_p, gamma_q, inverse_gamma_regularized};
 /// The SNR under Nakagami-m fading (thesis (2.5)-(2.7)): a Gamma distribution with shape `m`
 /// and mean `omega`. Rayleigh fading, the exponential distribution (2.4), is `m = 1`.
 ///
-/// Physical Nakagami fading has `m >= 1/2`; any `m > 0` is accepted so that fits to measured
-/// data (Table 3.3) are never refused.
+/// `m` must lie in [`Nakagami::MIN_M`, `Nakagami::MAX_M`], the range the model is defined and
+/// tested on; a moment fit to measured data outside it is clamped ([`Nakagami::fit`]), and
+/// [`crate::trace`] reports the raw estimate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Nakagami {
     m: f64,
@@ -19,9 +20,25 @@ pub struct Nakagami {
 }
 
 impl Nakagami {
-    /// Nakagami-m fading with mean SNR `omega` (linear).
+    /// The smallest `m`: Nakagami's distribution is derived for `m >= 1/2` (one-sided Gaussian
+    /// fading); below it thresholds become `-inf` and the correlated kernel's Bessel order
+    /// leaves its domain.
+    pub const MIN_M: f64 = 0.5;
+
+    /// The largest `m` the quadratures and quantiles are tested at: at `m = 100` the SNR's
+    /// standard deviation is a tenth of its mean, so fading has all but gone, while far larger
+    /// `m` slow the incomplete gamma function to a crawl (`m = 1e15` took minutes).
+    pub const MAX_M: f64 = 100.0;
+
+    /// Nakagami-m fading with mean SNR `omega` (linear) and `m` in [`Self::MIN_M`,
+    /// [`Self::MAX_M`]].
     pub fn new(m: f64, omega: f64) -> Result<Self, RadioError> {
-        RadioError::check(m > 0.0 && m.is_finite(), "m", m, "a finite number > 0")?;
+        RadioError::check(
+            (Self::MIN_M..=Self::MAX_M).contains(&m),
+            "m",
+            m,
+            "a Nakagami m in [0.5, 100]",
+        )?;
         RadioError::check(
             omega > 0.0 && omega.is_finite(),
             "omega",
@@ -41,7 +58,8 @@ impl Nakagami {
         Nakagami::new(1.0, omega)
     }
 
-    /// The moment estimate of (2.6): `omega` the sample mean and `m = omega^2 / variance`.
+    /// The moment estimate of (2.6): `omega` the sample mean and `m = omega^2 / variance`,
+    /// clamped to [`Self::MIN_M`, `Self::MAX_M`] (the nearest fading the model has).
     pub fn fit(samples: &[f64]) -> Result<Self, RadioError> {
         if let Some(&bad) = samples.iter().find(|x| !(x.is_finite() && **x >= 0.0)) {
             return Err(RadioError::InvalidParameter {
@@ -57,7 +75,10 @@ impl Nakagami {
                 found: samples.len(),
             });
         }
-        Nakagami::new(m, samples.iter().sum::<f64>() / samples.len() as f64)
+        Nakagami::new(
+            m.clamp(Self::MIN_M, Self::MAX_M),
+            samples.iter().sum::<f64>() / samples.len() as f64,
+        )
     }
 
     /// The Nakagami parameter `m`.
@@ -167,7 +188,7 @@ mod tests {
 
     #[test]
     fn quantile_inverts_the_cdf() {
-        for m in [0.5, 1.0, 1.53, 3.0, 90.0] {
+        for m in [Nakagami::MIN_M, 1.0, 1.53, 3.0, 90.0, Nakagami::MAX_M] {
             let d = Nakagami::new(m, 2.0).unwrap();
             for z in [1e-4, 0.1, 1.0, 2.0, 5.0, 9.0] {
                 let p = d.cdf(z);
@@ -191,7 +212,7 @@ mod tests {
 
     #[test]
     fn density_integrates_to_one_with_the_stated_moments() {
-        for m in [0.6, 1.0, 1.5, 4.0] {
+        for m in [Nakagami::MIN_M, 0.6, 1.0, 1.5, 4.0, 30.0, Nakagami::MAX_M] {
             let d = Nakagami::new(m, 1.7).unwrap();
             let mass = expectation(&d, |_| 1.0).value;
             let mean = expectation(&d, |g| g).value;
@@ -214,9 +235,25 @@ mod tests {
     }
 
     #[test]
+    fn fits_outside_the_model_clamp_to_its_range() {
+        // Two-point samples with a large spread (m ~ 0.2) and a tiny one (m ~ 1e6).
+        let wild: Vec<f64> = (0..100)
+            .map(|i| if i % 10 == 0 { 20.0 } else { 0.01 })
+            .collect();
+        assert!(crate::stats::moment_m(&wild) < Nakagami::MIN_M);
+        assert_eq!(Nakagami::fit(&wild).unwrap().m(), Nakagami::MIN_M);
+        let calm: Vec<f64> = (0..100).map(|i| 1.0 + 1e-3 * f64::from(i % 2)).collect();
+        assert_eq!(Nakagami::fit(&calm).unwrap().m(), Nakagami::MAX_M);
+    }
+
+    #[test]
     fn invalid_parameters_are_named() {
         let err = Nakagami::new(-1.0, 1.0).unwrap_err();
         assert!(err.to_string().contains("m = -1"), "{err}");
+        // Below 1/2 (thresholds of -inf) and beyond the tested range (minutes per quadrature).
+        for m in [0.3, 1e-300, 1e-308, 100.5, 1e15, f64::INFINITY, f64::NAN] {
+            assert!(Nakagami::new(m, 1.0).is_err(), "m = {m}");
+        }
         assert!(Nakagami::new(1.0, f64::NAN).is_err());
         assert!(Nakagami::fit(&[1.0]).is_err());
         assert!(Nakagami::fit(&[1.0, 1.0, 1.0]).is_err());

@@ -63,17 +63,18 @@ pub fn q_inverse(p: f64) -> f64 {
 }
 
 /// The exponentially scaled modified Bessel function of the first kind, `e^-x I_nu(x)`, for
-/// `x >= 0` and real `nu > -1`.
+/// `x >= 0` and real `nu > -1`; `NaN` outside that domain (it never panics).
 ///
-/// For non-integer orders below `x = 2` it sums the power series; below `x = 700` it scales
-/// puruspe's `I_0`, `I_1` or `I_nu` (with `I_-nu = I_nu + (2/pi) sin(nu pi) K_nu`
-/// for negative orders); above, where `I_nu` overflows, it sums Hankel's asymptotic series until
-/// its terms stop shrinking, which there is accurate to machine precision for `|nu| < 20`.
+/// Below `x = 2` it sums the power series for every order but 0 and 1 (puruspe's general
+/// routine loses digits there for non-integer orders, and its continued fraction does not
+/// converge at all for tiny `x`); below `x = 700` it scales puruspe's `I_0`, `I_1` or `I_nu`
+/// (with `I_-nu = I_nu + (2/pi) sin(nu pi) K_nu` for negative orders); above, where `I_nu`
+/// overflows, it sums Hankel's asymptotic series until its terms stop shrinking, which there
+/// is accurate to machine precision for `|nu| < 20`.
 pub fn bessel_i_scaled(nu: f64, x: f64) -> f64 {
-    debug_assert!(
-        x >= 0.0 && nu > -1.0,
-        "bessel_i_scaled({nu}, {x}) out of domain"
-    );
+    if !(x >= 0.0 && nu > -1.0 && x.is_finite() && nu.is_finite()) {
+        return f64::NAN;
+    }
     if x == 0.0 {
         return if nu == 0.0 {
             1.0
@@ -83,9 +84,9 @@ pub fn bessel_i_scaled(nu: f64, x: f64) -> f64 {
             f64::INFINITY
         };
     }
-    if x < 2.0 && nu.fract() != 0.0 {
-        // Non-integer orders near zero: the power series, where puruspe's general routine
-        // loses digits (I_nu(x) = sum_k (x/2)^(2k+nu) / (k! Gamma(k+nu+1)), all terms positive).
+    let integer_fast = nu == 0.0 || nu == 1.0;
+    if x < 2.0 && !integer_fast {
+        // I_nu(x) = sum_k (x/2)^(2k+nu) / (k! Gamma(k+nu+1)), all terms positive.
         let half = 0.5 * x;
         let mut term = (nu * half.ln() - ln_gamma(nu + 1.0)).exp();
         let mut sum = term;
@@ -98,7 +99,7 @@ pub fn bessel_i_scaled(nu: f64, x: f64) -> f64 {
         }
         return sum * (-x).exp();
     }
-    if x < 700.0 && (nu == 0.0 || nu == 1.0) {
+    if x < 700.0 && integer_fast {
         // Orders 0 and 1 (m = 1 and 2): puruspe's rational approximations, several times
         // faster than the general-order continued fractions and as accurate (higher integer
         // orders go through a recurrence that loses digits).
@@ -249,6 +250,27 @@ mod tests {
                 "x = {x}"
             );
         }
+    }
+
+    #[test]
+    fn scaled_bessel_is_total() {
+        // Orders at the edge of the domain and tiny arguments, where puruspe's continued
+        // fraction never converges (m = 1e-308 made nu = -1 and panicked).
+        for (nu, x) in [
+            (-1.0, 1e-300),
+            (-1.0 + 1e-15, 1e-300),
+            (2.0, 1e-300),
+            (19.0, 1e-30),
+        ] {
+            let v = bessel_i_scaled(nu, x);
+            assert!(v.is_nan() || (v >= 0.0), "nu = {nu}, x = {x}: {v}");
+        }
+        assert!(bessel_i_scaled(-1.0, 1.0).is_nan());
+        assert!(bessel_i_scaled(0.5, -1.0).is_nan());
+        assert!(bessel_i_scaled(f64::NAN, 1.0).is_nan());
+        // The series agrees with the integer-order routine at x = 2 (I_2 by recurrence).
+        let i2 = puruspe::In(0, 1.9) - 2.0 / 1.9 * puruspe::In(1, 1.9);
+        assert!((bessel_i_scaled(2.0, 1.9) * 1.9f64.exp() / i2 - 1.0).abs() < 1e-12);
     }
 
     #[test]

@@ -18,9 +18,8 @@ use thiserror::Error;
 
 use crate::error::RadioError;
 use crate::field::Field;
-use crate::nakagami::Nakagami;
-use crate::units;
-use crate::{SnrDistribution, stats};
+use crate::special::gamma_p;
+use crate::{stats, units};
 
 /// The fewest driving samples with an RSS that a fit accepts.
 pub const MIN_DRIVING_SAMPLES: usize = 10;
@@ -234,8 +233,14 @@ impl RssTrace {
         if ratios.len() < MIN_DRIVING_SAMPLES {
             return Err(too_few());
         }
-        let fitted = Nakagami::fit(&ratios).map_err(|_| too_few())?;
-        let ks_distance = stats::ks_distance(&ratios, |g| fitted.cdf(g));
+        // The raw moment estimate (2.6), even outside the model's range of m: it is a
+        // measurement, and the KS distance says how well a Gamma law of that shape fits.
+        let m = stats::moment_m(&ratios);
+        let omega = ratios.iter().sum::<f64>() / ratios.len() as f64;
+        if !(m.is_finite() && m > 0.0) {
+            return Err(too_few());
+        }
+        let ks_distance = stats::ks_distance(&ratios, |g| gamma_p(m, m * g / omega));
         let stops = self.stops();
         let pooled: Vec<f64> = stops
             .iter()
@@ -244,8 +249,8 @@ impl RssTrace {
         Ok(TraceFit {
             samples: ratios.len(),
             lost_packets: self.samples.iter().filter(|s| s.rss_dbm.is_none()).count(),
-            m: fitted.m(),
-            omega_db: units::to_db(fitted.omega()),
+            m,
+            omega_db: units::to_db(omega),
             ks_distance,
             ks_critical_1_percent: stats::ks_critical_distance(ratios.len(), 0.01),
             ks_p_value: stats::ks_p_value(ks_distance, ratios.len()),

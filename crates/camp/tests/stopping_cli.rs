@@ -129,6 +129,18 @@ fn bad_windows_and_channels_exit_2() {
 }
 
 #[test]
+fn an_m_outside_nakagamis_range_is_refused_not_panicked_on() {
+    // m = 1e-308 made the Bessel order -1 and puruspe panicked; m = 1e17 ran for minutes.
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&[&str], &str); 3] = [
+        (&["stopping", "pdf", "--m", "1e-308"], "[0.5, 100]"),
+        (&["stopping", "thresholds", "--m", "0.3"], "[0.5, 100]"),
+        (&["stopping", "thresholds", "--m", "1e17"], "[0.5, 100]"),
+    ];
+    assert_bad_input(dir.path(), &cases);
+}
+
+#[test]
 fn pdf_tabulates_densities_that_integrate_to_one() {
     let dir = tempfile::tempdir().unwrap();
     let out = camp(
