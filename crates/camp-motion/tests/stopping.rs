@@ -167,6 +167,21 @@ fn simulations_refuse_what_they_cannot_average() {
     assert!(tight.thresholds(Case::PartialDense, &capacity).is_err());
 }
 
+/// A dense horizon of 10 000 (41.6 m at lambda/12) took minutes to analyse; 8 lambda (240) is
+/// the most the dense cases take, while the sparse ones go on to `MAX_HORIZON`.
+#[test]
+fn dense_horizons_beyond_their_limit_are_refused() {
+    use camp_motion::stopping::MAX_DENSE_HORIZON;
+    let fading = Nakagami::rayleigh(1.0).unwrap();
+    let at_limit = scenario(fading, 8.0);
+    for case in [Case::PartialDense, Case::FullDense] {
+        assert_eq!(at_limit.window(case).unwrap().n_max(), MAX_DENSE_HORIZON);
+        let err = scenario(fading, 8.1).window(case).unwrap_err();
+        assert!(err.to_string().contains("at most 240"), "{err}");
+    }
+    assert!(scenario(fading, 100.0).window(Case::PartialSparse).is_ok());
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 

@@ -132,6 +132,9 @@ fn bad_budgets_are_refused() {
     assert!(StopBudget::new(5.0, 0.0).is_err());
     assert!(StopBudget::new(0.0, 75.0).is_err());
     assert!(StopBudget::new(5.0, f64::NAN).is_err());
+    // alpha = sigma^2 / tau_d^2 + 1 must be finite and above 1 (it made NaN thresholds).
+    assert!(StopBudget::new(1e-308, 75.0).is_err());
+    assert!(StopBudget::new(5.0, 1e-308).is_err());
 }
 
 fn closed_loop(a: f64) -> camp_motion::timed::ClosedLoop {
@@ -275,4 +278,52 @@ fn the_loop_follows_shadowing_and_survives_packet_loss() {
             .run(&field, &throughput, 10.0, 0.0, false, &mut rng)
             .is_err()
     );
+}
+
+/// A drive of 5e6 m per cycle (v_d = 1e6 m/s) sampled 80 million times ran for minutes; a
+/// start of 1e308 m left the loop at once with no cycle, and 1e16 m would never have moved.
+#[test]
+fn runs_that_would_not_end_or_take_forever_are_refused() {
+    use camp_motion::timed::{MAX_RUN_SAMPLES, TrackingLoop};
+    use camp_radio::field::IidField;
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    let field = IidField::draw(Nakagami::rayleigh(1.0).unwrap(), 0.0625, &mut rng).unwrap();
+    let throughput = Throughput::default();
+    let mut fast = closed_loop(0.9);
+    fast.tracking = TrackingLoop::new(5.0, 0.1, 1e6, 4.0, 0.9).unwrap();
+    let err = fast
+        .run(&field, &throughput, 5000.0, 0.0, false, &mut rng)
+        .unwrap_err();
+    assert!(err.to_string().contains("field samples"), "{err}");
+    let ok = closed_loop(0.9);
+    for (distance, start) in [
+        (300.0, 1e308),
+        (300.0, 1e16),
+        (1e-308, -30.0),
+        (f64::NAN, 0.0),
+    ] {
+        assert!(
+            ok.run(&field, &throughput, distance, start, false, &mut rng)
+                .is_err(),
+            "distance {distance}, start {start}"
+        );
+    }
+    // Each decision averages the estimator's window: a million samples ran for minutes.
+    let mut wide = closed_loop(0.9);
+    wide.estimator_window = camp_motion::timed::MAX_ESTIMATOR_WINDOW + 1;
+    assert!(
+        wide.run(&field, &throughput, 300.0, 0.0, false, &mut rng)
+            .is_err()
+    );
+    // The limit admits Table 4.1's runs with room to spare.
+    assert!(ok.samples(5000.0) < MAX_RUN_SAMPLES / 10.0);
+    assert!(
+        ok.run(&field, &throughput, 5000.0, 0.0, false, &mut rng)
+            .is_ok()
+    );
+    let run = ok
+        .run(&field, &throughput, 300.0, -1e6, true, &mut rng)
+        .unwrap();
+    assert!(!run.trace.is_empty());
 }

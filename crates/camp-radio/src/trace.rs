@@ -3,7 +3,8 @@
 //!
 //! A trace is a CSV file with the header `position_m,rss_dbm` and optionally `time_s` and
 //! `moving` (1 while driving, 0 while standing still); a lost packet is a row with an empty
-//! `rss_dbm`. The fit isolates multipath fading from path loss and shadowing by subtracting a
+//! `rss_dbm`. Other files name their columns in a [`Layout`] (by header or position), and a
+//! time-stamped log without positions gives them as a constant speed times its time. The fit isolates multipath fading from path loss and shadowing by subtracting a
 //! moving average of the RSS in dB over a window of positions (1 m by default), estimates the
 //! Nakagami `m` of the remaining deviations (2.6), measures the Kolmogorov-Smirnov distance to
 //! the fitted CDF, and estimates `m` for each standing-still segment and for all of them pooled
@@ -18,11 +19,31 @@ use thiserror::Error;
 
 use crate::error::RadioError;
 use crate::field::Field;
+use crate::nakagami::Nakagami;
 use crate::special::gamma_p;
 use crate::{stats, units};
 
 /// The fewest driving samples with an RSS that a fit accepts.
 pub const MIN_DRIVING_SAMPLES: usize = 10;
+
+/// The fewest driving samples the moving-average window must hold on average: with fewer, the
+/// window's mean is mostly the sample itself, the deviations shrink towards zero and `m` is
+/// meaningless (and can grow so large that the KS distance takes minutes).
+pub const MIN_WINDOW_SAMPLES: f64 = 10.0;
+
+/// Below this many samples per window the fit is made but warned about: subtracting the mean
+/// of `k` samples removes a share of about `1/k` of the fading with the trend.
+pub const FEW_WINDOW_SAMPLES: f64 = 50.0;
+
+/// The largest `m` a fit reports: beyond it the deviations have essentially no spread (the
+/// trace shows no fading), and the incomplete gamma function of the KS distance slows to a
+/// crawl.
+pub const MAX_FIT_M: f64 = 1e6;
+
+/// The largest mean spacing, in wavelengths, that the fit takes without a warning: samples
+/// farther apart than a quarter wavelength (neighbours' power correlation 0.22) no longer
+/// resolve the fading between them.
+pub const MAX_SPACING_WAVELENGTHS: f64 = 0.25;
 
 /// One row of a trace.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -59,16 +80,16 @@ pub enum TraceError {
         error: std::io::Error,
     },
     /// The header lacks a required column.
-    #[error(
-        "{source_name}: the header has no `{column}` column (it has: {found}); a trace needs `position_m,rss_dbm`"
-    )]
+    #[error("{source_name}: the header has no {column} (it has: {found}); {needs}")]
     MissingColumn {
         /// The file.
         source_name: String,
         /// The missing column.
-        column: &'static str,
+        column: Column,
         /// The columns the header has.
         found: String,
+        /// What a trace needs.
+        needs: &'static str,
     },
     /// A cell does not hold what its column needs.
     #[error("{source_name}:{line}: column `{column}`: {problem}, got {value:?}")]
@@ -77,8 +98,8 @@ pub enum TraceError {
         source_name: String,
         /// The line of the file (the header is line 1).
         line: u64,
-        /// The column.
-        column: &'static str,
+        /// The column's header.
+        column: String,
         /// The cell's text.
         value: String,
         /// What the cell should hold.
@@ -94,15 +115,31 @@ pub enum TraceError {
         /// The underlying error.
         error: csv::Error,
     },
-    /// A fit option is out of range.
+    /// A fit or layout option is out of range.
+    #[error("{source_name}: {name} = {value} is invalid: {expected}")]
+    BadOption {
+        /// The file.
+        source_name: String,
+        /// The option (`window_m`, `wavelength_m`, `speed_m_s`).
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What a valid value looks like.
+        expected: &'static str,
+    },
+    /// The moving-average window holds too few samples for the fit to mean anything.
     #[error(
-        "{source_name}: cannot fit with a moving-average window of {window_m} m; it must be positive"
+        "{source_name}: a moving-average window of {window_m} m holds {per_window:.1} driving samples on average; the fit needs at least {needed} (a wider window)"
     )]
-    BadWindow {
+    WindowTooNarrow {
         /// The file.
         source_name: String,
         /// The window given.
         window_m: f64,
+        /// The mean number of driving samples within half a window of each.
+        per_window: f64,
+        /// The fewest accepted ([`MIN_WINDOW_SAMPLES`]).
+        needed: f64,
     },
     /// Not enough samples to fit.
     #[error(
@@ -116,21 +153,191 @@ pub enum TraceError {
         /// How many the trace has.
         found: usize,
     },
+    /// The deviations from the moving average have essentially no spread.
+    #[error(
+        "{source_name}: the driving RSS barely varies about its moving average (m = {m:.3e}, more than {MAX_FIT_M:e}): the trace shows no fading to fit"
+    )]
+    NoFading {
+        /// The file.
+        source_name: String,
+        /// The moment estimate of `m`.
+        m: f64,
+    },
+}
+
+/// A column of a trace file: by its header, or by its position (1 for the first).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Column {
+    /// The column with this header.
+    Name(String),
+    /// The column at this position, counting from 1.
+    Index(usize),
+}
+
+impl std::str::FromStr for Column {
+    type Err = String;
+    /// A whole number is a position (from 1), anything else a header.
+    fn from_str(text: &str) -> Result<Self, String> {
+        let text = text.trim();
+        match text.parse::<usize>() {
+            Ok(0) => Err("columns count from 1".into()),
+            Ok(i) => Ok(Column::Index(i)),
+            Err(_) if text.is_empty() => Err("expected a column's header or position".into()),
+            Err(_) => Ok(Column::Name(text.to_string())),
+        }
+    }
+}
+
+impl std::fmt::Display for Column {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Column::Name(name) => write!(f, "`{name}` column"),
+            Column::Index(i) => write!(f, "column {i}"),
+        }
+    }
+}
+
+impl Column {
+    fn named(name: &str) -> Self {
+        Column::Name(name.to_string())
+    }
+
+    /// Its index in `header`, if it has one.
+    fn find(&self, header: &csv::StringRecord) -> Option<usize> {
+        match self {
+            Column::Name(name) => header.iter().position(|h| h == name),
+            Column::Index(i) => (*i <= header.len()).then(|| i - 1),
+        }
+    }
+}
+
+/// Where the positions of a trace come from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Positions {
+    /// A column of positions, m.
+    Column(Column),
+    /// The time column (s) times a constant driving speed (m/s): for time-stamped logs.
+    FromTime {
+        /// The speed, m/s.
+        speed_m_s: f64,
+    },
+}
+
+/// Which columns of a CSV file hold what: by default `position_m`, `rss_dbm` and, if present,
+/// `time_s` and `moving`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Layout {
+    /// The positions.
+    pub position: Positions,
+    /// The RSS, dBm.
+    pub rss: Column,
+    /// The time, s; `None` takes `time_s` if the header has it.
+    pub time: Option<Column>,
+    /// Whether the robot drove (1) or stood (0); `None` takes `moving` if the header has it.
+    pub moving: Option<Column>,
+}
+
+impl Default for Layout {
+    fn default() -> Self {
+        Layout {
+            position: Positions::Column(Column::named("position_m")),
+            rss: Column::named("rss_dbm"),
+            time: None,
+            moving: None,
+        }
+    }
+}
+
+/// The columns a layout found in a header (indices).
+struct Found {
+    position: FoundPosition,
+    rss: usize,
+    time: Option<usize>,
+    moving: Option<usize>,
+}
+
+/// Where a row's position is: in a column, or its time times a speed.
+enum FoundPosition {
+    Column(usize),
+    Time { column: usize, speed_m_s: f64 },
+}
+
+impl Layout {
+    /// What a trace needs, for errors.
+    const NEEDS: &'static str =
+        "a trace needs `position_m,rss_dbm` (or the columns named, or a time column and a speed)";
+
+    /// The columns of `header`, or which one is missing.
+    fn find(&self, header: &csv::StringRecord, source: &str) -> Result<Found, TraceError> {
+        let missing = |column: &Column| TraceError::MissingColumn {
+            source_name: source.to_string(),
+            column: column.clone(),
+            found: header.iter().collect::<Vec<_>>().join(","),
+            needs: Self::NEEDS,
+        };
+        let required = |column: &Column| column.find(header).ok_or_else(|| missing(column));
+        let optional = |column: &Option<Column>, default: &str| match column {
+            Some(c) => required(c).map(Some),
+            None => Ok(Column::named(default).find(header)),
+        };
+        let time = optional(&self.time, "time_s")?;
+        let position = match &self.position {
+            Positions::Column(c) => FoundPosition::Column(required(c)?),
+            Positions::FromTime { speed_m_s } => {
+                if !(speed_m_s.is_finite() && *speed_m_s > 0.0) {
+                    return Err(TraceError::BadOption {
+                        source_name: source.to_string(),
+                        name: "speed_m_s",
+                        value: *speed_m_s,
+                        expected: "a finite speed > 0 m/s",
+                    });
+                }
+                let column = time.ok_or_else(|| {
+                    missing(self.time.as_ref().unwrap_or(&Column::named("time_s")))
+                })?;
+                FoundPosition::Time {
+                    column,
+                    speed_m_s: *speed_m_s,
+                }
+            }
+        };
+        Ok(Found {
+            position,
+            rss: required(&self.rss)?,
+            time,
+            moving: optional(&self.moving, "moving")?,
+        })
+    }
 }
 
 impl RssTrace {
-    /// Reads a trace from a CSV file.
+    /// Reads a trace from a CSV file with the default [`Layout`].
     pub fn read_csv(path: &Path) -> Result<Self, TraceError> {
+        RssTrace::read_csv_with(path, &Layout::default())
+    }
+
+    /// Reads a trace from a CSV file whose columns `layout` names.
+    pub fn read_csv_with(path: &Path, layout: &Layout) -> Result<Self, TraceError> {
         let name = path.display().to_string();
         let file = std::fs::File::open(path).map_err(|error| TraceError::Io {
             source_name: name.clone(),
             error,
         })?;
-        RssTrace::from_reader(file, &name)
+        RssTrace::from_reader_with(file, &name, layout)
     }
 
-    /// Reads a trace from CSV text; `source_name` names it in errors.
+    /// Reads a trace from CSV text with the default [`Layout`]; `source_name` names it in
+    /// errors.
     pub fn from_reader(reader: impl Read, source_name: &str) -> Result<Self, TraceError> {
+        RssTrace::from_reader_with(reader, source_name, &Layout::default())
+    }
+
+    /// Reads a trace from CSV text whose columns `layout` names.
+    pub fn from_reader_with(
+        reader: impl Read,
+        source_name: &str,
+        layout: &Layout,
+    ) -> Result<Self, TraceError> {
         let source = source_name.to_string();
         let mut csv = csv::ReaderBuilder::new()
             .trim(csv::Trim::All)
@@ -139,53 +346,54 @@ impl RssTrace {
             .headers()
             .map_err(|error| csv_error(&source, error))?
             .clone();
-        let find = |name: &str| header.iter().position(|h| h == name);
-        let missing = |column| TraceError::MissingColumn {
-            source_name: source.clone(),
-            column,
-            found: header.iter().collect::<Vec<_>>().join(","),
-        };
-        let position = find("position_m").ok_or_else(|| missing("position_m"))?;
-        let rss = find("rss_dbm").ok_or_else(|| missing("rss_dbm"))?;
-        let (time, moving) = (find("time_s"), find("moving"));
+        let found = layout.find(&header, &source)?;
+        let title = |index: usize| header.get(index).unwrap_or("").to_string();
         let mut samples = Vec::new();
         for record in csv.records() {
             let record = record.map_err(|error| csv_error(&source, error))?;
             let line = record.position().map_or(0, |p| p.line());
             let cell = |index: usize| record.get(index).unwrap_or("");
-            let bad = |column, problem, value: &str| TraceError::BadCell {
+            let bad = |index: usize, problem, value: &str| TraceError::BadCell {
                 source_name: source.clone(),
                 line,
-                column,
+                column: title(index),
                 value: value.to_string(),
                 problem,
             };
-            let number = |index: usize, column| -> Result<Option<f64>, TraceError> {
+            let number = |index: usize| -> Result<Option<f64>, TraceError> {
                 let text = cell(index);
                 if text.is_empty() {
                     return Ok(None);
                 }
                 match text.parse::<f64>() {
                     Ok(v) if v.is_finite() => Ok(Some(v)),
-                    _ => Err(bad(column, "expected a finite number", text)),
+                    _ => Err(bad(index, "expected a finite number", text)),
                 }
             };
-            let position_m = number(position, "position_m")?
-                .ok_or_else(|| bad("position_m", "expected a position in metres", ""))?;
-            let time_s = time.map(|t| number(t, "time_s")).transpose()?.flatten();
-            let moving = match moving.map(cell) {
-                None => true,
-                Some("1" | "true") => true,
-                Some("0" | "false") => false,
-                Some(other) => {
-                    return Err(bad("moving", "expected 1 (driving) or 0 (standing)", other));
+            let time_s = found.time.map(number).transpose()?.flatten();
+            let position_m = match found.position {
+                FoundPosition::Column(p) => {
+                    number(p)?.ok_or_else(|| bad(p, "expected a position in metres", ""))?
                 }
+                FoundPosition::Time { column, speed_m_s } => {
+                    speed_m_s
+                        * number(column)?
+                            .ok_or_else(|| bad(column, "expected a time in seconds", ""))?
+                }
+            };
+            let moving = match found.moving {
+                None => true,
+                Some(index) => match cell(index) {
+                    "1" | "true" => true,
+                    "0" | "false" => false,
+                    other => return Err(bad(index, "expected 1 (driving) or 0 (standing)", other)),
+                },
             };
             samples.push(RssSample {
                 position_m,
                 time_s,
                 moving,
-                rss_dbm: number(rss, "rss_dbm")?,
+                rss_dbm: number(found.rss)?,
             });
         }
         Ok(RssTrace { source, samples })
@@ -210,37 +418,42 @@ impl RssTrace {
 
     /// Fits the trace as in Table 3.3 (see the module documentation).
     pub fn fit(&self, options: &FitOptions) -> Result<TraceFit, TraceError> {
-        if options.window_m.is_nan() || options.window_m <= 0.0 {
-            return Err(TraceError::BadWindow {
-                source_name: self.source.clone(),
-                window_m: options.window_m,
-            });
-        }
-        let mut driving: Vec<(f64, f64)> = self
-            .samples
-            .iter()
-            .filter(|s| s.moving)
-            .filter_map(|s| s.rss_dbm.map(|r| (s.position_m, r)))
-            .collect();
-        driving.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let deviations = deviations_from_moving_average(&driving, options.window_m);
-        let ratios: Vec<f64> = deviations.iter().map(|&d| units::from_db(d)).collect();
-        let too_few = || TraceError::TooFewSamples {
+        options.check(&self.source)?;
+        let driving = self.driving();
+        let too_few = |found| TraceError::TooFewSamples {
             source_name: self.source.clone(),
             needed: MIN_DRIVING_SAMPLES,
-            found: ratios.len(),
+            found,
         };
-        if ratios.len() < MIN_DRIVING_SAMPLES {
-            return Err(too_few());
+        if driving.len() < MIN_DRIVING_SAMPLES {
+            return Err(too_few(driving.len()));
         }
+        let (deviations, per_window) = deviations_from_moving_average(&driving, options.window_m);
+        if per_window < MIN_WINDOW_SAMPLES {
+            return Err(TraceError::WindowTooNarrow {
+                source_name: self.source.clone(),
+                window_m: options.window_m,
+                per_window,
+                needed: MIN_WINDOW_SAMPLES,
+            });
+        }
+        let ratios: Vec<f64> = deviations.iter().map(|&d| units::from_db(d)).collect();
         // The raw moment estimate (2.6), even outside the model's range of m: it is a
         // measurement, and the KS distance says how well a Gamma law of that shape fits.
         let m = stats::moment_m(&ratios);
         let omega = ratios.iter().sum::<f64>() / ratios.len() as f64;
         if !(m.is_finite() && m > 0.0) {
-            return Err(too_few());
+            return Err(too_few(ratios.len()));
+        }
+        if m > MAX_FIT_M {
+            return Err(TraceError::NoFading {
+                source_name: self.source.clone(),
+                m,
+            });
         }
         let ks_distance = stats::ks_distance(&ratios, |g| gamma_p(m, m * g / omega));
+        let span = driving[driving.len() - 1].0 - driving[0].0;
+        let mean_spacing_m = span / (driving.len() - 1) as f64;
         let stops = self.stops();
         let pooled: Vec<f64> = stops
             .iter()
@@ -254,6 +467,9 @@ impl RssTrace {
             ks_distance,
             ks_critical_1_percent: stats::ks_critical_distance(ratios.len(), 0.01),
             ks_p_value: stats::ks_p_value(ks_distance, ratios.len()),
+            samples_per_window: per_window,
+            mean_spacing_m,
+            warnings: FitWarning::all(m, per_window, mean_spacing_m, options.wavelength_m),
             stops: stops
                 .iter()
                 .map(|s| StopFit {
@@ -264,6 +480,18 @@ impl RssTrace {
                 .collect(),
             m_total: (!pooled.is_empty()).then(|| stats::moment_m(&pooled)),
         })
+    }
+
+    /// The driving samples with an RSS, as `(position, rss)` sorted by position.
+    fn driving(&self) -> Vec<(f64, f64)> {
+        let mut driving: Vec<(f64, f64)> = self
+            .samples
+            .iter()
+            .filter(|s| s.moving)
+            .filter_map(|s| s.rss_dbm.map(|r| (s.position_m, r)))
+            .collect();
+        driving.sort_by(|a, b| a.0.total_cmp(&b.0));
+        driving
     }
 
     /// Maximal runs of standing-still rows, as linear deviations from each run's mean dB.
@@ -347,11 +575,13 @@ impl RssTrace {
                 rss_dbm: heard.then_some(rss),
             });
         };
+        // `stop_at` is sorted: walk it beside the path (a filter per sample was quadratic).
+        let mut next_stop = stop_at.iter().peekable();
         for i in 0..count {
             let position = i as f64 * sim.spacing_m;
             measure(position, true, time, rng);
             time += dt;
-            for _ in stop_at.iter().filter(|&&s| s == i) {
+            while next_stop.next_if(|&&s| s == i).is_some() {
                 for _ in 0..sim.stop_samples {
                     measure(position, false, time, rng);
                     time += dt;
@@ -386,10 +616,11 @@ struct Stop {
 }
 
 /// `rss_i` minus the mean RSS (dB) of the samples within `window / 2` of its position, for
-/// samples sorted by position (two pointers: linear time).
-fn deviations_from_moving_average(sorted: &[(f64, f64)], window: f64) -> Vec<f64> {
-    let (mut lo, mut hi, mut sum) = (0, 0, 0.0);
-    sorted
+/// samples sorted by position (two pointers: linear time), and the mean number of samples a
+/// window holds.
+fn deviations_from_moving_average(sorted: &[(f64, f64)], window: f64) -> (Vec<f64>, f64) {
+    let (mut lo, mut hi, mut sum, mut held) = (0, 0, 0.0, 0usize);
+    let deviations = sorted
         .iter()
         .map(|&(x, rss)| {
             while hi < sorted.len() && sorted[hi].0 <= x + 0.5 * window {
@@ -400,22 +631,128 @@ fn deviations_from_moving_average(sorted: &[(f64, f64)], window: f64) -> Vec<f64
                 sum -= sorted[lo].1;
                 lo += 1;
             }
+            held += hi - lo;
             rss - sum / (hi - lo) as f64
         })
-        .collect()
+        .collect();
+    (deviations, held as f64 / sorted.len().max(1) as f64)
 }
 
 /// How to fit a trace.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FitOptions {
     /// Width of the moving-average window that removes path loss and shadowing, m (1 m in the
-    /// thesis, chosen so that both are about constant inside it).
+    /// thesis, chosen so that both are about constant inside it). It must hold at least
+    /// [`MIN_WINDOW_SAMPLES`] driving samples on average.
     pub window_m: f64,
+    /// The carrier wavelength, m, against which the sample spacing is judged.
+    pub wavelength_m: f64,
 }
 
 impl Default for FitOptions {
+    /// The thesis' 1 m window at 2.4 GHz.
     fn default() -> Self {
-        FitOptions { window_m: 1.0 }
+        FitOptions {
+            window_m: 1.0,
+            wavelength_m: units::default_wavelength(),
+        }
+    }
+}
+
+impl FitOptions {
+    fn check(&self, source: &str) -> Result<(), TraceError> {
+        let bad = |name, value, expected| TraceError::BadOption {
+            source_name: source.to_string(),
+            name,
+            value,
+            expected,
+        };
+        let positive = |v: f64| v > 0.0 && v.is_finite();
+        if !positive(self.window_m) {
+            return Err(bad("window_m", self.window_m, "a finite width > 0 m"));
+        }
+        if !positive(self.wavelength_m) {
+            return Err(bad(
+                "wavelength_m",
+                self.wavelength_m,
+                "a finite wavelength > 0 m",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Something that makes a fit less meaningful than its numbers look.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum FitWarning {
+    /// The window holds fewer than [`FEW_WINDOW_SAMPLES`] samples on average.
+    FewSamplesPerWindow {
+        /// The mean number of samples per window.
+        per_window: f64,
+    },
+    /// The samples are farther apart than [`MAX_SPACING_WAVELENGTHS`] wavelengths.
+    SparseSamples {
+        /// The mean distance between driving samples, m.
+        mean_spacing_m: f64,
+        /// The wavelength, m.
+        wavelength_m: f64,
+    },
+    /// `m` lies outside [`Nakagami::MIN_M`, `Nakagami::MAX_M`], the fading camp's models
+    /// take.
+    OutsideNakagami {
+        /// The fitted `m`.
+        m: f64,
+    },
+}
+
+impl FitWarning {
+    fn all(m: f64, per_window: f64, mean_spacing_m: f64, wavelength_m: f64) -> Vec<Self> {
+        let mut warnings = Vec::new();
+        if per_window < FEW_WINDOW_SAMPLES {
+            warnings.push(FitWarning::FewSamplesPerWindow { per_window });
+        }
+        if mean_spacing_m > MAX_SPACING_WAVELENGTHS * wavelength_m {
+            warnings.push(FitWarning::SparseSamples {
+                mean_spacing_m,
+                wavelength_m,
+            });
+        }
+        if !(Nakagami::MIN_M..=Nakagami::MAX_M).contains(&m) {
+            warnings.push(FitWarning::OutsideNakagami { m });
+        }
+        warnings
+    }
+}
+
+impl std::fmt::Display for FitWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FitWarning::FewSamplesPerWindow { per_window } => write!(
+                f,
+                "the moving-average window holds {per_window:.1} samples on average (fewer than \
+                 {FEW_WINDOW_SAMPLES}): subtracting its mean removes about 1/{per_window:.0} of \
+                 the fading with the trend, which biases m; a wider window holds more"
+            ),
+            FitWarning::SparseSamples {
+                mean_spacing_m,
+                wavelength_m,
+            } => write!(
+                f,
+                "the driving samples are {mean_spacing_m:.4} m apart on average, more than \
+                 lambda/4 = {:.4} m (lambda = {wavelength_m:.4} m): fading varies over \
+                 lambda/2, so samples must be well under lambda/2 apart (e.g. lambda/12) for \
+                 the fit to resolve it",
+                MAX_SPACING_WAVELENGTHS * wavelength_m
+            ),
+            FitWarning::OutsideNakagami { m } => write!(
+                f,
+                "m = {m:.3} lies outside [{}, {}], the Nakagami fading camp's models take: \
+                 check the window and the sample spacing",
+                Nakagami::MIN_M,
+                Nakagami::MAX_M
+            ),
+        }
     }
 }
 
@@ -428,7 +765,10 @@ pub struct TraceFit {
     pub lost_packets: usize,
     /// Nakagami `m` of the driving deviations from the moving average.
     pub m: f64,
-    /// Mean of the linear deviations, dB (near 0; above it by the Jensen gap of the fading).
+    /// The mean power of the fading relative to the local mean, dB: the mean of the linear
+    /// deviations `10^(d/10)` from the moving average of the RSS in dB. Since the average is
+    /// taken in dB, this sits above 0 dB by the fading's Jensen gap (about 2.5 dB for
+    /// Rayleigh fading, less for larger m); it is the fitted Nakagami's Omega.
     pub omega_db: f64,
     /// Kolmogorov-Smirnov distance between the deviations and the fitted Nakagami CDF.
     pub ks_distance: f64,
@@ -436,6 +776,12 @@ pub struct TraceFit {
     pub ks_critical_1_percent: f64,
     /// `P(D > ks_distance)` if the deviations were Nakagami with known parameters.
     pub ks_p_value: f64,
+    /// The mean number of driving samples within the moving-average window.
+    pub samples_per_window: f64,
+    /// The mean distance between driving samples, m.
+    pub mean_spacing_m: f64,
+    /// What makes this fit less meaningful than it looks (empty for a sound fit).
+    pub warnings: Vec<FitWarning>,
     /// Each standing-still segment.
     pub stops: Vec<StopFit>,
     /// `m` of all standing-still deviations pooled (each from its own segment's mean).
@@ -544,10 +890,37 @@ mod tests {
         let trace =
             RssTrace::from_reader(format!("position_m,rss_dbm\n{text}").as_bytes(), "t.csv")
                 .unwrap();
-        for window_m in [0.0, -1.0, f64::NAN] {
-            let err = trace.fit(&FitOptions { window_m }).unwrap_err();
-            assert!(matches!(err, TraceError::BadWindow { .. }), "{err}");
+        for window_m in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let err = trace
+                .fit(&FitOptions {
+                    window_m,
+                    ..FitOptions::default()
+                })
+                .unwrap_err();
+            assert!(
+                matches!(
+                    err,
+                    TraceError::BadOption {
+                        name: "window_m",
+                        ..
+                    }
+                ),
+                "{err}"
+            );
         }
+        let err = trace
+            .fit(&FitOptions {
+                wavelength_m: 0.0,
+                ..FitOptions::default()
+            })
+            .unwrap_err();
+        assert!(matches!(
+            err,
+            TraceError::BadOption {
+                name: "wavelength_m",
+                ..
+            }
+        ));
         let field = crate::field::IidField::draw(
             crate::Nakagami::rayleigh(1.0).unwrap(),
             0.1,
@@ -602,13 +975,181 @@ mod tests {
         }
     }
 
+    /// A trace of `n` rows `spacing` m apart whose RSS cycles through a few dB.
+    fn cycling(n: usize, spacing: f64) -> RssTrace {
+        let text: String = (0..n)
+            .map(|i| format!("{},-{}\n", i as f64 * spacing, 60 + (i * 7) % 11))
+            .collect();
+        RssTrace::from_reader(format!("position_m,rss_dbm\n{text}").as_bytes(), "t.csv").unwrap()
+    }
+
+    #[test]
+    fn a_window_of_few_samples_is_refused_saying_how_many_it_holds() {
+        // 0.02 m at lambda/12 held ~2 samples and the fit ran for minutes; 1e-308 for longer.
+        let trace = cycling(2000, 0.0104);
+        for window_m in [0.02, 1e-308, 0.09] {
+            let err = trace
+                .fit(&FitOptions {
+                    window_m,
+                    ..FitOptions::default()
+                })
+                .unwrap_err();
+            let TraceError::WindowTooNarrow { per_window, .. } = err else {
+                panic!("{err}");
+            };
+            assert!(per_window < MIN_WINDOW_SAMPLES, "{window_m}: {per_window}");
+            assert!(
+                err.to_string().contains("the fit needs at least 10"),
+                "{err}"
+            );
+        }
+        let fine = trace.fit(&FitOptions::default()).unwrap();
+        assert!(fine.samples_per_window > FEW_WINDOW_SAMPLES && fine.warnings.is_empty());
+    }
+
+    #[test]
+    fn sparse_samples_and_thin_windows_are_warned_about() {
+        // 0.5 m apart at lambda = 0.125 m, with a window of 20 samples.
+        let fit = cycling(500, 0.5)
+            .fit(&FitOptions {
+                window_m: 10.0,
+                ..FitOptions::default()
+            })
+            .unwrap();
+        assert!((fit.mean_spacing_m - 0.5).abs() < 1e-12);
+        assert!(fit.warnings.contains(&FitWarning::SparseSamples {
+            mean_spacing_m: fit.mean_spacing_m,
+            wavelength_m: units::default_wavelength(),
+        }));
+        assert!(
+            fit.warnings
+                .iter()
+                .any(|w| matches!(w, FitWarning::FewSamplesPerWindow { .. })),
+            "{:?}",
+            fit.warnings
+        );
+        // The same spacing is dense for a 10 m wavelength.
+        let long_wave = cycling(500, 0.5)
+            .fit(&FitOptions {
+                window_m: 10.0,
+                wavelength_m: 10.0,
+            })
+            .unwrap();
+        assert!(
+            !long_wave
+                .warnings
+                .iter()
+                .any(|w| matches!(w, FitWarning::SparseSamples { .. }))
+        );
+    }
+
+    #[test]
+    fn a_trace_without_fading_is_refused() {
+        let text: String = (0..100)
+            .map(|i| {
+                format!(
+                    "{},{}\n",
+                    f64::from(i) * 0.01,
+                    -60.0 + 1e-9 * f64::from(i % 2)
+                )
+            })
+            .collect();
+        let trace =
+            RssTrace::from_reader(format!("position_m,rss_dbm\n{text}").as_bytes(), "t.csv")
+                .unwrap();
+        let err = trace.fit(&FitOptions::default()).unwrap_err();
+        assert!(matches!(err, TraceError::NoFading { .. }), "{err}");
+    }
+
+    #[test]
+    fn columns_by_name_or_position_and_positions_from_time() {
+        let text = "t,rssi,x\n0.0,-70,5\n0.5,-71,6\n1.0,,7\n";
+        let by_name = Layout {
+            position: Positions::Column("x".parse().unwrap()),
+            rss: "rssi".parse().unwrap(),
+            time: Some("t".parse().unwrap()),
+            moving: None,
+        };
+        let by_index = Layout {
+            position: Positions::Column("3".parse().unwrap()),
+            rss: "2".parse().unwrap(),
+            ..by_name.clone()
+        };
+        for layout in [&by_name, &by_index] {
+            let trace = RssTrace::from_reader_with(text.as_bytes(), "log.csv", layout).unwrap();
+            let positions: Vec<f64> = trace.samples.iter().map(|s| s.position_m).collect();
+            assert_eq!(positions, [5.0, 6.0, 7.0]);
+            assert_eq!(trace.samples[1].time_s, Some(0.5));
+            assert_eq!(trace.samples[2].rss_dbm, None);
+        }
+        let from_time = Layout {
+            position: Positions::FromTime { speed_m_s: 0.25 },
+            ..by_name.clone()
+        };
+        let trace = RssTrace::from_reader_with(text.as_bytes(), "log.csv", &from_time).unwrap();
+        let positions: Vec<f64> = trace.samples.iter().map(|s| s.position_m).collect();
+        assert_eq!(positions, [0.0, 0.125, 0.25]);
+        // A missing column is named as the layout gives it; a bad speed is refused.
+        let missing = Layout {
+            rss: "9".parse().unwrap(),
+            ..by_name.clone()
+        };
+        let err = RssTrace::from_reader_with(text.as_bytes(), "log.csv", &missing).unwrap_err();
+        assert!(
+            err.to_string()
+                .starts_with("log.csv: the header has no column 9 (it has: t,rssi,x)"),
+            "{err}"
+        );
+        let no_time = Layout {
+            time: None,
+            ..from_time.clone()
+        };
+        let err = RssTrace::from_reader_with(text.as_bytes(), "log.csv", &no_time).unwrap_err();
+        assert!(err.to_string().contains("no `time_s` column"), "{err}");
+        let still = Layout {
+            position: Positions::FromTime { speed_m_s: 0.0 },
+            ..by_name
+        };
+        assert!(RssTrace::from_reader_with(text.as_bytes(), "log.csv", &still).is_err());
+        assert!("0".parse::<Column>().is_err() && "".parse::<Column>().is_err());
+    }
+
+    #[test]
+    fn many_stops_cost_linear_time() {
+        // A filter over every stop at every sample made 1e6 one-sample stops take minutes.
+        let field = crate::field::IidField::draw(
+            crate::Nakagami::rayleigh(1.0).unwrap(),
+            0.01,
+            &mut rand_chacha::ChaCha8Rng::seed_from_u64(1),
+        )
+        .unwrap();
+        let sim = Simulation {
+            length_m: 100.0,
+            spacing_m: 0.01,
+            speed_m_s: 0.1,
+            noise_floor_dbm: -96.0,
+            measurement_noise_db: 0.0,
+            stops: 1_000_000,
+            stop_samples: 1,
+            detection_threshold_dbm: None,
+        };
+        let start = std::time::Instant::now();
+        let trace =
+            RssTrace::simulate(&field, &sim, &mut rand_chacha::ChaCha8Rng::seed_from_u64(2))
+                .unwrap();
+        assert_eq!(trace.samples.len(), 10_001 + 1_000_000);
+        assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
+    }
+
     #[test]
     fn moving_average_removes_a_linear_trend() {
         let sorted: Vec<(f64, f64)> = (0..1000)
             .map(|i| (f64::from(i) * 0.01, -50.0 - 3.0 * f64::from(i) * 0.01))
             .collect();
         // A window that no sample spacing divides, so rounding cannot make it lopsided.
-        let dev = deviations_from_moving_average(&sorted, 0.995);
+        let (dev, per_window) = deviations_from_moving_average(&sorted, 0.995);
+        // 99 or 100 samples in the middle, half as many at the ends.
+        assert!((90.0..100.0).contains(&per_window), "{per_window}");
         // Away from the ends the centred window sees a symmetric slice of the line.
         assert!(dev[100..900].iter().all(|d| d.abs() < 1e-9));
     }

@@ -90,8 +90,18 @@ fn a_one_metre_window_removes_part_of_correlated_fading() {
     )
     .unwrap();
     let trace = RssTrace::simulate(&field, &simulation(0, 0.0), &mut rng).unwrap();
-    let short = trace.fit(&FitOptions { window_m: 1.0 }).unwrap();
-    let long = trace.fit(&FitOptions { window_m: 100.0 }).unwrap();
+    let short = trace
+        .fit(&FitOptions {
+            window_m: 1.0,
+            ..FitOptions::default()
+        })
+        .unwrap();
+    let long = trace
+        .fit(&FitOptions {
+            window_m: 100.0,
+            ..FitOptions::default()
+        })
+        .unwrap();
     assert!(short.m > 1.5 * 1.03, "1 m window: m = {}", short.m);
     assert!(
         (long.m / 1.5 - 1.0).abs() < 0.05,

@@ -8,20 +8,45 @@ use camp_radio::field::{
     Composite, DEFAULT_SCATTERERS, Field, IidField, NakagamiField, Shadowing, ZhengXiao,
 };
 use camp_radio::link::{LinkBudget, Transceiver};
-use camp_radio::trace::{FitOptions, RssTrace, Simulation, TraceFit};
+use camp_radio::trace::{
+    Column, FitOptions, Layout, Positions, RssTrace, Simulation, TraceError, TraceFit,
+};
 use camp_radio::{Nakagami, units};
 use clap::{Args, Subcommand, ValueEnum};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::BadInput;
-use crate::length::parse_length;
+use crate::channel::in_flags;
+use crate::length::{CarrierArgs, Length};
+use crate::stopping::MAX_SPEED;
+use crate::{BadInput, MAX_DB, flags};
 
-/// The most rows a simulated trace may have (about 1 GB of CSV).
-const MAX_ROWS: f64 = 2e7;
+/// The most rows a simulated trace may have (10 km at lambda/12, about 40 MB of CSV, written
+/// in a second or two).
+const MAX_ROWS: f64 = 1e6;
+
+/// The most scatterer evaluations a simulated trace may take (rows times scatterers of the
+/// sum of sinusoids): about two seconds.
+const MAX_WAVE_EVALUATIONS: f64 = 1e8;
 
 /// More scatterers than this only cost memory and time.
 const MAX_SCATTERERS: usize = 100_000;
+
+/// The longest path, distance or window the flags take, m.
+const MAX_LENGTH_M: f64 = 1e6;
+
+/// The shortest distance from the base station and shadowing decorrelation the flags take, m:
+/// closer, the path loss and the shadowing's features overflow.
+const MIN_DISTANCE_M: f64 = 1e-3;
+
+/// The slowest driving speed `radio field` takes, m/s: slower, the times overflow.
+const MIN_SPEED: f64 = 1e-6;
+
+/// The largest spread of shadowing or measurement noise the flags take, dB.
+const MAX_SPREAD_DB: f64 = 50.0;
+
+/// The largest path-loss exponent the flags take (free space is 2, indoor up to about 6).
+const MAX_PATH_LOSS_EXPONENT: f64 = 10.0;
 
 /// Commands of the radio layer (thesis chapter 2).
 #[derive(Debug, Subcommand)]
@@ -38,20 +63,58 @@ pub enum RadioCommand {
 #[derive(Debug, Args)]
 pub struct FitArgs {
     /// The trace: CSV with a header `position_m,rss_dbm` and optionally `time_s` and `moving`
-    /// (1 driving, 0 standing still); an empty `rss_dbm` is a lost packet.
+    /// (1 driving, 0 standing still); an empty `rss_dbm` is a lost packet. Other headers are
+    /// named with the column flags.
     pub trace: PathBuf,
     /// Width of the moving average subtracted to remove path loss and shadowing, metres
-    /// (or wavelengths, e.g. `8lambda`).
+    /// (or wavelengths, e.g. `8lambda`); it must hold at least 10 driving samples on average.
     #[arg(
         long,
         default_value = "1.0",
         value_name = "LENGTH",
         allow_negative_numbers = true
     )]
-    pub window: String,
+    pub window: Length,
+    /// The column of positions, m: its header, or its place counting from 1
+    /// [default: position_m].
+    #[arg(long, value_name = "COLUMN", conflicts_with = "speed")]
+    pub position_col: Option<Column>,
+    /// The column of RSS readings, dBm: its header, or its place from 1 [default: rss_dbm].
+    #[arg(long, value_name = "COLUMN")]
+    pub rss_col: Option<Column>,
+    /// The column of times, s: its header, or its place from 1 [default: time_s, if present].
+    #[arg(long, value_name = "COLUMN")]
+    pub time_col: Option<Column>,
+    /// The column saying whether the robot drove (1) or stood (0) [default: moving, if
+    /// present; without one every row is driving].
+    #[arg(long, value_name = "COLUMN")]
+    pub moving_col: Option<Column>,
+    /// A time-stamped log without positions: the robot drove at this constant speed, m/s (up
+    /// to 100), so each position is the speed times the time column's value.
+    #[arg(long, value_parser = flags::above(0.0, MAX_SPEED))]
+    pub speed: Option<f64>,
+    #[command(flatten)]
+    pub carrier: CarrierArgs,
     /// Print the fit as JSON on stdout.
     #[arg(long)]
     pub json: bool,
+}
+
+impl FitArgs {
+    /// Which columns hold what.
+    fn layout(&self) -> Layout {
+        let default = Layout::default();
+        Layout {
+            position: match (self.speed, &self.position_col) {
+                (Some(speed_m_s), _) => Positions::FromTime { speed_m_s },
+                (None, Some(column)) => Positions::Column(column.clone()),
+                (None, None) => default.position,
+            },
+            rss: self.rss_col.clone().unwrap_or(default.rss),
+            time: self.time_col.clone(),
+            moving: self.moving_col.clone(),
+        }
+    }
 }
 
 /// The kind of small-scale fading of a simulated trace.
@@ -71,77 +134,101 @@ pub struct FieldArgs {
     /// The small-scale fading.
     #[arg(long, value_enum, default_value_t = FadingKind::Nakagami)]
     pub kind: FadingKind,
-    /// Nakagami m of the fading (1 is Rayleigh; `sos` is always 1).
-    #[arg(long, default_value_t = 1.0)]
+    /// Nakagami m of the fading, 0.5 to 100 (1 is Rayleigh; `sos` is always 1).
+    #[arg(
+        long,
+        default_value_t = 1.0,
+        value_parser = flags::real(Nakagami::MIN_M, Nakagami::MAX_M)
+    )]
     pub m: f64,
-    /// Mean SNR at the start of the path, dB.
-    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+    /// Mean SNR at the start of the path, dB (within +-300).
+    #[arg(
+        long,
+        default_value_t = 10.0,
+        allow_negative_numbers = true,
+        value_parser = flags::real(-MAX_DB, MAX_DB)
+    )]
     pub omega_db: f64,
-    /// Path length, metres or wavelengths.
+    /// Path length, metres or wavelengths, up to 1e6 m (and at most 1e6 rows in all, 1e8
+    /// rows times scatterers).
     #[arg(
         long,
         default_value = "100",
         value_name = "LENGTH",
         allow_negative_numbers = true
     )]
-    pub length: String,
-    /// Distance between samples, metres or wavelengths (lambda = 0.125 m at 2.4 GHz).
+    pub length: Length,
+    /// Distance between samples, metres or wavelengths.
     #[arg(
         long,
         default_value = "lambda/12",
         value_name = "LENGTH",
         allow_negative_numbers = true
     )]
-    pub spacing: String,
+    pub spacing: Length,
     /// Seed of the random field and noise.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Add log-distance path loss: the robot drives straight away from the base station.
     #[arg(long)]
     pub path_loss: bool,
-    /// Path-loss exponent n (with --path-loss).
-    #[arg(long, default_value_t = 3.0)]
-    pub path_loss_exponent: f64,
-    /// Distance from the base station at the start of the path, metres (with --path-loss).
+    /// Path-loss exponent n, 0 to 10 (with --path-loss) [default: 3].
     #[arg(
         long,
-        default_value = "5",
-        value_name = "LENGTH",
-        allow_negative_numbers = true
+        requires = "path_loss",
+        value_parser = flags::real(0.0, MAX_PATH_LOSS_EXPONENT)
     )]
-    pub start_distance: String,
-    /// Standard deviation of lognormal shadowing, dB (0: none).
-    #[arg(long, default_value_t = 0.0)]
+    pub path_loss_exponent: Option<f64>,
+    /// Distance from the base station at the start of the path, metres or wavelengths, 1 mm
+    /// to 1e6 m (with --path-loss) [default: 5].
+    #[arg(
+        long,
+        value_name = "LENGTH",
+        allow_negative_numbers = true,
+        requires = "path_loss"
+    )]
+    pub start_distance: Option<Length>,
+    /// Standard deviation of lognormal shadowing, dB, 0 to 50 (0: none).
+    #[arg(long, default_value_t = 0.0, value_parser = flags::real(0.0, MAX_SPREAD_DB))]
     pub shadowing_db: f64,
-    /// Distance over which the shadowing decorrelates (to 1/e), metres.
+    /// Distance over which the shadowing decorrelates (to 1/e), metres or wavelengths, 1 mm
+    /// to 1e6 m (with --shadowing-db) [default: 2].
     #[arg(
         long,
-        default_value = "2",
         value_name = "LENGTH",
-        allow_negative_numbers = true
+        allow_negative_numbers = true,
+        requires = "shadowing_db"
     )]
-    pub shadowing_decorrelation: String,
+    pub shadowing_decorrelation: Option<Length>,
     /// Number of stops spread along the path, where the robot stands still.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = flags::count(0..=1_000_000))]
     pub stops: usize,
-    /// Samples recorded during each stop.
-    #[arg(long, default_value_t = 500)]
-    pub stop_samples: usize,
-    /// Standard deviation of Gaussian noise on each RSS reading, dB.
-    #[arg(long, default_value_t = 0.0)]
+    /// Samples recorded during each stop (with --stops) [default: 500].
+    #[arg(long, requires = "stops", value_parser = flags::count(1..=10_000_000))]
+    pub stop_samples: Option<usize>,
+    /// Standard deviation of Gaussian noise on each RSS reading, dB, 0 to 50.
+    #[arg(long, default_value_t = 0.0, value_parser = flags::real(0.0, MAX_SPREAD_DB))]
     pub measurement_noise_db: f64,
-    /// Driving speed, m/s (sets `time_s`; stops sample at the same rate).
-    #[arg(long, default_value_t = 0.125)]
+    /// Driving speed, m/s, 1e-6 to 100 (sets `time_s`; stops sample at the same rate).
+    #[arg(long, default_value_t = 0.125, value_parser = flags::real(MIN_SPEED, MAX_SPEED))]
     pub speed: f64,
-    /// Receiver noise floor, dBm: the RSS of a unit SNR (Tmote Sky: -96).
-    #[arg(long, default_value_t = -96.0, allow_negative_numbers = true)]
+    /// Receiver noise floor, dBm (within +-300): the RSS of a unit SNR (Tmote Sky: -96).
+    #[arg(
+        long,
+        default_value_t = -96.0,
+        allow_negative_numbers = true,
+        value_parser = flags::real(-MAX_DB, MAX_DB)
+    )]
     pub noise_floor_dbm: f64,
-    /// Readings below this RSS are lost packets, dBm (default: none is lost).
-    #[arg(long, allow_negative_numbers = true)]
+    /// Readings below this RSS are lost packets, dBm (within +-300; default: none is lost).
+    #[arg(long, allow_negative_numbers = true, value_parser = flags::real(-MAX_DB, MAX_DB))]
     pub detection_threshold_dbm: Option<f64>,
-    /// Number of scatterers of the sum of sinusoids.
-    #[arg(long, default_value_t = DEFAULT_SCATTERERS)]
-    pub scatterers: usize,
+    /// Number of scatterers of the sum of sinusoids, 1 to 100 000 (not with --kind iid)
+    /// [default: 100].
+    #[arg(long, value_parser = flags::count(1..=MAX_SCATTERERS))]
+    pub scatterers: Option<usize>,
+    #[command(flatten)]
+    pub carrier: CarrierArgs,
     /// Write the CSV here instead of stdout.
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
@@ -156,12 +243,25 @@ pub fn run(command: &RadioCommand) -> Result<()> {
 }
 
 fn fit(args: &FitArgs) -> Result<()> {
-    let window_m = parse_length(&args.window, units::default_wavelength())?;
-    if window_m <= 0.0 {
-        return Err(BadInput(format!("--window must be positive, got {window_m} m")).into());
+    let wavelength_m = args.carrier.wavelength();
+    let window_m = args
+        .window
+        .within("window", wavelength_m, 0.0, MAX_LENGTH_M)?;
+    let trace = RssTrace::read_csv_with(&args.trace, &args.layout())?;
+    let fit = trace
+        .fit(&FitOptions {
+            window_m,
+            wavelength_m,
+        })
+        .map_err(|e| -> anyhow::Error {
+            match e {
+                TraceError::WindowTooNarrow { .. } => BadInput(format!("--window: {e}")).into(),
+                other => other.into(),
+            }
+        })?;
+    for warning in &fit.warnings {
+        eprintln!("warning: {}: {warning}", trace.source);
     }
-    let trace = RssTrace::read_csv(&args.trace)?;
-    let fit = trace.fit(&FitOptions { window_m })?;
     if args.json {
         crate::print_json(&fit)
     } else {
@@ -179,14 +279,18 @@ pub fn print_fit(source: &str, fit: &TraceFit) -> Result<()> {
         }
     };
     let mut text = format!(
-        "{source}: {} driving samples, {} lost packets\n\
-         driving         m = {}   KS D = {:.4}  (1 % limit {:.4}, p = {:.3})\n",
+        "{source}: {} driving samples {:.4} m apart, {:.0} per moving-average window, {} lost packets\n\
+         driving         m = {}   KS D = {:.4}  (1 % limit {:.4}, p = {:.3})\n\
+         \x20               Omega = {:+.2} dB: the fading's mean power over the local mean of the RSS in dB\n",
         fit.samples,
+        fit.mean_spacing_m,
+        fit.samples_per_window,
         fit.lost_packets,
         m(fit.m),
         fit.ks_distance,
         fit.ks_critical_1_percent,
-        fit.ks_p_value
+        fit.ks_p_value,
+        fit.omega_db
     );
     if let Some(total) = fit.m_total {
         let stops: Vec<String> = fit.stops.iter().map(|s| m(s.m)).collect();
@@ -214,53 +318,93 @@ fn field(args: &FieldArgs) -> Result<()> {
     Ok(())
 }
 
+/// The library's names of the simulation's parameters and the flags that set them.
+const FIELD_NAMES: [(&str, &str); 10] = [
+    ("m", "--m"),
+    ("omega", "--omega-db"),
+    ("length_m", "--length"),
+    ("spacing_m", "--spacing"),
+    ("speed_m_s", "--speed"),
+    ("noise_floor_dbm", "--noise-floor-dbm"),
+    ("measurement_noise_db", "--measurement-noise-db"),
+    ("path_loss_exponent", "--path-loss-exponent"),
+    ("shadowing_sigma_db", "--shadowing-db"),
+    ("shadowing_decorrelation_m", "--shadowing-decorrelation"),
+];
+
+/// The lengths of `radio field`, m: path, spacing, start distance, shadowing decorrelation.
+struct FieldLengths {
+    path: f64,
+    spacing: f64,
+    start: f64,
+    decorrelation: f64,
+}
+
+impl FieldArgs {
+    /// The lengths, each checked against its flag's range.
+    fn lengths(&self, lambda: f64) -> Result<FieldLengths> {
+        let metres = |flag: &str, length: Length| length.within(flag, lambda, 0.0, MAX_LENGTH_M);
+        let distance = |flag: &str, length: Option<Length>, default: f64| {
+            length.unwrap_or(Length::Metres(default)).within(
+                flag,
+                lambda,
+                MIN_DISTANCE_M,
+                MAX_LENGTH_M,
+            )
+        };
+        Ok(FieldLengths {
+            path: metres("length", self.length)?,
+            spacing: metres("spacing", self.spacing)?,
+            start: distance("start-distance", self.start_distance, 5.0)?,
+            decorrelation: distance("shadowing-decorrelation", self.shadowing_decorrelation, 2.0)?,
+        })
+    }
+
+    /// Refuses flags that contradict the kind, and traces too large to draw in seconds.
+    fn check_size(&self, lengths: &FieldLengths) -> Result<(), BadInput> {
+        if self.kind == FadingKind::Sos && self.m != 1.0 {
+            return Err(BadInput(format!(
+                "--kind sos is Rayleigh fading (m = 1), got --m {}; use --kind nakagami for Nakagami-m",
+                self.m
+            )));
+        }
+        if self.kind == FadingKind::Iid && self.scatterers.is_some() {
+            return Err(BadInput(
+                "--scatterers sets the sum of sinusoids; --kind iid draws independent samples without one".into(),
+            ));
+        }
+        let stop_samples = self.stop_samples.unwrap_or(500) as f64;
+        let rows = lengths.path / lengths.spacing + self.stops as f64 * stop_samples;
+        if rows > MAX_ROWS {
+            return Err(BadInput(format!(
+                "--length {} m at --spacing {} m with {} stops of {stop_samples} samples makes {rows:.3e} rows, more than {MAX_ROWS:e}",
+                lengths.path, lengths.spacing, self.stops
+            )));
+        }
+        let waves = rows * self.scatterers() as f64;
+        if self.kind != FadingKind::Iid && waves > MAX_WAVE_EVALUATIONS {
+            return Err(BadInput(format!(
+                "{rows:.3e} rows of --scatterers {} make {waves:.3e} wave evaluations, more than {MAX_WAVE_EVALUATIONS:e}",
+                self.scatterers()
+            )));
+        }
+        Ok(())
+    }
+
+    fn scatterers(&self) -> usize {
+        self.scatterers.unwrap_or(DEFAULT_SCATTERERS)
+    }
+}
+
 /// Draws the field that `args` describe and records a trace over it.
 pub fn simulate(args: &FieldArgs) -> Result<RssTrace> {
-    let lambda = units::default_wavelength();
-    let length = |name: &str, text: &str| -> Result<f64> {
-        let value = parse_length(text, lambda)?;
-        if value > 0.0 {
-            Ok(value)
-        } else {
-            Err(BadInput(format!("--{name} must be positive, got {value} m")).into())
-        }
-    };
-    let spacing = length("spacing", &args.spacing)?;
-    let path_length = length("length", &args.length)?;
-    let start = length("start-distance", &args.start_distance)?;
-    let decorrelation = length("shadowing-decorrelation", &args.shadowing_decorrelation)?;
-    if args.kind == FadingKind::Sos && args.m != 1.0 {
-        return Err(BadInput(format!(
-            "--kind sos is Rayleigh fading (m = 1), got --m {}; use --kind nakagami for Nakagami-m",
-            args.m
-        ))
-        .into());
-    }
-    let rows = path_length / spacing + (args.stops as f64) * (args.stop_samples as f64);
-    if rows > MAX_ROWS {
-        return Err(BadInput(format!(
-            "--length {path_length} m at --spacing {spacing} m with {} stops of {} samples makes {rows:.3e} rows, more than {MAX_ROWS:e}",
-            args.stops, args.stop_samples
-        ))
-        .into());
-    }
-    for (name, value) in [
-        ("omega-db", args.omega_db),
-        ("noise-floor-dbm", args.noise_floor_dbm),
-        (
-            "detection-threshold-dbm",
-            args.detection_threshold_dbm.unwrap_or(0.0),
-        ),
-    ] {
-        BadInput::check_level(name, value)?;
-    }
-    if !(1..=MAX_SCATTERERS).contains(&args.scatterers) {
-        return Err(BadInput(format!(
-            "--scatterers must be between 1 and {MAX_SCATTERERS}, got {}",
-            args.scatterers
-        ))
-        .into());
-    }
+    draw(args).map_err(|e| in_flags(e, &FIELD_NAMES))
+}
+
+fn draw(args: &FieldArgs) -> Result<RssTrace> {
+    let lambda = args.carrier.wavelength();
+    let lengths = args.lengths(lambda)?;
+    args.check_size(&lengths)?;
     let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
     let composite = args.path_loss || args.shadowing_db != 0.0;
     // With path loss or shadowing on top, the fading has unit mean.
@@ -271,37 +415,37 @@ pub fn simulate(args: &FieldArgs) -> Result<RssTrace> {
     };
     let nakagami = Nakagami::new(args.m, omega)?;
     let fading: Box<dyn Field<f64> + Sync> = match args.kind {
-        FadingKind::Iid => Box::new(IidField::draw(nakagami, spacing, &mut rng)?),
-        FadingKind::Sos => Box::new(ZhengXiao::draw(omega, lambda, args.scatterers, &mut rng)?),
+        FadingKind::Iid => Box::new(IidField::draw(nakagami, lengths.spacing, &mut rng)?),
+        FadingKind::Sos => Box::new(ZhengXiao::draw(omega, lambda, args.scatterers(), &mut rng)?),
         FadingKind::Nakagami => {
-            let rayleigh = ZhengXiao::draw(1.0, lambda, args.scatterers, &mut rng)?;
+            let rayleigh = ZhengXiao::draw(1.0, lambda, args.scatterers(), &mut rng)?;
             Box::new(NakagamiField::new(rayleigh, 1.0, nakagami)?)
         }
     };
     let field: Box<dyn Field<f64> + Sync> = if composite {
         let exponent = if args.path_loss {
-            args.path_loss_exponent
+            args.path_loss_exponent.unwrap_or(3.0)
         } else {
             0.0
         };
         let mut budget = LinkBudget::new(&Transceiver::TMOTE_SKY, exponent)?;
-        budget.min_distance_m = start.min(budget.min_distance_m);
+        budget.min_distance_m = lengths.start.min(budget.min_distance_m);
         budget.noise_floor_dbm = args.noise_floor_dbm;
         // Set the transmit power so that the mean SNR at the start is --omega-db.
-        budget.tx_power_dbm += args.omega_db - budget.snr_db(start);
-        let shadowing = Shadowing::draw(args.shadowing_db, decorrelation, &mut rng)?;
-        Box::new(Composite::new(budget, -start, shadowing, fading))
+        budget.tx_power_dbm += args.omega_db - budget.snr_db(lengths.start);
+        let shadowing = Shadowing::draw(args.shadowing_db, lengths.decorrelation, &mut rng)?;
+        Box::new(Composite::new(budget, -lengths.start, shadowing, fading))
     } else {
         fading
     };
     let sim = Simulation {
-        length_m: path_length,
-        spacing_m: spacing,
+        length_m: lengths.path,
+        spacing_m: lengths.spacing,
         speed_m_s: args.speed,
         noise_floor_dbm: args.noise_floor_dbm,
         measurement_noise_db: args.measurement_noise_db,
         stops: args.stops,
-        stop_samples: args.stop_samples,
+        stop_samples: args.stop_samples.unwrap_or(500),
         detection_threshold_dbm: args.detection_threshold_dbm,
     };
     Ok(RssTrace::simulate(&field, &sim, &mut rng)?)

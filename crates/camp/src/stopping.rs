@@ -13,10 +13,43 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use crate::BadInput;
-use crate::channel::{ChannelArgs, ChannelUtility, OmegaSweep};
-use crate::length::parse_length;
+use crate::channel::{ChannelArgs, ChannelUtility, OmegaSweep, in_flags};
+use crate::length::{CarrierArgs, Length};
 use crate::plot::{INK, PALETTE, Panel, Series, Style, stacked};
+use crate::{BadInput, flags};
+
+/// The fastest speed the flags take, m/s.
+pub const MAX_SPEED: f64 = 100.0;
+
+/// The longest tracking bound or sample spacing the flags take, m (the horizon's limits
+/// refuse most such bounds long before).
+pub const MAX_LENGTH_M: f64 = 1e3;
+
+/// The most samples a simulated trajectory may draw (`stopping simulate`): a few seconds.
+pub const MAX_TRAJECTORY_SAMPLES: f64 = 1e7;
+
+/// The most sample points `stopping curve` may simulate in all (trials x samples x points):
+/// a couple of minutes on two cores; the default run simulates 2.1e7.
+pub const MAX_SIMULATED_SAMPLES: f64 = 2e8;
+
+/// The bounds of Figs 3.10 and 3.11, wavelengths: `stopping curve` without --bounds.
+const THESIS_BOUNDS: [f64; 7] = [0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0];
+
+/// The chapter 3 libraries' parameter names and the flags that set them; `bound` is the flag
+/// the tracking bound came from.
+fn names(bound: &'static str) -> [(&'static str, &'static str); 9] {
+    [
+        ("delta_max", bound),
+        ("delta", "--delta"),
+        ("dense_spacing", "--delta"),
+        ("v_ref", "--v-ref"),
+        ("v_max", "--v-max"),
+        ("m", "--m"),
+        ("wavelength", "--wavelength"),
+        ("trials", "--trials"),
+        ("samples_per_trial", "--samples"),
+    ]
+}
 
 /// Commands of chapter 3.
 #[derive(Debug, Subcommand)]
@@ -37,24 +70,23 @@ pub enum StoppingCommand {
 /// The tracking window on the command line.
 #[derive(Debug, Clone, Args)]
 pub struct WindowArgs {
-    /// Tracking bound Delta_max, metres or wavelengths (`lambda`, `4lambda`).
-    #[arg(
-        long,
-        default_value = "lambda",
-        value_name = "LENGTH",
-        allow_negative_numbers = true
-    )]
-    pub delta_max: String,
-    /// Sample spacing, metres or wavelengths; default lambda/2 for sparse cases (0, 1A, 2A) and
-    /// lambda/12 for dense ones (1B, 2B).
+    /// Tracking bound Delta_max, metres or wavelengths (`lambda`, `4lambda`), up to 1 km; the
+    /// horizon N_max it makes must stay within 10 000 (240 for the dense cases 1B, 2B)
+    /// [default: lambda].
     #[arg(long, value_name = "LENGTH", allow_negative_numbers = true)]
-    pub delta: Option<String>,
-    /// Reference speed v_ref, m/s.
-    #[arg(long, default_value_t = 0.2)]
+    pub delta_max: Option<Length>,
+    /// Sample spacing, metres or wavelengths, up to 1 km; default lambda/2 for sparse cases
+    /// (0, 1A, 2A) and lambda/12 for dense ones (1B, 2B).
+    #[arg(long, value_name = "LENGTH", allow_negative_numbers = true)]
+    pub delta: Option<Length>,
+    /// Reference speed v_ref, m/s: above 0 and below --v-max.
+    #[arg(long, default_value_t = 0.2, value_parser = flags::above(0.0, MAX_SPEED))]
     pub v_ref: f64,
-    /// Top speed v_max, m/s.
-    #[arg(long, default_value_t = 1.0)]
+    /// Top speed v_max, m/s, up to 100.
+    #[arg(long, default_value_t = 1.0, value_parser = flags::above(0.0, MAX_SPEED))]
     pub v_max: f64,
+    #[command(flatten)]
+    pub carrier: CarrierArgs,
 }
 
 /// The correlated field the dense cases are simulated over.
@@ -76,20 +108,29 @@ pub enum DenseAnalysisArg {
 }
 
 impl WindowArgs {
-    /// The scenario for `case` with this window over `channel`'s fading.
-    fn scenario(&self, case: Case, channel: &ChannelArgs, bound: Option<f64>) -> Result<Scenario> {
-        let lambda = units::default_wavelength();
+    /// The tracking bound of `--delta-max`, m.
+    fn delta_max(&self) -> Result<f64> {
+        let bound = self.delta_max.unwrap_or(Length::Wavelengths(1.0));
+        Ok(bound.within("delta-max", self.carrier.wavelength(), 0.0, MAX_LENGTH_M)?)
+    }
+
+    /// The scenario for `case` with this window over `channel`'s fading, with the tracking
+    /// bound of `--delta-max`, or `bound` (m) given by the flag `flag`.
+    fn scenario(
+        &self,
+        case: Case,
+        channel: &ChannelArgs,
+        bound: Option<(f64, &'static str)>,
+    ) -> Result<Scenario> {
+        let lambda = self.carrier.wavelength();
         let fading = channel.fading()?;
-        let delta_max = match bound {
-            Some(b) => b,
-            None => parse_length(&self.delta_max, lambda)?,
+        let (delta_max, flag) = match bound {
+            Some(given) => given,
+            None => (self.delta_max()?, "--delta-max"),
         };
         let mut scenario = Scenario::thesis(fading, lambda, delta_max);
-        if let Some(text) = &self.delta {
-            let spacing = parse_length(text, lambda)?;
-            if spacing.is_nan() || spacing <= 0.0 {
-                return Err(BadInput(format!("--delta must be positive, got {spacing} m")).into());
-            }
+        if let Some(delta) = self.delta {
+            let spacing = delta.within("delta", lambda, 0.0, MAX_LENGTH_M)?;
             if case.dense() {
                 scenario.dense_spacing = spacing;
             } else {
@@ -98,8 +139,15 @@ impl WindowArgs {
         }
         scenario.v_ref = self.v_ref;
         scenario.v_max = self.v_max;
-        // Validates the bound against the spacing and the speeds.
-        scenario.window(case)?;
+        // Validates the bound against the spacing and the speeds, and the dense chain.
+        let checked = scenario.window(case).and_then(|_| {
+            if case.dense() {
+                scenario.chain().map(|_| ())
+            } else {
+                Ok(())
+            }
+        });
+        checked.map_err(|e| in_flags(e.into(), &names(flag)))?;
         Ok(scenario)
     }
 }
@@ -133,9 +181,16 @@ fn parse_partial_case(text: &str) -> Result<Case, String> {
 struct ThresholdsOut {
     case: Case,
     utility: crate::channel::UtilityKind,
+    /// The most samples ahead the robot can reach without stopping (at the window's rear
+    /// edge): floor(2 Delta_max / q).
     n_max: usize,
     delta_max_m: f64,
     spacing_m: f64,
+    wavelength_m: f64,
+    v_ref: f64,
+    v_max: f64,
+    /// The change of the tracking error per slot, q = delta (1 - v_ref / v_max), m.
+    quantum_m: f64,
     /// gamma_bar(1), ..., gamma_bar(N_max) in dB (the last is infinite: null).
     thresholds_db: Vec<f64>,
 }
@@ -146,12 +201,17 @@ fn thresholds(args: &ThresholdsArgs) -> Result<()> {
     let t = scenario
         .thresholds(args.case, &utility)?
         .context("a partially informed case")?;
+    let window = scenario.window(args.case)?;
     let out = ThresholdsOut {
         case: args.case,
         utility: args.channel.utility,
         n_max: t.n_max(),
         delta_max_m: scenario.delta_max,
         spacing_m: scenario.spacing(args.case),
+        wavelength_m: scenario.wavelength,
+        v_ref: scenario.v_ref,
+        v_max: scenario.v_max,
+        quantum_m: window.quantum(),
         thresholds_db: t.as_slice()[1..].iter().map(|&g| units::to_db(g)).collect(),
     };
     for path in &args.plot {
@@ -182,8 +242,22 @@ fn thresholds(args: &ThresholdsArgs) -> Result<()> {
         return crate::print_json(&out);
     }
     let mut text = format!(
-        "case {}, {:?}, Delta_max = {:.4} m, delta = {:.4} m, N_max = {}\n   N  gamma_bar(N) (dB)\n",
-        out.case, out.utility, out.delta_max_m, out.spacing_m, out.n_max
+        "case {}, {:?}, Delta_max = {:.4} m, delta = {:.4} m (lambda = {:.4} m), \
+         v_ref = {} m/s, v_max = {} m/s\n\
+         N is how many samples ahead the robot can reach without stopping: 0 at the front edge of \
+         its window, N_max = {} at the rear (Delta = -Delta_max). It stands at a sample while the \
+         SNR there exceeds gamma_bar(N).\n\
+         N_max = floor(2 Delta_max / q) with q = delta (1 - v_ref / v_max) = {:.4} m: the \
+         thresholds depend on --v-ref and --v-max only through N_max.\n   N  gamma_bar(N) (dB)\n",
+        out.case,
+        out.utility,
+        out.delta_max_m,
+        out.spacing_m,
+        out.wavelength_m,
+        out.v_ref,
+        out.v_max,
+        out.n_max,
+        out.quantum_m
     );
     for (n, db) in out.thresholds_db.iter().enumerate() {
         text += &format!("{:>4}  {:>8.3}\n", n + 1, db);
@@ -197,25 +271,28 @@ pub struct CurveArgs {
     /// The cases, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "0,1A,1B,2A,2B")]
     pub cases: Vec<Case>,
-    /// The tracking bounds, comma-separated, metres or wavelengths.
+    /// The tracking bounds, comma-separated, metres or wavelengths, instead of --delta-max
+    /// [default: lambda/4,lambda/2,lambda,3lambda/2,2lambda,3lambda,4lambda].
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "lambda/4,lambda/2,lambda,3lambda/2,2lambda,3lambda,4lambda"
+        value_name = "LENGTH",
+        conflicts_with = "delta_max"
     )]
-    pub bounds: Vec<String>,
+    pub bounds: Vec<Length>,
     #[command(flatten)]
     pub window: WindowArgs,
     #[command(flatten)]
     pub channel: ChannelArgs,
-    /// Simulated paths per point (0: analysis only).
-    #[arg(long, default_value_t = 200)]
+    /// Simulated paths per point (0: analysis only; else at least 2, at most 100 000).
+    #[arg(long, default_value_t = 200, value_parser = flags::count(0..=100_000))]
     pub trials: usize,
-    /// Sample points per path.
-    #[arg(long, default_value_t = 3000)]
+    /// Sample points per path, more than --warmup + N_max + 1 (at most 1e7); trials x samples
+    /// x points may not exceed 2e8.
+    #[arg(long, default_value_t = 3000, value_parser = flags::count(1..=10_000_000))]
     pub samples: usize,
-    /// Sample points driven before the average starts.
-    #[arg(long, default_value_t = 400)]
+    /// Sample points driven before the average starts (at most 1e7).
+    #[arg(long, default_value_t = 400, value_parser = flags::count(0..=10_000_000))]
     pub warmup: usize,
     /// Seed of the simulation.
     #[arg(long, default_value_t = 1)]
@@ -261,13 +338,27 @@ struct CurveOut {
     rows: Vec<CurveRow>,
 }
 
-fn curve(args: &CurveArgs) -> Result<()> {
-    let lambda = units::default_wavelength();
-    let bounds = args
-        .bounds
+/// The tracking bounds of `stopping curve`, m, and the flag they came from.
+fn bounds(args: &CurveArgs) -> Result<(Vec<f64>, &'static str)> {
+    let lambda = args.window.carrier.wavelength();
+    if args.bounds.is_empty() && args.window.delta_max.is_some() {
+        return Ok((vec![args.window.delta_max()?], "--delta-max"));
+    }
+    let given: Vec<Length> = if args.bounds.is_empty() {
+        THESIS_BOUNDS.map(Length::Wavelengths).to_vec()
+    } else {
+        args.bounds.clone()
+    };
+    let metres = given
         .iter()
-        .map(|b| parse_length(b, lambda))
+        .map(|b| b.within("bounds", lambda, 0.0, MAX_LENGTH_M))
         .collect::<Result<Vec<_>, _>>()?;
+    Ok((metres, "--bounds"))
+}
+
+fn curve(args: &CurveArgs) -> Result<()> {
+    let lambda = args.window.carrier.wavelength();
+    let (bounds, bound_flag) = bounds(args)?;
     let mc = MonteCarlo {
         trials: args.trials,
         samples_per_trial: args.samples,
@@ -275,6 +366,16 @@ fn curve(args: &CurveArgs) -> Result<()> {
         seed: args.seed,
     };
     let omegas = args.sweep.values(&args.channel);
+    let points = bounds.len() * args.cases.len() * omegas.len();
+    let simulated = args.trials as f64 * args.samples as f64 * points as f64;
+    if simulated > MAX_SIMULATED_SAMPLES {
+        return Err(BadInput(format!(
+            "--trials {} x --samples {} x {points} points (cases x bounds x Omegas) is {simulated:e} \
+             simulated samples, more than {MAX_SIMULATED_SAMPLES:e}",
+            args.trials, args.samples
+        ))
+        .into());
+    }
     if !args.plot.is_empty() && bounds.len() > 1 && omegas.len() > 1 {
         return Err(BadInput(
             "--plot draws against the bound or against Omega: give one of them a single value"
@@ -283,22 +384,21 @@ fn curve(args: &CurveArgs) -> Result<()> {
         .into());
     }
     let bar = crate::progress::bar(
-        Some((bounds.len() * args.cases.len() * omegas.len()) as u64),
+        Some(points as u64),
         "{bar:30} {pos}/{len} {msg} [{elapsed}]",
     );
     let mut rows = Vec::new();
     for &case in &args.cases {
         for &omega_db in &omegas {
-            let channel = ChannelArgs {
-                omega_db,
-                ..args.channel.clone()
-            };
+            let channel = args.channel.at(omega_db);
             for &bound in &bounds {
                 bar.set_message(format!(
                     "case {case}, Delta_max = {:.3} lambda, Omega = {omega_db} dB",
                     bound / lambda
                 ));
-                let mut scenario = args.window.scenario(case, &channel, Some(bound))?;
+                let mut scenario =
+                    args.window
+                        .scenario(case, &channel, Some((bound, bound_flag)))?;
                 scenario.dense_field = match args.dense_field {
                     DenseFieldArg::Sos => DenseField::SumOfSinusoids,
                     DenseFieldArg::Markov => DenseField::MarkovChain,
@@ -308,10 +408,12 @@ fn curve(args: &CurveArgs) -> Result<()> {
                     DenseAnalysisArg::Exact => DenseAnalysis::ExactChain,
                 };
                 let utility = channel.utility(&scenario.fading)?;
-                let analytic = scenario.analytic(case, &utility)?;
+                // The simulation first: it refuses bad counts before the analysis is paid for.
                 let sim = (args.trials > 0)
                     .then(|| scenario.simulated(case, &utility, &mc))
-                    .transpose()?;
+                    .transpose()
+                    .map_err(|e| in_flags(e.into(), &names(bound_flag)))?;
+                let analytic = scenario.analytic(case, &utility)?;
                 rows.push(CurveRow {
                     case,
                     omega_db,
@@ -343,7 +445,7 @@ fn curve(args: &CurveArgs) -> Result<()> {
     }
     let out = CurveOut {
         utility: args.channel.utility,
-        omega_db: args.channel.omega_db,
+        omega_db: args.channel.omega_db(),
         m: args.channel.m,
         rows,
     };
@@ -377,12 +479,13 @@ fn thesis_marks(channel: &ChannelArgs, against_omega: bool) -> Vec<(f64, f64)> {
     use crate::channel::UtilityKind::{Capacity, Throughput};
     let rayleigh = channel.m == 1.0 && !against_omega;
     match channel.utility {
-        Capacity if rayleigh && channel.omega_db == 0.0 => vec![(4.0, 2.0)],
+        Capacity if rayleigh && channel.omega_db() == 0.0 => vec![(4.0, 2.0)],
         Throughput
             if rayleigh
-                && channel.omega_db == 3.0
-                && channel.packet_rate == 1.0
-                && channel.ber_scale == 2.0 =>
+                && channel.omega_db() == 3.0
+                && channel.packet_rate.unwrap_or(1.0) == 1.0
+                && channel.packet_bytes.unwrap_or(65) == 65
+                && channel.ber_scale == Some(2.0) =>
         {
             vec![(4.0, 0.11), (4.0, 0.55)]
         }
@@ -470,8 +573,8 @@ pub struct SimulateArgs {
     pub window: WindowArgs,
     #[command(flatten)]
     pub channel: ChannelArgs,
-    /// Length of the trajectory, s.
-    #[arg(long, default_value_t = 8.0)]
+    /// Length of the trajectory, s, up to 1e4 (and at most 1e7 samples along it).
+    #[arg(long, default_value_t = 8.0, value_parser = flags::above(0.0, 1e4))]
     pub duration: f64,
     /// Seed of the field.
     #[arg(long, default_value_t = 1)]
@@ -494,21 +597,25 @@ struct StepRow {
 }
 
 fn simulate(args: &SimulateArgs) -> Result<()> {
-    if !(args.duration > 0.0 && args.duration <= 1e5) {
-        return Err(BadInput(format!(
-            "--duration must be in (0, 1e5] s, got {}",
-            args.duration
-        ))
-        .into());
-    }
     let scenario = args.window.scenario(args.case, &args.channel, None)?;
     let utility: ChannelUtility = args.channel.utility(&scenario.fading)?;
     let window = scenario.window(args.case)?;
     let mut controller = scenario.controller(args.case, &utility)?;
     // The robot covers duration * v_ref of path; draw that many samples and its window more.
-    let count = (args.duration * window.v_ref() / window.spacing()).ceil() as usize
-        + 2 * window.n_max()
-        + 4;
+    let count = (args.duration * window.v_ref() / window.spacing()).ceil()
+        + 2.0 * window.n_max() as f64
+        + 4.0;
+    if count > MAX_TRAJECTORY_SAMPLES {
+        return Err(BadInput(format!(
+            "--duration {} s at --v-ref {} m/s past samples {:.3e} m apart (--delta) needs \
+             {count:.3e} samples, more than {MAX_TRAJECTORY_SAMPLES:e}",
+            args.duration,
+            window.v_ref(),
+            window.spacing()
+        ))
+        .into());
+    }
+    let count = count as usize;
     let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
     let samples = scenario.sampler(args.case)?(&mut rng, count);
     let mut steps: Vec<Step> = Vec::new();
@@ -609,11 +716,12 @@ pub struct PdfArgs {
     pub window: WindowArgs,
     #[command(flatten)]
     pub channel: ChannelArgs,
-    /// The largest SNR to tabulate, as a multiple of the mean Omega.
-    #[arg(long, default_value_t = 6.0)]
+    /// The largest SNR to tabulate, as a multiple of the mean Omega, up to 100 (far in every
+    /// case's tail).
+    #[arg(long, default_value_t = 6.0, value_parser = flags::above(0.0, 100.0))]
     pub max_over_omega: f64,
-    /// Points of the table.
-    #[arg(long, default_value_t = 241)]
+    /// Points of the table, 2 to 10 001.
+    #[arg(long, default_value_t = 241, value_parser = flags::count(2..=10_001))]
     pub points: usize,
     /// Write the table as CSV here instead of stdout.
     #[arg(short, long, value_name = "FILE")]
@@ -624,15 +732,6 @@ pub struct PdfArgs {
 }
 
 fn pdf(args: &PdfArgs) -> Result<()> {
-    let valid = args.max_over_omega > 0.0
-        && args.max_over_omega <= 1e3
-        && (2..=100_000).contains(&args.points);
-    if !valid {
-        return Err(BadInput(
-            "--max-over-omega must be in (0, 1000] and --points in 2..=100000".into(),
-        )
-        .into());
-    }
     let mut columns = Vec::new();
     for &case in &args.cases {
         let scenario = args.window.scenario(case, &args.channel, None)?;

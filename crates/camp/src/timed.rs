@@ -5,8 +5,8 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use camp_motion::timed::{
-    AffinePolicy, ClosedLoop, OptimalPolicy, StopBudget, ThresholdPolicy, TrackingLoop,
-    driving_utility,
+    AffinePolicy, ClosedLoop, MAX_ESTIMATOR_WINDOW, OptimalPolicy, StopBudget, ThresholdPolicy,
+    TrackingLoop, driving_utility,
 };
 use camp_radio::field::IidField;
 use camp_radio::units;
@@ -15,8 +15,46 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use crate::channel::{ChannelArgs, OmegaSweep};
+use crate::channel::{ChannelArgs, OmegaSweep, in_flags, omega_values};
+use crate::length::CarrierArgs;
 use crate::plot::{PALETTE, Panel, Series, Style, stacked};
+use crate::stopping::MAX_SPEED;
+use crate::{BadInput, MAX_DB, flags};
+
+/// The longest drive time tau_d the flags take, s.
+const MAX_TAU_S: f64 = 1e4;
+
+/// The largest stop-length variance sigma^2 the flags take, s^2.
+const MAX_SIGMA2: f64 = 1e8;
+
+/// The longest run the flags take, m (Table 4.1 drives 5 km).
+const MAX_DISTANCE_M: f64 = 1e5;
+
+/// The farthest a step response may start from its reference, m.
+const MAX_START_M: f64 = 1e6;
+
+/// The most field samples `timed table` may draw in all its runs: a few seconds (the default
+/// table draws 1.6e6).
+const MAX_TABLE_SAMPLES: f64 = 5e6;
+
+/// Table 4.1's mean SNRs, dB: `timed table` without --omega-db or --omegas-db.
+const TABLE_OMEGAS_DB: [f64; 4] = [0.0, 3.0, 6.0, 10.0];
+
+/// The chapter 4 libraries' parameter names and the flags that set them; `pole` is the flag
+/// the closed-loop pole came from.
+fn names(pole: &'static str) -> [(&'static str, &'static str); 9] {
+    [
+        ("tau_d", "--tau-d"),
+        ("sigma2", "--sigma2"),
+        ("v_ref", "--v-ref"),
+        ("v_d", "--v-d"),
+        ("a", pole),
+        ("M_E", "--estimator-window"),
+        ("distance", "--distance"),
+        ("start", "--start"),
+        ("estimator_spacing", "(lambda/2)"),
+    ]
+}
 
 /// Commands of chapter 4.
 #[derive(Debug, Subcommand)]
@@ -35,70 +73,113 @@ pub enum TimedCommand {
 /// The loop's settings shared by `table` and `step`.
 #[derive(Debug, Clone, Args)]
 pub struct LoopArgs {
-    /// Reference speed, m/s.
-    #[arg(long, default_value_t = 0.1)]
+    /// Reference speed, m/s, below --v-d.
+    #[arg(long, default_value_t = 0.1, value_parser = flags::above(0.0, MAX_SPEED))]
     pub v_ref: f64,
-    /// Driving speed v_d, m/s.
-    #[arg(long, default_value_t = 0.2)]
+    /// Driving speed v_d, m/s, up to 100 (a run may take at most 5e6 field samples).
+    #[arg(long, default_value_t = 0.2, value_parser = flags::above(0.0, MAX_SPEED))]
     pub v_d: f64,
-    /// Estimator window M_E, samples (taken every half wavelength while driving).
-    #[arg(long, default_value_t = 100)]
+    /// Estimator window M_E, samples (taken every half wavelength while driving), up to 10 000.
+    #[arg(long, default_value_t = 100, value_parser = flags::count(1..=MAX_ESTIMATOR_WINDOW))]
     pub estimator_window: usize,
-    /// Receiver detection threshold, dB of SNR: weaker packets are lost (default: none lost).
-    #[arg(long, allow_negative_numbers = true)]
+    /// Receiver detection threshold, dB of SNR (within +-300): weaker packets are lost
+    /// (default: none lost).
+    #[arg(long, allow_negative_numbers = true, value_parser = flags::real(-MAX_DB, MAX_DB))]
     pub detection_db: Option<f64>,
-    /// Initial controller offset u[0], dB.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    /// Initial controller offset u[0], dB (within +-300).
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        allow_negative_numbers = true,
+        value_parser = flags::real(-MAX_DB, MAX_DB)
+    )]
     pub initial_offset_db: f64,
     /// Seed of the field.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    #[command(flatten)]
+    pub carrier: CarrierArgs,
 }
 
 impl LoopArgs {
-    fn closed_loop(&self, tau_d: f64, sigma2: f64, a: f64) -> Result<ClosedLoop> {
-        let budget = StopBudget::new(tau_d, sigma2)?;
-        let alpha = sigma2 / (tau_d * tau_d) + 1.0;
-        if let Some(d) = self.detection_db {
-            crate::BadInput::check_level("detection-db", d)?;
-        }
-        Ok(ClosedLoop {
-            budget,
-            tracking: TrackingLoop::new(tau_d, self.v_ref, self.v_d, alpha, a)?,
-            estimator_window: self.estimator_window,
-            estimator_spacing: units::default_wavelength() / 2.0,
-            detection_snr: self.detection_db.map(units::from_db),
-            initial_offset_db: self.initial_offset_db,
-        })
+    /// The closed loop with pole `a`, given by the flag `pole`.
+    fn closed_loop(
+        &self,
+        tau_d: f64,
+        sigma2: f64,
+        a: f64,
+        pole: &'static str,
+    ) -> Result<ClosedLoop> {
+        let build = || -> Result<ClosedLoop, camp_motion::MotionError> {
+            let closed = ClosedLoop {
+                budget: StopBudget::new(tau_d, sigma2)?,
+                tracking: TrackingLoop::new(
+                    tau_d,
+                    self.v_ref,
+                    self.v_d,
+                    sigma2 / (tau_d * tau_d) + 1.0,
+                    a,
+                )?,
+                estimator_window: self.estimator_window,
+                estimator_spacing: self.carrier.wavelength() / 2.0,
+                detection_snr: self.detection_db.map(units::from_db),
+                initial_offset_db: self.initial_offset_db,
+            };
+            closed.validate()?;
+            Ok(closed)
+        };
+        build().map_err(|e| in_flags(e.into(), &names(pole)))
+    }
+
+    /// `closed` run over `field` for `distance` m from `start`, with errors in flags.
+    fn run(
+        &self,
+        closed: &ClosedLoop,
+        field: &IidField,
+        utility: &impl camp_radio::utility::Utility,
+        (distance, start, record): (f64, f64, bool),
+        rng: &mut ChaCha8Rng,
+    ) -> Result<camp_motion::timed::LoopRun> {
+        closed
+            .run(field, utility, distance, start, record, rng)
+            .map_err(|e| in_flags(e.into(), &names("--a")))
     }
 }
 
 /// Arguments of `camp timed table`.
 #[derive(Debug, Args)]
 pub struct TableArgs {
-    /// Closed-loop poles, comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "0.99,0.95,0.9,0.8,0.5")]
+    /// Closed-loop poles, comma-separated, each in (0, 1).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "0.99,0.95,0.9,0.8,0.5",
+        value_parser = flags::open(0.0, 1.0)
+    )]
     pub poles: Vec<f64>,
-    /// Mean SNRs, dB, comma-separated.
+    /// Mean SNRs, dB (within +-300), comma-separated, instead of --omega-db
+    /// [default: 0,3,6,10].
     #[arg(
         long,
         value_delimiter = ',',
         allow_negative_numbers = true,
-        default_value = "0,3,6,10"
+        conflicts_with = "omega_db",
+        value_parser = flags::real(-MAX_DB, MAX_DB)
     )]
     pub omegas_db: Vec<f64>,
-    /// Length of each run, m.
-    #[arg(long, default_value_t = 5000.0)]
+    /// Length of each run, m, up to 1e5 (and at most 5e6 field samples in all runs, one per
+    /// lambda/2 driven).
+    #[arg(long, default_value_t = 5000.0, value_parser = flags::above(0.0, MAX_DISTANCE_M))]
     pub distance: f64,
     #[command(flatten)]
     pub channel: ChannelArgs,
     #[command(flatten)]
     pub run: LoopArgs,
-    /// Drive time tau_d, s.
-    #[arg(long, default_value_t = 5.0)]
+    /// Drive time tau_d, s, up to 1e4.
+    #[arg(long, default_value_t = 5.0, value_parser = flags::above(0.0, MAX_TAU_S))]
     pub tau_d: f64,
-    /// Stop-length variance sigma^2, s^2 (alpha = sigma^2 / tau_d^2 + 1).
-    #[arg(long, default_value_t = 75.0)]
+    /// Stop-length variance sigma^2, s^2, up to 1e8 (alpha = sigma^2 / tau_d^2 + 1).
+    #[arg(long, default_value_t = 75.0, value_parser = flags::above(0.0, MAX_SIGMA2))]
     pub sigma2: f64,
     /// Print JSON on stdout.
     #[arg(long)]
@@ -125,21 +206,31 @@ fn key(omega_db: f64) -> String {
 }
 
 fn table(args: &TableArgs) -> Result<()> {
-    if !(args.distance > 0.0 && args.distance <= 1e7) {
-        return Err(crate::BadInput(format!(
-            "--distance must be in (0, 1e7] m, got {}",
-            args.distance
+    let omegas = omega_values(&args.omegas_db, &args.channel, &TABLE_OMEGAS_DB);
+    // Every pole's loop first, so that a bad one is refused before any run.
+    let loops = args
+        .poles
+        .iter()
+        .map(|&a| args.run.closed_loop(args.tau_d, args.sigma2, a, "--poles"))
+        .collect::<Result<Vec<_>>>()?;
+    let samples: f64 =
+        loops.iter().map(|l| l.samples(args.distance)).sum::<f64>() * omegas.len() as f64;
+    if samples > MAX_TABLE_SAMPLES {
+        return Err(BadInput(format!(
+            "--distance {} m for {} poles x {} Omegas draws {samples:.3e} field samples (one every \
+             lambda/2 = {:.4} m driven), more than {MAX_TABLE_SAMPLES:e}",
+            args.distance,
+            loops.len(),
+            omegas.len(),
+            args.run.carrier.wavelength() / 2.0
         ))
         .into());
     }
-    let budget = StopBudget::new(args.tau_d, args.sigma2)?;
+    let budget = budget(args.tau_d, args.sigma2)?;
     let mut open_loop = BTreeMap::new();
     let mut fields = Vec::new();
-    for &omega_db in &args.omegas_db {
-        let channel = ChannelArgs {
-            omega_db,
-            ..args.channel.clone()
-        };
+    for &omega_db in &omegas {
+        let channel = args.channel.at(omega_db);
         let fading = channel.fading()?;
         let utility = channel.utility(&fading)?;
         let p = ThresholdPolicy::new(&budget, &fading).performance(&utility, &fading);
@@ -151,15 +242,20 @@ fn table(args: &TableArgs) -> Result<()> {
     }
     let mut rows = Vec::new();
     let mut omega_bar = f64::NAN;
-    for &a in &args.poles {
-        let closed = args.run.closed_loop(args.tau_d, args.sigma2, a)?;
+    for closed in &loops {
         omega_bar = closed.tracking.omega_bar_db();
         let mut improvement = BTreeMap::new();
         let mut rms = 0.0;
         for (omega_db, fading, utility) in &fields {
             let mut rng = ChaCha8Rng::seed_from_u64(args.run.seed);
             let field = IidField::draw(*fading, closed.estimator_spacing, &mut rng)?;
-            let run = closed.run(&field, utility, args.distance, 0.0, false, &mut rng)?;
+            let run = args.run.run(
+                closed,
+                &field,
+                utility,
+                (args.distance, 0.0, false),
+                &mut rng,
+            )?;
             improvement.insert(
                 key(*omega_db),
                 (run.average_utility / run.driving_utility - 1.0) * 100.0,
@@ -167,7 +263,7 @@ fn table(args: &TableArgs) -> Result<()> {
             rms = run.rms_position_error_m;
         }
         rows.push(TableRow {
-            a,
+            a: closed.tracking.pole,
             rms_position_error_m: rms,
             improvement_percent: improvement,
             circle_criterion_holds: closed.tracking.circle_criterion(20_000).holds,
@@ -181,11 +277,7 @@ fn table(args: &TableArgs) -> Result<()> {
     if args.json {
         return crate::print_json(&out);
     }
-    let header: Vec<String> = args
-        .omegas_db
-        .iter()
-        .map(|o| format!("{o:>7} dB"))
-        .collect();
+    let header: Vec<String> = omegas.iter().map(|o| format!("{o:>7} dB")).collect();
     let mut text = format!(
         "Table 4.1: {} m runs over independent Rayleigh samples\n{:>10}  {:>9}  {}\n",
         args.distance,
@@ -194,9 +286,9 @@ fn table(args: &TableArgs) -> Result<()> {
         header.join("")
     );
     let cells = |m: &BTreeMap<String, f64>| {
-        args.omegas_db
+        omegas
             .iter()
-            .map(|o| format!("{:>8.0} %", m[&key(*o)]))
+            .map(|o| percent(m[&key(*o)]))
             .collect::<String>()
     };
     text += &format!(
@@ -225,23 +317,37 @@ fn table(args: &TableArgs) -> Result<()> {
     crate::emit(&text)
 }
 
+/// A gain in per cent for the table, `n/a` where it is not a number (no utility while driving).
+fn percent(gain: f64) -> String {
+    if gain.is_finite() {
+        format!("{gain:>8.0} %")
+    } else {
+        format!("{:>10}", "n/a")
+    }
+}
+
 /// Arguments of `camp timed step`.
 #[derive(Debug, Args)]
 pub struct StepArgs {
-    /// Closed-loop pole a.
-    #[arg(long, default_value_t = 0.9)]
+    /// Closed-loop pole a, in (0, 1).
+    #[arg(long, default_value_t = 0.9, value_parser = flags::open(0.0, 1.0))]
     pub a: f64,
-    /// Where the robot starts, m from its reference (negative: behind).
-    #[arg(long, default_value_t = -30.0, allow_negative_numbers = true)]
+    /// Where the robot starts, m from its reference (negative: behind), within +-1e6.
+    #[arg(
+        long,
+        default_value_t = -30.0,
+        allow_negative_numbers = true,
+        value_parser = flags::real(-MAX_START_M, MAX_START_M)
+    )]
     pub start: f64,
-    /// How far it drives, m.
-    #[arg(long, default_value_t = 300.0)]
+    /// How far it drives, m, up to 1e5.
+    #[arg(long, default_value_t = 300.0, value_parser = flags::above(0.0, MAX_DISTANCE_M))]
     pub distance: f64,
-    /// Drive time tau_d, s (3 in Fig 4.13).
-    #[arg(long, default_value_t = 3.0)]
+    /// Drive time tau_d, s, up to 1e4 (3 in Fig 4.13).
+    #[arg(long, default_value_t = 3.0, value_parser = flags::above(0.0, MAX_TAU_S))]
     pub tau_d: f64,
-    /// Stop-length variance, s^2 (default keeps alpha = 4).
-    #[arg(long, default_value_t = 27.0)]
+    /// Stop-length variance, s^2, up to 1e8 (default keeps alpha = 4).
+    #[arg(long, default_value_t = 27.0, value_parser = flags::above(0.0, MAX_SIGMA2))]
     pub sigma2: f64,
     #[command(flatten)]
     pub channel: ChannelArgs,
@@ -256,19 +362,20 @@ pub struct StepArgs {
 }
 
 fn step(args: &StepArgs) -> Result<()> {
-    if !(args.distance > 0.0 && args.distance <= 1e6 && args.start.is_finite()) {
-        return Err(crate::BadInput(format!(
-            "--distance must be in (0, 1e6] m and --start finite, got {} and {}",
-            args.distance, args.start
-        ))
-        .into());
-    }
-    let closed = args.run.closed_loop(args.tau_d, args.sigma2, args.a)?;
+    let closed = args
+        .run
+        .closed_loop(args.tau_d, args.sigma2, args.a, "--a")?;
     let fading = args.channel.fading()?;
     let utility = args.channel.utility(&fading)?;
     let mut rng = ChaCha8Rng::seed_from_u64(args.run.seed);
     let field = IidField::draw(fading, closed.estimator_spacing, &mut rng)?;
-    let run = closed.run(&field, &utility, args.distance, args.start, true, &mut rng)?;
+    let run = args.run.run(
+        &closed,
+        &field,
+        &utility,
+        (args.distance, args.start, true),
+        &mut rng,
+    )?;
     crate::write_output(args.output.as_deref(), &crate::csv_of(&run.trace)?)?;
     for path in &args.plot {
         let delta = run.trace.iter().map(|c| (c.time_s, c.delta_m)).collect();
@@ -321,11 +428,21 @@ fn step(args: &StepArgs) -> Result<()> {
 pub struct PolicyArgs {
     #[command(flatten)]
     pub channel: ChannelArgs,
-    /// Drive time tau_d between stops, s.
-    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
+    /// Drive time tau_d between stops, s, up to 1e4.
+    #[arg(
+        long,
+        default_value_t = 5.0,
+        allow_negative_numbers = true,
+        value_parser = flags::above(0.0, MAX_TAU_S)
+    )]
     pub tau_d: f64,
-    /// Largest stop-length variance sigma^2, s^2.
-    #[arg(long, default_value_t = 75.0, allow_negative_numbers = true)]
+    /// Largest stop-length variance sigma^2, s^2, up to 1e8.
+    #[arg(
+        long,
+        default_value_t = 75.0,
+        allow_negative_numbers = true,
+        value_parser = flags::above(0.0, MAX_SIGMA2)
+    )]
     pub sigma2: f64,
     #[command(flatten)]
     pub sweep: OmegaSweep,
@@ -366,15 +483,17 @@ struct PolicyPoint {
     threshold_s: f64,
 }
 
+/// The stop budget, with errors in flags.
+fn budget(tau_d: f64, sigma2: f64) -> Result<StopBudget> {
+    StopBudget::new(tau_d, sigma2).map_err(|e| in_flags(e.into(), &names("--a")))
+}
+
 fn policy(args: &PolicyArgs) -> Result<()> {
-    let budget = StopBudget::new(args.tau_d, args.sigma2)?;
+    let budget = budget(args.tau_d, args.sigma2)?;
     let omegas = args.sweep.values(&args.channel);
     let mut rows = Vec::new();
     for &omega_db in &omegas {
-        let channel = ChannelArgs {
-            omega_db,
-            ..args.channel.clone()
-        };
+        let channel = args.channel.at(omega_db);
         let fading = channel.fading()?;
         let utility = channel.utility(&fading)?;
         let driving = driving_utility(&utility, &fading);

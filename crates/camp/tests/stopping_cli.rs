@@ -102,18 +102,38 @@ fn simulate_writes_a_trajectory_and_its_plot() {
 #[test]
 fn bad_windows_and_channels_exit_2() {
     let dir = tempfile::tempdir().unwrap();
-    let cases: [(&[&str], &str); 6] = [
+    // The libraries' complaints name the flags (`--delta-max`, not `delta_max`).
+    let cases: [(&[&str], &str); 9] = [
         (
             &["stopping", "thresholds", "--delta-max", "lambda/8"],
-            "delta_max",
+            "--delta-max 0.0156",
         ),
         (
             &["stopping", "thresholds", "--v-ref", "2"],
-            "v_ref = 2 is invalid",
+            "--v-ref 2 is invalid: a speed > 0 and below --v-max = 1 m/s",
         ),
         (
             &["stopping", "curve", "--m", "0", "--trials", "0"],
-            "m = 0 is invalid",
+            "'--m <M>'",
+        ),
+        (
+            &[
+                "stopping",
+                "curve",
+                "--bounds",
+                "lambda,40lambda",
+                "--trials",
+                "0",
+            ],
+            "--bounds 4.99",
+        ),
+        (
+            &["stopping", "thresholds", "--case", "1B", "--m", "30"],
+            "--m 30 is invalid: at most 20 for correlated samples",
+        ),
+        (
+            &["stopping", "curve", "--trials", "1", "--cases", "0"],
+            "--trials 1 is invalid",
         ),
         (
             &["stopping", "thresholds", "--omega-db", "nan"],
@@ -126,6 +146,140 @@ fn bad_windows_and_channels_exit_2() {
         (&["stopping", "simulate", "--case", "3C"], "not a case"),
     ];
     assert_bad_input(dir.path(), &cases);
+}
+
+#[test]
+fn flags_that_another_flag_would_override_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&[&str], &str); 5] = [
+        (
+            &[
+                "stopping",
+                "curve",
+                "--delta-max",
+                "2lambda",
+                "--bounds",
+                "lambda",
+            ],
+            "cannot be used with",
+        ),
+        (
+            &["stopping", "curve", "--omega-db", "3", "--omegas-db", "0,3"],
+            "cannot be used with",
+        ),
+        (
+            &["stopping", "thresholds", "--packet-rate", "64"],
+            "--packet-rate sets the throughput utility's packets",
+        ),
+        (
+            &[
+                "stopping",
+                "thresholds",
+                "--ber-scale",
+                "nan",
+                "--utility",
+                "throughput",
+            ],
+            "'--ber-scale <BER_SCALE>'",
+        ),
+        (
+            &["stopping", "pdf", "--packet-bytes", "21"],
+            "no effect with --utility capacity",
+        ),
+    ];
+    assert_bad_input(dir.path(), &cases);
+    // --delta-max alone is the curve's one bound (it used to lose to --bounds' default).
+    let v = json(&camp(
+        &[
+            "stopping",
+            "curve",
+            "--delta-max",
+            "2lambda",
+            "--cases",
+            "0,1A",
+            "--trials",
+            "0",
+            "--json",
+        ],
+        dir.path(),
+    ));
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    assert!(
+        rows.iter().all(|r| r["delta_max_over_lambda"] == 2.0),
+        "{v}"
+    );
+}
+
+#[test]
+fn thresholds_say_what_n_is_and_which_speeds_they_rest_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = |args: &[&str]| {
+        let out = camp(&[&["stopping", "thresholds"], args].concat(), dir.path());
+        assert!(out.status.success(), "{}", common::stderr(&out));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let nominal = text(&[]);
+    for words in [
+        "N is how many samples ahead",
+        "v_ref = 0.2 m/s, v_max = 1 m/s",
+        "--v-ref and --v-max",
+    ] {
+        assert!(nominal.contains(words), "{nominal}");
+    }
+    // The same ratio v_ref / v_max, the same thresholds; another ratio, another N_max.
+    let table = |t: &str| t.lines().skip(4).map(str::to_string).collect::<Vec<_>>();
+    assert_eq!(
+        table(&text(&["--v-ref", "0.4", "--v-max", "2"])),
+        table(&nominal)
+    );
+    let v = json(&camp(
+        &["stopping", "thresholds", "--v-ref", "0.5", "--json"],
+        dir.path(),
+    ));
+    assert_eq!(
+        (v["v_ref"].as_f64(), v["v_max"].as_f64()),
+        (Some(0.5), Some(1.0))
+    );
+    let q = v["quantum_m"].as_f64().unwrap();
+    assert!((q - v["spacing_m"].as_f64().unwrap() * 0.5).abs() < 1e-15);
+    assert_eq!(
+        v["n_max"],
+        (2.0 * v["delta_max_m"].as_f64().unwrap() / q).floor() as u64
+    );
+}
+
+#[test]
+fn long_computations_are_refused_before_they_start() {
+    // A dense horizon of 10 000 took minutes to analyse; so did 1e5 trials or a week-long
+    // trajectory sampled every micrometre.
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&[&str], &str); 3] = [
+        (
+            &["stopping", "pdf", "--cases", "1B", "--delta-max", "41.6"],
+            "at most 240 for the dense cases",
+        ),
+        (
+            &["stopping", "curve", "--trials", "100000"],
+            "simulated samples, more than 2e8",
+        ),
+        (
+            &[
+                "stopping",
+                "simulate",
+                "--duration",
+                "1e4",
+                "--delta",
+                "1e-6",
+                "--delta-max",
+                "1e-6",
+            ],
+            "more than 1e7",
+        ),
+    ];
+    let start = std::time::Instant::now();
+    assert_bad_input(dir.path(), &cases);
+    assert!(start.elapsed().as_secs() < 10);
 }
 
 #[test]

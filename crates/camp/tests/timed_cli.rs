@@ -38,17 +38,110 @@ fn policy_json_has_the_documented_fields() {
 
 #[test]
 fn bad_budgets_exit_2() {
-    let cases: [(&[&str], &str); 2] = [
+    let cases: [(&[&str], &str); 6] = [
+        (&["timed", "policy", "--sigma2", "0"], "'--sigma2 <SIGMA2>'"),
+        (&["timed", "policy", "--tau-d", "-1"], "'--tau-d <TAU_D>'"),
+        // alpha = sigma^2 / tau_d^2 + 1 overflowed to inf and wrote a NaN threshold.
         (
-            &["timed", "policy", "--sigma2", "0"],
-            "sigma2 = 0 is invalid",
+            &["timed", "policy", "--tau-d", "1e-308"],
+            "--sigma2 75 is invalid: a variance that makes alpha",
+        ),
+        (&["timed", "step", "--a", "1.5"], "'--a <A>'"),
+        (
+            &["timed", "step", "--v-d", "0.05"],
+            "--v-d 0.05 is invalid: a driving speed above --v-ref = 0.1 m/s",
+        ),
+        (&["timed", "table", "--poles", "0.9,1"], "'--poles <POLES>'"),
+    ];
+    assert_bad_input(&std::env::temp_dir(), &cases);
+}
+
+#[test]
+fn nan_offsets_and_unreachable_starts_are_refused() {
+    // An offset of NaN wrote NaN columns (and the table printed "0 %"); a start of 1e308 m
+    // an empty CSV.
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &["timed", "step", "--initial-offset-db", "nan"],
+            "'--initial-offset-db <INITIAL_OFFSET_DB>'",
         ),
         (
-            &["timed", "policy", "--tau-d", "-1"],
-            "tau_d = -1 is invalid",
+            &["timed", "table", "--initial-offset-db", "nan"],
+            "'--initial-offset-db <INITIAL_OFFSET_DB>'",
+        ),
+        (&["timed", "step", "--start", "1e308"], "'--start <START>'"),
+        (
+            &["timed", "step", "--distance", "1e-12"],
+            "--distance 0.000000000001 is invalid",
         ),
     ];
     assert_bad_input(&std::env::temp_dir(), &cases);
+}
+
+#[test]
+fn runs_too_long_to_finish_are_refused_at_once() {
+    // v_d = 1e6 m/s sampled 8e7 times a drive and ran for minutes; so did a window of 1e6.
+    let start = std::time::Instant::now();
+    let cases: [(&[&str], &str); 3] = [
+        (
+            &["timed", "table", "--v-d", "100", "--tau-d", "1e4"],
+            "field samples",
+        ),
+        (
+            &[
+                "timed",
+                "table",
+                "--frequency-hz",
+                "1e11",
+                "--distance",
+                "1e5",
+            ],
+            "more than 5e6",
+        ),
+        (
+            &["timed", "table", "--estimator-window", "1000000"],
+            "'--estimator-window <ESTIMATOR_WINDOW>'",
+        ),
+    ];
+    assert_bad_input(&std::env::temp_dir(), &cases);
+    assert!(start.elapsed().as_secs() < 10);
+}
+
+#[test]
+fn omega_db_and_the_packet_flags_are_never_ignored() {
+    let cases: [(&[&str], &str); 3] = [
+        (
+            &["timed", "table", "--omega-db", "3", "--omegas-db", "0,3"],
+            "cannot be used with",
+        ),
+        (
+            &["timed", "table", "--packet-rate", "nan"],
+            "'--packet-rate <PACKET_RATE>'",
+        ),
+        (
+            &["timed", "step", "--ber-scale", "4"],
+            "--ber-scale sets the throughput utility's packets",
+        ),
+    ];
+    assert_bad_input(&std::env::temp_dir(), &cases);
+    // --omega-db alone is the table's one column (it used to lose to the default sweep).
+    let v = json(&camp(&[
+        "timed",
+        "table",
+        "--omega-db",
+        "3",
+        "--distance",
+        "500",
+        "--poles",
+        "0.9",
+        "--json",
+    ]));
+    let columns: Vec<&String> = v["open_loop_improvement_percent"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .collect();
+    assert_eq!(columns, ["3"], "{v}");
 }
 
 #[test]

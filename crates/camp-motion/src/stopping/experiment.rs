@@ -19,6 +19,11 @@ use crate::MotionError;
 /// quadratures accept (`delta >= lambda / 50` or so).
 pub const MAX_NEIGHBOUR_CORRELATION: f64 = 0.995;
 
+/// The largest horizon `N_max` of the dense cases (1B, 2B). Their analyses grow with
+/// `N_max^2` (at `lambda / 12`: 4 lambda, the thesis' largest bound, is `N_max = 120` and takes
+/// under a second; 8 lambda is 240 and takes 2-6 s; 32 lambda took minutes).
+pub const MAX_DENSE_HORIZON: usize = 240;
+
 /// The five cases of channel information of Table 3.1.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 pub enum Case {
@@ -159,9 +164,22 @@ impl Scenario {
         }
     }
 
-    /// The tracking window of `case` (its sample spacing, this bound and these speeds).
+    /// The tracking window of `case` (its sample spacing, this bound and these speeds); a
+    /// dense case's horizon is at most [`MAX_DENSE_HORIZON`].
     pub fn window(&self, case: Case) -> Result<TrackingWindow, MotionError> {
-        TrackingWindow::new(self.spacing(case), self.delta_max, self.v_ref, self.v_max)
+        let window =
+            TrackingWindow::new(self.spacing(case), self.delta_max, self.v_ref, self.v_max)?;
+        MotionError::check(
+            !case.dense() || window.n_max() <= MAX_DENSE_HORIZON,
+            "delta_max",
+            self.delta_max,
+            format!(
+                "a bound that keeps N_max = 2 Delta_max / q at most {MAX_DENSE_HORIZON} for the \
+                 dense cases 1B and 2B (it is {}; their analyses grow with N_max^2)",
+                window.n_max()
+            ),
+        )?;
+        Ok(window)
     }
 
     /// The correlated-sample chain of the dense cases: neighbours `dense_spacing` apart have

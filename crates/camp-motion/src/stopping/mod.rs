@@ -19,7 +19,8 @@ mod window;
 
 pub use analysis::ResultingSnr;
 pub use experiment::{
-    Case, CaseStrategy, DenseAnalysis, DenseField, MAX_NEIGHBOUR_CORRELATION, Scenario,
+    Case, CaseStrategy, DenseAnalysis, DenseField, MAX_DENSE_HORIZON, MAX_NEIGHBOUR_CORRELATION,
+    Scenario,
 };
 pub use online::Online;
 pub use simulate::{

@@ -9,6 +9,18 @@ use serde::Serialize;
 use super::{StopBudget, TrackingLoop};
 use crate::MotionError;
 
+/// The most field samples one run may take (its cycles times the samples of each drive): a
+/// few seconds of work, where Table 4.1's 5 km runs take 80 000.
+pub const MAX_RUN_SAMPLES: f64 = 5e6;
+
+/// The farthest a run may start from its reference, m: positions stay resolved to far below a
+/// millimetre.
+pub const MAX_START_M: f64 = 1e7;
+
+/// The largest estimator window `M_E`: each decision averages the whole window (the thesis
+/// uses 100).
+pub const MAX_ESTIMATOR_WINDOW: usize = 10_000;
+
 /// The whole controller of Fig 4.1 over a static SNR field: the threshold stop-length policy,
 /// the channel estimator (4.9) and the PI tracking loop, cycle by cycle (L937-963).
 ///
@@ -78,10 +90,10 @@ impl ClosedLoop {
             format!("the threshold policy's sigma^2 / tau_d^2 + 1 = {alpha}, with the same tau_d"),
         )?;
         MotionError::check(
-            self.estimator_window > 0,
+            (1..=MAX_ESTIMATOR_WINDOW).contains(&self.estimator_window),
             "M_E",
             self.estimator_window as f64,
-            "at least 1 sample",
+            format!("1 to {MAX_ESTIMATOR_WINDOW} samples"),
         )?;
         MotionError::check(
             self.estimator_spacing > 0.0 && self.estimator_spacing.is_finite(),
@@ -89,6 +101,63 @@ impl ClosedLoop {
             self.estimator_spacing,
             "a finite spacing > 0 m",
         )
+    }
+
+    /// Checks that a run of `distance_m` from `start_delta_m` ends, resolves its steps and
+    /// takes at most [`MAX_RUN_SAMPLES`] field samples.
+    fn check_run(&self, distance_m: f64, start_delta_m: f64) -> Result<(), MotionError> {
+        MotionError::check(
+            start_delta_m.abs() <= MAX_START_M,
+            "start",
+            start_delta_m,
+            format!("a finite start within {MAX_START_M:e} m of the reference"),
+        )?;
+        // Steps below 1e-9 of the positions would vanish in their rounding.
+        let scale = 1.0 + start_delta_m.abs() + distance_m.abs();
+        MotionError::check(
+            distance_m.is_finite() && distance_m >= 1e-9 * scale,
+            "distance",
+            distance_m,
+            format!("a finite distance of at least {:e} m", 1e-9 * scale),
+        )?;
+        let step = self.drive_m();
+        MotionError::check(
+            step >= 1e-9 * scale,
+            "v_d",
+            self.tracking.v_drive,
+            format!(
+                "a speed at which a drive of tau_d = {} s covers at least {:e} m",
+                self.budget.drive_s,
+                1e-9 * scale
+            ),
+        )?;
+        let cycles = (distance_m / step).ceil();
+        MotionError::check(
+            self.samples(distance_m) <= MAX_RUN_SAMPLES,
+            "distance",
+            distance_m,
+            format!(
+                "a run of at most {MAX_RUN_SAMPLES:e} field samples, but distance / (v_d tau_d) = \
+                 {cycles:e} cycles of v_d tau_d / estimator_spacing = {:e} samples make {:e}",
+                self.samples_per_drive(),
+                self.samples(distance_m)
+            ),
+        )
+    }
+
+    /// How far a drive of `tau_d` at `v_d` goes, m.
+    fn drive_m(&self) -> f64 {
+        self.tracking.v_drive * self.budget.drive_s
+    }
+
+    /// The estimator samples each drive takes (at least 1).
+    fn samples_per_drive(&self) -> f64 {
+        (self.drive_m() / self.estimator_spacing).round().max(1.0)
+    }
+
+    /// The field samples a run of `distance_m` takes: its cycles times the samples per drive.
+    pub fn samples(&self, distance_m: f64) -> f64 {
+        (distance_m / self.drive_m()).ceil() * self.samples_per_drive()
     }
 
     /// Runs the robot over `field` for `distance_m` of path, starting `start_delta_m` from its
@@ -103,12 +172,7 @@ impl ClosedLoop {
         rng: &mut R,
     ) -> Result<LoopRun, MotionError> {
         let mut stopper = Stopper::new(*self)?;
-        MotionError::check(
-            distance_m > 0.0 && distance_m.is_finite(),
-            "distance",
-            distance_m,
-            "a finite distance > 0 m",
-        )?;
+        self.check_run(distance_m, start_delta_m)?;
         let (tau, v_d, v_ref) = (
             self.budget.drive_s,
             self.tracking.v_drive,
@@ -143,7 +207,7 @@ impl ClosedLoop {
             utility_time += utility.value(truth) * decision.stand_s;
             t += decision.stand_s;
             // Drive tau_d at v_d, sampling every estimator_spacing.
-            let samples = ((v_d * tau) / self.estimator_spacing).round().max(1.0) as usize;
+            let samples = self.samples_per_drive() as usize;
             let mut drive_sum = 0.0;
             for i in 0..samples {
                 let g = field.snr(x + (i as f64 + 0.5) * v_d * tau / samples as f64);

@@ -10,7 +10,10 @@ mod closed_loop;
 mod policy;
 mod tracking;
 
-pub use closed_loop::{ClosedLoop, Cycle, LoopRun, StopDecision, Stopper};
+pub use closed_loop::{
+    ClosedLoop, Cycle, LoopRun, MAX_ESTIMATOR_WINDOW, MAX_RUN_SAMPLES, MAX_START_M, StopDecision,
+    Stopper,
+};
 pub use policy::{
     AffinePolicy, BIN_DB, BIN_RANGE_DB, FINE_BIN_DB, OptimalPolicy, PolicyPerformance, SnrBins,
     StopBudget, ThresholdPolicy, driving_utility,

@@ -24,7 +24,8 @@ pub struct StopBudget {
 
 impl StopBudget {
     /// A budget of `drive_s > 0` seconds of driving per stop and stop-length variance
-    /// `variance_s2 > 0`.
+    /// `variance_s2 > 0`, whose stop factor `alpha = sigma^2 / tau_d^2 + 1` is finite and
+    /// above 1.
     pub fn new(drive_s: f64, variance_s2: f64) -> Result<Self, MotionError> {
         MotionError::check(
             drive_s > 0.0 && drive_s.is_finite(),
@@ -37,6 +38,16 @@ impl StopBudget {
             "sigma2",
             variance_s2,
             "a finite stop-length variance > 0 s^2",
+        )?;
+        let alpha = variance_s2 / (drive_s * drive_s) + 1.0;
+        MotionError::check(
+            alpha.is_finite() && alpha > 1.0,
+            "sigma2",
+            variance_s2,
+            format!(
+                "a variance that makes alpha = sigma2 / tau_d^2 + 1 finite and above 1 (it is \
+                 {alpha} with tau_d = {drive_s} s)"
+            ),
         )?;
         Ok(StopBudget {
             drive_s,
