@@ -202,3 +202,23 @@ fn step_writes_every_cycle() {
     let bad = camp(&["timed", "step", "--a", "1.5"]);
     assert_eq!(bad.status.code(), Some(2));
 }
+
+#[test]
+fn a_table_without_any_throughput_says_so() {
+    // Packets of 65 535 bytes at -300 dB never get through: no gain to speak of, not "NaN %".
+    let out = camp(&[
+        "timed",
+        "table",
+        "--utility",
+        "throughput",
+        "--packet-bytes",
+        "65535",
+        "--omega-db",
+        "-300",
+        "--distance",
+        "500",
+    ]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("n/a") && !text.contains("NaN"), "{text}");
+}
