@@ -10,7 +10,7 @@ use crate::MotionError;
 /// The loop is designed at the working point by pole placement, `G_Omega_Delta(z) = k0 (z-1) /
 /// (z-a)^2`, with `d[k]` the change of `Delta` over a cycle, `Delta[k+1] = Delta[k] + d[k]` and
 /// `u[k] = -(Kp Delta[k] + Ki sum_{j<k} Delta[j])`, `Kp = 2(1-a)/k0`, `Ki = (1-a)^2/k0`
-/// (DESIGN.md's sign convention: positive `u` makes the robot catch up).
+/// (the sign convention: positive `u` makes the robot catch up).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TrackingLoop {
     /// Drive time per cycle `tau_d`, s.
@@ -144,7 +144,7 @@ impl TrackingLoop {
     }
 
     /// The squared magnitude of the poles of `G~`, `(a^2 + 3) / 4` (the pole polynomial is
-    /// `z^2 - (3+a)/2 z + (a^2+3)/4`; the thesis prints `3-a`, DESIGN.md).
+    /// `z^2 - (3+a)/2 z + (a^2+3)/4`; the thesis prints `3-a`).
     pub fn transformed_pole_magnitude_squared(&self) -> f64 {
         (self.pole * self.pole + 3.0) / 4.0
     }
