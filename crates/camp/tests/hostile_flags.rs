@@ -187,10 +187,11 @@ fn every_numeric_flag_refuses_or_survives_hostile_values() {
     std::thread::scope(|scope| {
         for _ in 0..2 {
             scope.spawn(|| {
-                while let Some(args) = {
-                    let next = queue.lock().expect("no worker panics").next();
-                    next
-                } {
+                loop {
+                    // The queue's lock is released at the end of this statement.
+                    let Some(args) = queue.lock().expect("no worker panics").next() else {
+                        break;
+                    };
                     let (code, text, took) = run_bounded(&args, dir.path());
                     let ok = matches!(code, Some(0 | 2)) && !text.contains("panicked");
                     if !ok {
