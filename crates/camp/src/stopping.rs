@@ -25,12 +25,18 @@ pub const MAX_SPEED: f64 = 100.0;
 /// refuse most such bounds long before).
 pub const MAX_LENGTH_M: f64 = 1e3;
 
-/// The most samples a simulated trajectory may draw (`stopping simulate`): a few seconds.
-pub const MAX_TRAJECTORY_SAMPLES: f64 = 1e7;
+/// The most samples a simulated trajectory may draw (`stopping simulate`): a few seconds over
+/// the sum of sinusoids, and as many rows of CSV.
+pub const MAX_TRAJECTORY_SAMPLES: f64 = 2e6;
 
-/// The most sample points `stopping curve` may simulate in all (trials x samples x points):
-/// a couple of minutes on two cores; the default run simulates 2.1e7.
-pub const MAX_SIMULATED_SAMPLES: f64 = 2e8;
+/// What a dense case's simulated sample costs in sparse ones: it is drawn from the sum of
+/// sinusoids (measured: 2 us against 0.1 us on two cores).
+const DENSE_SAMPLE_COST: f64 = 20.0;
+
+/// The most `stopping curve` may simulate, in sparse samples (trials x samples x points, a
+/// dense point counting [`DENSE_SAMPLE_COST`] times): about a minute on two cores, three times
+/// the default run (1.8e8).
+pub const MAX_SIMULATION_COST: f64 = 6e8;
 
 /// The bounds of Figs 3.10 and 3.11, wavelengths: `stopping curve` without --bounds.
 const THESIS_BOUNDS: [f64; 7] = [0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0];
@@ -288,7 +294,7 @@ pub struct CurveArgs {
     #[arg(long, default_value_t = 200, value_parser = flags::count(0..=100_000))]
     pub trials: usize,
     /// Sample points per path, more than --warmup + N_max + 1 (at most 1e7); trials x samples
-    /// x points may not exceed 2e8.
+    /// x points may not exceed 6e8, a point of a dense case counting 20 times.
     #[arg(long, default_value_t = 3000, value_parser = flags::count(1..=10_000_000))]
     pub samples: usize,
     /// Sample points driven before the average starts (at most 1e7).
@@ -367,12 +373,17 @@ fn curve(args: &CurveArgs) -> Result<()> {
     };
     let omegas = args.sweep.values(&args.channel);
     let points = bounds.len() * args.cases.len() * omegas.len();
-    let simulated = args.trials as f64 * args.samples as f64 * points as f64;
-    if simulated > MAX_SIMULATED_SAMPLES {
+    let dense = args.cases.iter().filter(|c| c.dense()).count() * bounds.len() * omegas.len();
+    let weight = (points - dense) as f64 + DENSE_SAMPLE_COST * dense as f64;
+    let cost = args.trials as f64 * args.samples as f64 * weight;
+    if cost > MAX_SIMULATION_COST {
         return Err(BadInput(format!(
-            "--trials {} x --samples {} x {points} points (cases x bounds x Omegas) is {simulated:e} \
-             simulated samples, more than {MAX_SIMULATED_SAMPLES:e}",
-            args.trials, args.samples
+            "--trials {} x --samples {} over {} sparse and {dense} dense points (cases x bounds x \
+             Omegas; a dense sample costs {DENSE_SAMPLE_COST} sparse ones) is {cost:.3e} \
+             samples' work, more than {MAX_SIMULATION_COST:e}",
+            args.trials,
+            args.samples,
+            points - dense
         ))
         .into());
     }
@@ -573,7 +584,7 @@ pub struct SimulateArgs {
     pub window: WindowArgs,
     #[command(flatten)]
     pub channel: ChannelArgs,
-    /// Length of the trajectory, s, up to 1e4 (and at most 1e7 samples along it).
+    /// Length of the trajectory, s, up to 1e4 (and at most 2e6 samples along it).
     #[arg(long, default_value_t = 8.0, value_parser = flags::above(0.0, 1e4))]
     pub duration: f64,
     /// Seed of the field.
@@ -720,8 +731,9 @@ pub struct PdfArgs {
     /// case's tail).
     #[arg(long, default_value_t = 6.0, value_parser = flags::above(0.0, 100.0))]
     pub max_over_omega: f64,
-    /// Points of the table, 2 to 10 001.
-    #[arg(long, default_value_t = 241, value_parser = flags::count(2..=10_001))]
+    /// Points of the table, 2 to 4001 (each density of the dense cases is a quadrature of its
+    /// own: 4001 points of case 2B at 100 Omega take about a minute).
+    #[arg(long, default_value_t = 241, value_parser = flags::count(2..=4001))]
     pub points: usize,
     /// Write the table as CSV here instead of stdout.
     #[arg(short, long, value_name = "FILE")]

@@ -114,7 +114,7 @@ fn bad_traces_exit_2_naming_file_line_and_column() {
 #[test]
 fn bad_flags_exit_2_with_a_hint() {
     let dir = tempfile::tempdir().unwrap();
-    let cases: [(&[&str], &str); 9] = [
+    let cases: [(&[&str], &str); 10] = [
         (
             &["radio", "field", "--spacing", "two"],
             "`two` is not a length",
@@ -141,6 +141,7 @@ fn bad_flags_exit_2_with_a_hint() {
             &["radio", "field", "--shadowing-decorrelation", "5"],
             "--shadowing-db",
         ),
+        (&["radio", "field", "--stop-samples", "5"], "--stops"),
         (
             &["radio", "field", "--kind", "iid", "--scatterers", "10"],
             "--scatterers sets the sum of sinusoids",

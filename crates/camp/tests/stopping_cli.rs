@@ -261,7 +261,7 @@ fn long_computations_are_refused_before_they_start() {
         ),
         (
             &["stopping", "curve", "--trials", "100000"],
-            "simulated samples, more than 2e8",
+            "samples' work, more than 6e8",
         ),
         (
             &[
@@ -274,7 +274,7 @@ fn long_computations_are_refused_before_they_start() {
                 "--delta-max",
                 "1e-6",
             ],
-            "more than 1e7",
+            "more than 2e6",
         ),
     ];
     let start = std::time::Instant::now();
