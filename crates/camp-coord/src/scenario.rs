@@ -9,6 +9,7 @@ use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::connectivity::{Connectivity, MAX_ROBOTS};
 use crate::geometry::{MAX_COORDINATE, Point, Polygon, PolygonError, Polyline, PolylineError};
+pub use crate::schema::Format;
 use crate::schema::{self, MissingFields, Required};
 use crate::world::{World, WorldError};
 
@@ -81,25 +82,6 @@ fn planar<E: serde::de::Error>(p: &[f64], field: &str) -> Result<Point, E> {
             "{field}: a point is [x, y] in metres, got {} numbers {p:?}",
             p.len()
         ))),
-    }
-}
-
-/// The two spellings of a scenario.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Format {
-    /// TOML, the usual one.
-    Toml,
-    /// JSON of the same shape.
-    Json,
-}
-
-impl Format {
-    /// The format a file name says: `.json` is JSON, anything else TOML.
-    pub fn of(path: &std::path::Path) -> Format {
-        match path.extension().and_then(|e| e.to_str()) {
-            Some(e) if e.eq_ignore_ascii_case("json") => Format::Json,
-            _ => Format::Toml,
-        }
     }
 }
 

@@ -4,7 +4,24 @@
 
 use std::fmt;
 
-use crate::scenario::Format;
+/// The two spellings of a scenario or mission file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// TOML, the usual one.
+    Toml,
+    /// JSON of the same shape.
+    Json,
+}
+
+impl Format {
+    /// The format a file name says: `.json` is JSON, anything else TOML.
+    pub fn of(path: &std::path::Path) -> Format {
+        match path.extension().and_then(|e| e.to_str()) {
+            Some(e) if e.eq_ignore_ascii_case("json") => Format::Json,
+            _ => Format::Toml,
+        }
+    }
+}
 
 /// The fields a file must have: `(table, fields)`, where the table is `""` for the top level
 /// or a top-level key, whose value is checked as a table or as each table of an array.

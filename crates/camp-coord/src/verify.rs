@@ -171,11 +171,14 @@ impl<'w> Verifier<'w> {
     ) -> Result<Option<Verified>, PlanError> {
         check_shape(self.world, waypoints)?;
         let mut tests = 0;
-        let single = [waypoints[0].clone(), waypoints[0].clone()];
-        let pairs = if waypoints.len() == 1 {
-            &single[..]
-        } else {
-            waypoints
+        // A plan of one configuration is the move that stays there.
+        let single;
+        let pairs = match waypoints {
+            [only] => {
+                single = [only.clone(), only.clone()];
+                &single[..]
+            }
+            _ => waypoints,
         };
         for (segment, pair) in pairs.windows(2).enumerate() {
             match self
