@@ -1,5 +1,8 @@
 //! The connectivity graph `G_C(x)` of Section 6.1 and the two notions of its connectedness.
 
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
 use crate::geometry::{Point, Polygon};
 
 /// The most robots a graph holds: one 64-bit row per robot.
@@ -7,7 +10,7 @@ pub const MAX_ROBOTS: usize = 64;
 
 /// The links of `G_C(x)`: `{i, j}` exists when the line of sight between robots `i` and `j`
 /// misses the interior of every obstacle (L1538). Stored as one bit row per robot.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct Links {
     rows: Vec<u64>,
 }
@@ -116,6 +119,110 @@ impl Connectivity {
             Connectivity::General => links.connected(),
             Connectivity::Local => links.locally_connected(),
         }
+    }
+
+    /// Whether the group is connected under this notion, learning the state of a link not
+    /// yet `known` from `probe` only where it could decide: `open` holds the known links that
+    /// are open, and both are updated with what was learnt. Under general connectivity the
+    /// links between components are probed shortest first by `length` (Kruskal's order),
+    /// under local connectivity the neighbour links, then the two-hop links around the one
+    /// broken neighbour link. Both notions are monotone (more links never disconnect), so the
+    /// links left unknown cannot change the verdict. `queue` is scratch.
+    pub fn decide(
+        self,
+        open: &mut Links,
+        known: &mut Links,
+        length: impl Fn(usize, usize) -> f64,
+        mut probe: impl FnMut(usize, usize) -> bool,
+        queue: &mut Vec<Reverse<(u64, u8, u8)>>,
+    ) -> bool {
+        match self {
+            Connectivity::General => {
+                if open.connected() {
+                    return true;
+                }
+                let n = open.robots();
+                let mut component = [0u64; MAX_ROBOTS];
+                let mut seen = 0u64;
+                for i in 0..n {
+                    if seen >> i & 1 == 0 {
+                        let c = open.reached_from(i);
+                        seen |= c;
+                        for_each_bit(c, |r| component[r] = c);
+                    }
+                }
+                queue.clear();
+                for (i, (&mine, &row)) in component[..n].iter().zip(&known.rows).enumerate() {
+                    let later = u64::MAX.checked_shl(i as u32 + 1).unwrap_or(0);
+                    let across = !mine & !row & later & seen;
+                    // Lengths are not negative, so their bits order as they do.
+                    for_each_bit(across, |j| {
+                        queue.push(Reverse((length(i, j).to_bits(), i as u8, j as u8)));
+                    });
+                }
+                let mut candidates = BinaryHeap::from(std::mem::take(queue));
+                let mut connected = false;
+                while let Some(Reverse((_, i, j))) = candidates.pop() {
+                    let (i, j) = (usize::from(i), usize::from(j));
+                    if component[i] >> j & 1 == 1 {
+                        continue;
+                    }
+                    known.insert(i, j);
+                    if probe(i, j) {
+                        open.insert(i, j);
+                        let merged = component[i] | component[j];
+                        if merged == seen {
+                            connected = true;
+                            break;
+                        }
+                        for_each_bit(merged, |r| component[r] = merged);
+                    }
+                }
+                *queue = candidates.into_vec();
+                connected
+            }
+            Connectivity::Local => loop {
+                if open.locally_connected() {
+                    return true;
+                }
+                let Some((i, j)) = Self::local_wanted(open, known) else {
+                    return false;
+                };
+                known.insert(i, j);
+                if probe(i, j) {
+                    open.insert(i, j);
+                }
+            },
+        }
+    }
+
+    /// Under local connectivity, a link not yet known that could decide: a neighbour link,
+    /// or else a two-hop link around the one broken neighbour link.
+    fn local_wanted(open: &Links, known: &Links) -> Option<(usize, usize)> {
+        let n = open.robots();
+        let mut broken = None;
+        for i in 0..n.saturating_sub(1) {
+            if !open.has(i, i + 1) {
+                if !known.has(i, i + 1) {
+                    return Some((i, i + 1));
+                }
+                if broken.replace(i).is_some() {
+                    return None;
+                }
+            }
+        }
+        let j = broken?;
+        [(j.wrapping_sub(1), j + 1), (j, j + 2)]
+            .into_iter()
+            .find(|&(a, b)| a < n && b < n && !known.has(a, b))
+    }
+}
+
+/// Calls `f` with the index of every set bit of `bits`, ascending.
+fn for_each_bit(mut bits: u64, mut f: impl FnMut(usize)) {
+    while bits != 0 {
+        f(bits.trailing_zeros() as usize);
+        bits &= bits - 1;
     }
 }
 

@@ -1,7 +1,7 @@
 //! The exact line-of-sight test against an independent implementation (geo's DE-9IM relate),
 //! on integer grids where tangencies, collinear edges and segments through vertices are common.
 
-use camp_coord::geometry::{Point, Polygon};
+use camp_coord::geometry::{Point, Polygon, convex_hull};
 use geo::coordinate_position::CoordPos;
 use geo::dimensions::Dimensions;
 use geo::{Coord, Line, LineString, Relate};
@@ -50,6 +50,36 @@ proptest! {
     fn blocks_agrees_with_geo(vertices in star(), a in grid_point(), b in grid_point()) {
         // Only simple polygons: the rounding to the grid can fold a star onto itself.
         let Ok(polygon) = Polygon::new(vertices.clone()) else {
+            return Ok(());
+        };
+        prop_assume!(a != b);
+        prop_assert_eq!(
+            polygon.blocks(a, b),
+            geo_blocks(polygon.vertices(), a, b),
+            "polygon {:?}, segment {:?} -> {:?}", polygon.vertices(), a, b
+        );
+    }
+
+    #[test]
+    fn blocks_agrees_with_geo_on_convex_polygons(
+        vertices in star(),
+        midpoints in proptest::bool::ANY,
+        a in grid_point(),
+        b in grid_point(),
+    ) {
+        // Convex hulls, with a straight vertex in the middle of every edge half the time.
+        let hull = convex_hull(&vertices);
+        let ring: Vec<Point> = if midpoints {
+            (0..hull.len())
+                .flat_map(|i| {
+                    let (p, q) = (hull[i], hull[(i + 1) % hull.len()]);
+                    [p, [0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])]]
+                })
+                .collect()
+        } else {
+            hull
+        };
+        let Ok(polygon) = Polygon::new(ring) else {
             return Ok(());
         };
         prop_assume!(a != b);

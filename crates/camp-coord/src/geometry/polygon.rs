@@ -4,6 +4,9 @@ use super::{Point, VertexError, check_vertices, orient, strictly_between};
 #[derive(Debug, Clone, PartialEq)]
 pub struct Polygon {
     vertices: Vec<Point>,
+    /// No reflex vertex: then a segment misses the interior exactly when an axis separates
+    /// them, which [`Polygon::blocks`] decides with fewer tests.
+    convex: bool,
 }
 
 /// Why a list of points is not a simple polygon.
@@ -79,7 +82,14 @@ impl Polygon {
         {
             vertices.reverse();
         }
-        Ok(Polygon { vertices })
+        let convex = (0..n).all(|i| {
+            orient(
+                vertices[(i + n - 1) % n],
+                vertices[i],
+                vertices[(i + 1) % n],
+            ) >= 0.0
+        });
+        Ok(Polygon { vertices, convex })
     }
 
     /// The vertices, counter-clockwise.
@@ -151,6 +161,9 @@ impl Polygon {
         if a == b {
             return self.contains(a);
         }
+        if self.convex {
+            return !self.separated(a, b);
+        }
         let n = self.vertices.len();
         for i in 0..n {
             let (u, v, w) = (
@@ -182,6 +195,27 @@ impl Polygon {
         }
         // No boundary contact leads inside: the segment is inside entirely or not at all.
         [a, b].iter().any(|&p| self.contains(p))
+    }
+}
+
+impl Polygon {
+    /// For a convex polygon and `a != b`: whether a line separates the segment from the open
+    /// interior, weakly. In the plane the candidates are the edges' lines (both ends on or
+    /// outside one) and the segment's line (every vertex on or to one side of it).
+    fn separated(&self, a: Point, b: Point) -> bool {
+        if self
+            .edges()
+            .any(|(v, w)| orient(v, w, a) <= 0.0 && orient(v, w, b) <= 0.0)
+        {
+            return true;
+        }
+        let (mut left, mut right) = (false, false);
+        for &v in &self.vertices {
+            let side = orient(a, b, v);
+            left |= side > 0.0;
+            right |= side < 0.0;
+        }
+        !(left && right)
     }
 }
 

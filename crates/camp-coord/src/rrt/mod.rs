@@ -91,6 +91,8 @@ pub struct Stats {
     pub iterations: u64,
     /// Queries to the outage detector, the shortcut pass's included.
     pub outage_queries: u64,
+    /// Links the detector followed along those queries' moves.
+    pub outage_links: u64,
     /// Waypoints of the plan the trees gave, before any shortcut.
     pub tree_waypoints: usize,
 }
@@ -137,7 +139,7 @@ pub fn plan(
     mut observe: impl FnMut(&Progress),
 ) -> Outcome {
     let started = Instant::now();
-    let queries_before = detector.queries();
+    let before = detector.counts();
     let mut search = Search {
         rng: ChaCha8Rng::seed_from_u64(settings.seed),
         goal,
@@ -175,7 +177,8 @@ pub fn plan(
             seconds: started.elapsed().as_secs_f64(),
             nodes,
             iterations: search.iterations,
-            outage_queries: detector.queries() - queries_before,
+            outage_queries: detector.counts().queries - before.queries,
+            outage_links: detector.counts().links - before.links,
             tree_waypoints,
         },
     }
@@ -346,7 +349,7 @@ pub fn shortcut(detector: &mut impl OutageDetector, waypoints: Vec<Vec<f64>>) ->
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::outage::Reach;
+    use crate::outage::{Counts, Reach};
 
     /// A detector for a 2-D configuration space with one square obstacle: the move stops at
     /// the first point inside the square (sampled finely; enough for testing the search).
@@ -389,8 +392,11 @@ mod tests {
             !Self::inside(x)
         }
 
-        fn queries(&self) -> u64 {
-            self.queries
+        fn counts(&self) -> Counts {
+            Counts {
+                queries: self.queries,
+                links: 0,
+            }
         }
     }
 
@@ -417,7 +423,7 @@ mod tests {
                 }
                 assert_eq!(
                     out.stats.outage_queries + out.waypoints.len() as u64 - 1,
-                    detector.queries()
+                    detector.counts().queries
                 );
             }
         }
@@ -447,8 +453,8 @@ mod tests {
             fn free(&mut self, x: &[f64]) -> bool {
                 x[0] <= 0.5
             }
-            fn queries(&self) -> u64 {
-                0
+            fn counts(&self) -> Counts {
+                Counts::default()
             }
         }
         let settings = Settings {
