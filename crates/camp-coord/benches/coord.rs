@@ -113,7 +113,7 @@ fn solves(c: &mut Criterion) {
                         let settings = Settings {
                             variant,
                             seed,
-                            ..Settings::default()
+                            ..Settings::thesis()
                         };
                         let mut detector = ExactDetector::new(&world, Connectivity::General);
                         black_box(plan(&mut detector, &world.goal(), &settings, |_| {}));

@@ -109,6 +109,12 @@ pub struct PlanStats {
     /// Outage detector queries.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub outage_queries: Option<u64>,
+    /// Links the outage detector followed along those queries' moves.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outage_links: Option<u64>,
+    /// RRT: waypoints of the plan the trees gave, before shortcuts.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tree_waypoints: Option<usize>,
     /// Exact method: cells explored.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cells_explored: Option<usize>,

@@ -127,8 +127,6 @@ impl Default for RrtCoordinator {
     fn default() -> Self {
         RrtCoordinator {
             settings: Settings {
-                variant: rrt::Variant::Bidirectional,
-                shortcut: true,
                 seed: 1,
                 ..Settings::default()
             },

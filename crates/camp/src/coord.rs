@@ -147,11 +147,15 @@ impl From<VariantArg> for Variant {
 #[derive(Debug, Clone, Args)]
 pub struct RrtArgs {
     /// The tree search.
-    #[arg(long, value_enum, default_value_t = VariantArg::Thesis)]
+    #[arg(long, value_enum, default_value_t = VariantArg::Bidirectional)]
     pub variant: VariantArg,
-    /// Shorten the plan by straight moves the outage detector finds connected.
-    #[arg(long)]
+    /// Shorten the plan by straight moves the outage detector finds connected [default: on,
+    /// off for the thesis variant].
+    #[arg(long, overrides_with = "no_shortcut")]
     pub shortcut: bool,
+    /// Keep the plan as the trees gave it.
+    #[arg(long, overrides_with = "shortcut")]
+    pub no_shortcut: bool,
     /// The seed of the random samples.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -198,7 +202,8 @@ impl RrtArgs {
             max_nodes: self.max_nodes,
             time_limit: Some(left(deadline)),
             seed: self.seed,
-            shortcut: self.shortcut,
+            shortcut: self.shortcut
+                || (!self.no_shortcut && self.variant == VariantArg::Bidirectional),
             ..Settings::default()
         }
     }
@@ -572,6 +577,8 @@ fn plan_rrt(world: &World, args: &RrtArgs) -> Result<Answer> {
             nodes: Some(s.nodes),
             iterations: Some(s.iterations),
             outage_queries: Some(s.outage_queries),
+            outage_links: Some(s.outage_links),
+            tree_waypoints: Some(s.tree_waypoints),
             ..PlanStats::default()
         },
         switches: Vec::new(),

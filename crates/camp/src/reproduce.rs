@@ -127,7 +127,7 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
     let bench = |suite: &str, same: bool, name: &str| {
         join(&[
             words(&format!(
-                "bench plan --suite {suite} --trials {bench_trials} --time-limit 60 --seed 0 --json --quiet"
+                "bench plan --variant thesis --suite {suite} --trials {bench_trials} --time-limit 60 --seed 0 --json --quiet"
             )),
             if same {
                 words("--same-scenario")
@@ -289,7 +289,7 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
             "Figs 6.4-6.6: three robots, two obstacles (RRT)",
             plan_args(
                 "fig6_4.toml",
-                "--seed 1 --shortcut",
+                "--variant thesis --seed 1 --shortcut",
                 "fig6_4.plan.json",
                 &[
                     fig("fig6_6_snapshots"),
@@ -302,7 +302,7 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
             "Fig 6.7: seven robots, 19 obstacles (RRT)",
             plan_args(
                 "fig6_7.toml",
-                "--seed 0 --snapshots 1",
+                "--variant thesis --seed 0 --snapshots 1",
                 "fig6_7.plan.json",
                 &[fig("fig6_7_snapshot")],
             )?,

@@ -154,6 +154,32 @@ fn two_robots_that_cannot_pass_a_block_exhaust_the_budget_with_exit_code_4() {
 }
 
 #[test]
+fn the_default_search_shortcuts_and_the_thesis_variant_does_not() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let fig = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/fig6_7.toml");
+    let waypoints = |extra: &[&str]| {
+        let mut args = vec!["plan", fig, "-o", "p.json", "--quiet"];
+        args.extend(extra);
+        let out = camp(&args, dir.path());
+        assert!(out.status.success(), "{extra:?}: {}", stderr(&out));
+        let plan = written_json(dir.path(), "p.json");
+        let kept = plan["waypoints"].as_array().expect("waypoints").len() as u64;
+        (
+            kept,
+            plan["stats"]["tree_waypoints"]
+                .as_u64()
+                .expect("tree waypoints"),
+        )
+    };
+    let (kept, tree) = waypoints(&[]);
+    assert!(kept < tree, "the default shortcuts: {kept} of {tree}");
+    for extra in [&["--variant", "thesis"][..], &["--no-shortcut"]] {
+        let (kept, tree) = waypoints(extra);
+        assert_eq!(kept, tree, "{extra:?}");
+    }
+}
+
+#[test]
 fn bad_scenario_files_are_named_with_the_field_and_exit_2() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let files = [
