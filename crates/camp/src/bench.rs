@@ -1,27 +1,31 @@
 //! `camp bench`: whole experiments with timing statistics. `camp bench plan` is the experiment
-//! of Figs 6.8-6.11: the RRT on 100 random corridor scenarios (or one scenario 100 times).
+//! of Figs 6.8-6.11: the RRT on 100 random corridor scenarios (or one scenario 100 times), and
+//! over team sizes the cost of its outage queries.
 //! `camp bench exact` measures the exact planner of Section 6.4 against the number of robots and
 //! obstacles.
 
 use std::path::PathBuf;
+use std::time::Instant;
 
 use anyhow::{Context, Result};
 use camp_coord::cells;
 use camp_coord::connectivity::Connectivity;
-use camp_coord::outage::ExactDetector;
+use camp_coord::outage::{Counts, ExactDetector, OutageDetector, Reach};
 use camp_coord::rrt::{self, Budget, Status};
 use camp_coord::verify::Verifier;
+use camp_coord::world::World;
 use clap::{Args, Subcommand, ValueEnum};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::coord::{
     CorridorArgs, DEFAULT_TIME_LIMIT_S, MAX_TIME_LIMIT_S, RrtArgs, VariantArg, corridor_error,
     deadline, gave_up, left, solve,
 };
-use crate::plot::{figure_file, histogram};
-use crate::{check_outputs, csv_of, emit, flags, print_json, write_output};
+use crate::plot::{PALETTE, Panel, Series, Style, figure_file, histogram, loglog};
+use crate::{BadInput, check_outputs, csv_of, emit, flags, print_json, write_output};
 
 /// Experiments.
 #[derive(Debug, Subcommand)]
@@ -131,16 +135,16 @@ pub struct PlanBenchArgs {
     /// Which obstacle size.
     #[arg(long, value_enum, default_value_t = Suite::Small)]
     pub suite: Suite,
-    /// Trials.
+    /// Trials per team size.
     #[arg(long, default_value_t = 100, value_parser = flags::count(1..=MAX_TRIALS))]
     pub trials: usize,
     /// One scenario for every trial, so the spread is the RRT's alone (Figs 6.10, 6.11).
     #[arg(long)]
     pub same_scenario: bool,
-    /// Parallel paths in each scenario.
-    #[arg(long, default_value_t = 5,
+    /// Parallel paths in each scenario, comma-separated for a sweep over team sizes.
+    #[arg(long, value_delimiter = ',', default_values_t = [5],
           value_parser = flags::count(2..=camp_coord::connectivity::MAX_ROBOTS))]
-    pub paths: usize,
+    pub paths: Vec<usize>,
     /// Path length, m (with 1 m spacing).
     #[arg(long, default_value_t = 10.0, value_parser = flags::above(0.0, 1e6))]
     pub length: f64,
@@ -149,12 +153,24 @@ pub struct PlanBenchArgs {
     pub margin: f64,
     #[command(flatten)]
     pub rrt: RrtArgs,
-    /// Write a histogram of the solution times here (.svg or .png; repeat for more files).
+    /// Trials run at once [default: one per core]. Nothing but the times depends on it (and
+    /// what a --time-limit cuts short).
+    #[arg(long, value_parser = flags::count(1..=MAX_THREADS))]
+    pub threads: Option<usize>,
+    /// Write a histogram of the solution times here (.svg or .png; repeat for more files; one
+    /// team size).
     #[arg(long, value_parser = figure_file)]
     pub plot: Vec<PathBuf>,
+    /// Write log-log plots of the outage query's cost and the solution time against the team
+    /// size here (.svg or .png; repeat for more files).
+    #[arg(long, value_parser = figure_file)]
+    pub cost_plot: Vec<PathBuf>,
     #[command(flatten)]
     pub out: OutputArgs,
 }
+
+/// The most `--threads`.
+const MAX_THREADS: usize = 1024;
 
 /// Where an experiment's results go.
 #[derive(Debug, Args)]
@@ -170,6 +186,7 @@ pub struct OutputArgs {
 /// One trial.
 #[derive(Debug, Clone, Serialize)]
 struct Trial {
+    paths: usize,
     trial: u64,
     scenario_seed: u64,
     rrt_seed: u64,
@@ -180,12 +197,17 @@ struct Trial {
     nodes: usize,
     iterations: u64,
     outage_queries: u64,
+    /// Links the detector followed over the trial's queries.
+    outage_links: u64,
+    /// Time spent in the detector's queries, s.
+    outage_seconds: f64,
     waypoints: usize,
 }
 
-/// The experiment's statistics; times and nodes over the solved trials.
+/// The statistics of one team size; times and nodes over the solved trials.
 #[derive(Debug, Serialize)]
 struct Summary {
+    paths: usize,
     suite: String,
     variant: String,
     trials: u64,
@@ -199,12 +221,17 @@ struct Summary {
     p95_nodes: f64,
     outage_queries: u64,
     outage_queries_per_second: f64,
+    /// The cost of one outage query over every trial's queries, µs.
+    mean_query_us: f64,
+    median_query_us: f64,
+    /// Links the detector followed per query.
+    links_per_query: f64,
     max_nodes: usize,
 }
 
 #[derive(Debug, Serialize)]
 struct Report {
-    summary: Summary,
+    summaries: Vec<Summary>,
     rows: Vec<Trial>,
 }
 
@@ -222,166 +249,313 @@ fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len() as f64
 }
 
+/// An outage detector that times every query of the one it wraps.
+struct Timed<D> {
+    inner: D,
+    /// Each query's wall time, µs.
+    micros: Vec<f32>,
+}
+
+impl<D: OutageDetector> OutageDetector for Timed<D> {
+    fn robots(&self) -> usize {
+        self.inner.robots()
+    }
+
+    fn reach(&mut self, x: &[f64], y: &[f64]) -> Reach {
+        let started = Instant::now();
+        let reach = self.inner.reach(x, y);
+        self.micros
+            .push((started.elapsed().as_secs_f64() * 1e6) as f32);
+        reach
+    }
+
+    fn free(&mut self, x: &[f64]) -> bool {
+        self.inner.free(x)
+    }
+
+    fn counts(&self) -> Counts {
+        self.inner.counts()
+    }
+}
+
+/// Runs one trial: the RRT on `world` with `rrt`, its plan verified; returns the row and each
+/// query's time, µs.
+fn trial(world: &World, rrt: &RrtArgs, mut row: Trial) -> Result<(Trial, Vec<f32>)> {
+    let mut detector = Timed {
+        inner: ExactDetector::new(world, rrt.notion()),
+        micros: Vec::new(),
+    };
+    match solve(world, rrt, &mut detector, false) {
+        Ok(outcome) => {
+            let s = outcome.stats;
+            row.solved = outcome.status == Status::Solved;
+            row.exhausted = match outcome.exhausted {
+                None => "",
+                Some(Budget::Nodes) => "nodes",
+                Some(Budget::Time) => "time",
+            };
+            (row.seconds, row.nodes, row.iterations) = (s.seconds, s.nodes, s.iterations);
+            row.waypoints = outcome.waypoints.len();
+        }
+        // The time ran out while verifying a plan: not solved within the budget.
+        Err(e) if gave_up(&e).is_some() => {
+            (row.exhausted, row.seconds) = ("time", rrt.time_limit);
+        }
+        Err(e) => return Err(e),
+    }
+    let counts = detector.counts();
+    (row.outage_queries, row.outage_links) = (counts.queries, counts.links);
+    row.outage_seconds = detector.micros.iter().map(|&m| f64::from(m)).sum::<f64>() * 1e-6;
+    Ok((row, detector.micros))
+}
+
 fn plan(args: &PlanBenchArgs) -> Result<()> {
     let outputs: Vec<(&str, &std::path::Path)> = args
         .plot
         .iter()
         .map(|p| ("--plot", p.as_path()))
+        .chain(args.cost_plot.iter().map(|p| ("--cost-plot", p.as_path())))
         .chain(args.out.csv.iter().map(|p| ("--csv", p.as_path())))
         .collect();
     check_outputs(&[], &outputs)?;
-    let trials = args.trials as u64;
-    let corridors = CorridorArgs {
-        paths: args.paths,
-        spacing: 1.0,
-        length: args.length,
-        triangles: 2,
-        obstacles: None,
-        base: match args.suite {
-            Suite::Small => 0.2,
-            Suite::Large => 0.5,
-        },
-        margin: args.margin,
-        seed: args.rrt.seed,
-        output: None,
+    if !args.plot.is_empty() && args.paths.len() > 1 {
+        return Err(BadInput(
+            "--plot draws the solution times of one team size: give one --paths, or use \
+             --cost-plot for a sweep"
+                .into(),
+        )
+        .into());
     }
-    .corridors()?;
+    let trials = args.trials as u64;
+    let base = match args.suite {
+        Suite::Small => 0.2,
+        Suite::Large => 0.5,
+    };
+    let specs = args
+        .paths
+        .iter()
+        .map(|&paths| {
+            CorridorArgs {
+                paths,
+                spacing: 1.0,
+                length: args.length,
+                triangles: 2,
+                obstacles: None,
+                base,
+                margin: args.margin,
+                seed: args.rrt.seed,
+                output: None,
+            }
+            .corridors()
+        })
+        .collect::<Result<Vec<_>>>()?;
     let bar = crate::progress::bar(
-        Some(trials),
-        "{bar:30} {pos}/{len} trials, {msg} [{elapsed}]",
+        Some(trials * specs.len() as u64),
+        "{bar:30} {pos}/{len} trials [{elapsed}]",
     );
-    let mut rows = Vec::new();
-    for trial in 0..trials {
+    let jobs: Vec<(usize, u64)> = (0..specs.len())
+        .flat_map(|k| (0..trials).map(move |t| (k, t)))
+        .collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0))
+        .build()
+        .context("starting the trials' threads")?;
+    let run = |&(k, t): &(usize, u64)| -> Result<(Trial, Vec<f32>)> {
         // Trial t's scenario comes from stream t of the seed (stream 0 for every trial with
         // --same-scenario); its RRT from seed + t.
-        let stream = if args.same_scenario { 0 } else { trial };
+        let stream = if args.same_scenario { 0 } else { t };
         let mut rng = ChaCha8Rng::seed_from_u64(args.rrt.seed);
         rng.set_stream(stream);
-        let world = corridors
+        let world = specs[k]
             .generate(&mut rng)
             .map_err(corridor_error)?
             .world()?;
         let mut rrt = args.rrt.clone();
-        rrt.seed = args.rrt.seed.wrapping_add(trial);
-        let row = match solve(&world, &rrt, false) {
-            Ok(outcome) => {
-                let s = outcome.stats;
-                Trial {
-                    trial,
-                    scenario_seed: stream,
-                    rrt_seed: rrt.seed,
-                    solved: outcome.status == Status::Solved,
-                    exhausted: match outcome.exhausted {
-                        None => "",
-                        Some(Budget::Nodes) => "nodes",
-                        Some(Budget::Time) => "time",
-                    },
-                    seconds: s.seconds,
-                    nodes: s.nodes,
-                    iterations: s.iterations,
-                    outage_queries: s.outage_queries,
-                    waypoints: outcome.waypoints.len(),
-                }
-            }
-            // The time ran out while verifying a plan: not solved within the budget.
-            Err(e) if gave_up(&e).is_some() => Trial {
-                trial,
-                scenario_seed: stream,
-                rrt_seed: rrt.seed,
-                solved: false,
-                exhausted: "time",
-                seconds: rrt.time_limit,
-                nodes: 0,
-                iterations: 0,
-                outage_queries: 0,
-                waypoints: 0,
-            },
-            Err(e) => return Err(e),
+        rrt.seed = args.rrt.seed.wrapping_add(t);
+        let row = Trial {
+            paths: args.paths[k],
+            trial: t,
+            scenario_seed: stream,
+            rrt_seed: rrt.seed,
+            solved: false,
+            exhausted: "",
+            seconds: 0.0,
+            nodes: 0,
+            iterations: 0,
+            outage_queries: 0,
+            outage_links: 0,
+            outage_seconds: 0.0,
+            waypoints: 0,
         };
-        rows.push(row);
-        let solved = rows.iter().filter(|r| r.solved).count();
+        let done = trial(&world, &rrt, row);
         bar.inc(1);
-        bar.set_message(format!("{solved} solved"));
-    }
+        done
+    };
+    let results = pool.install(|| jobs.par_iter().map(run).collect::<Result<Vec<_>>>())?;
     bar.finish_and_clear();
-    let mut seconds: Vec<f64> = rows
+    let summaries: Vec<Summary> = args
+        .paths
         .iter()
-        .filter(|r| r.solved)
-        .map(|r| r.seconds)
+        .map(|&paths| {
+            let of_size: Vec<&(Trial, Vec<f32>)> =
+                results.iter().filter(|(r, _)| r.paths == paths).collect();
+            summarize(args, paths, &of_size)
+        })
         .collect();
-    let mut nodes: Vec<f64> = rows
+    let rows: Vec<Trial> = results.into_iter().map(|(r, _)| r).collect();
+    for path in &args.plot {
+        times_histogram(args, path, &summaries[0], &rows)?;
+    }
+    for path in &args.cost_plot {
+        cost_plot(path, &summaries)?;
+    }
+    if let Some(path) = &args.out.csv {
+        write_output(Some(path), &csv_of(&rows)?)?;
+    }
+    if args.out.json {
+        return print_json(&Report { summaries, rows });
+    }
+    let mut text = String::new();
+    for s in &summaries {
+        text += &format!(
+            "{} paths, {} suite, {} variant: {}/{} solved ({:.0} %) within {} nodes\n\
+             solved: time median {:.3} s, mean {:.3} s, p95 {:.3} s; nodes median {:.0}, mean \
+             {:.0}, p95 {:.0}\n{} outage queries, {:.0} per second: median {:.1} us, mean {:.1} \
+             us, {:.1} links followed per query\n",
+            s.paths,
+            s.suite,
+            s.variant,
+            s.solved,
+            s.trials,
+            100.0 * s.success_rate,
+            s.max_nodes,
+            s.median_seconds,
+            s.mean_seconds,
+            s.p95_seconds,
+            s.median_nodes,
+            s.mean_nodes,
+            s.p95_nodes,
+            s.outage_queries,
+            s.outage_queries_per_second,
+            s.median_query_us,
+            s.mean_query_us,
+            s.links_per_query,
+        );
+    }
+    emit(&text)
+}
+
+/// The statistics of the trials of one team size.
+fn summarize(args: &PlanBenchArgs, paths: usize, trials: &[&(Trial, Vec<f32>)]) -> Summary {
+    let solved = |f: fn(&Trial) -> f64| {
+        let mut v: Vec<f64> = trials
+            .iter()
+            .filter(|t| t.0.solved)
+            .map(|t| f(&t.0))
+            .collect();
+        v.sort_by(f64::total_cmp);
+        v
+    };
+    let seconds = solved(|t| t.seconds);
+    let nodes = solved(|t| t.nodes as f64);
+    let mut micros: Vec<f64> = trials
         .iter()
-        .filter(|r| r.solved)
-        .map(|r| r.nodes as f64)
+        .flat_map(|t| t.1.iter().map(|&m| f64::from(m)))
         .collect();
-    seconds.sort_by(f64::total_cmp);
-    nodes.sort_by(f64::total_cmp);
-    let queries: u64 = rows.iter().map(|r| r.outage_queries).sum();
-    let total_seconds: f64 = rows.iter().map(|r| r.seconds).sum();
-    let summary = Summary {
+    micros.sort_by(f64::total_cmp);
+    let sum = |f: fn(&Trial) -> f64| trials.iter().map(|t| f(&t.0)).sum::<f64>();
+    let queries = sum(|t| t.outage_queries as f64);
+    Summary {
+        paths,
         suite: format!("{:?}", args.suite).to_lowercase(),
         variant: format!("{:?}", args.rrt.variant).to_lowercase(),
-        trials,
+        trials: trials.len() as u64,
         solved: seconds.len() as u64,
-        success_rate: seconds.len() as f64 / trials as f64,
+        success_rate: seconds.len() as f64 / trials.len() as f64,
         median_seconds: quantile(&seconds, 0.5),
         mean_seconds: mean(&seconds),
         p95_seconds: quantile(&seconds, 0.95),
         median_nodes: quantile(&nodes, 0.5),
         mean_nodes: mean(&nodes),
         p95_nodes: quantile(&nodes, 0.95),
-        outage_queries: queries,
-        outage_queries_per_second: queries as f64 / total_seconds,
+        outage_queries: queries as u64,
+        outage_queries_per_second: queries / sum(|t| t.seconds),
+        mean_query_us: 1e6 * sum(|t| t.outage_seconds) / queries,
+        median_query_us: quantile(&micros, 0.5),
+        links_per_query: sum(|t| t.outage_links as f64) / queries,
         max_nodes: args.rrt.max_nodes,
+    }
+}
+
+/// The histogram of the solved trials' times, titled with what the thesis reports for the
+/// same experiment (Figs 6.8-6.11) when the thesis' variant ran.
+fn times_histogram(
+    args: &PlanBenchArgs,
+    path: &std::path::Path,
+    summary: &Summary,
+    rows: &[Trial],
+) -> Result<()> {
+    let thesis = match (args.suite, args.same_scenario) {
+        (Suite::Small, false) => "; thesis: 100 % solved, mean 6.3 s",
+        (Suite::Large, false) => "; thesis: 89 % solved, mean 78 s",
+        (Suite::Small, true) => "; thesis: 97 % solved",
+        (Suite::Large, true) => "; thesis: 98 % solved",
     };
-    for path in &args.plot {
-        // What the thesis reports for the same experiment (Figs 6.8-6.11), its RRT variant.
-        let thesis = match (args.suite, args.same_scenario) {
-            (Suite::Small, false) => "; thesis: 100 % solved, mean 6.3 s",
-            (Suite::Large, false) => "; thesis: 89 % solved, mean 78 s",
-            (Suite::Small, true) => "; thesis: 97 % solved",
-            (Suite::Large, true) => "; thesis: 98 % solved",
-        };
-        let title = format!(
-            "{} triangles, {} RRT: {} of {} solved, mean {:.3} s{}",
-            summary.suite,
-            summary.variant,
-            summary.solved,
-            summary.trials,
-            summary.mean_seconds,
-            if args.rrt.variant == VariantArg::Thesis {
-                thesis
-            } else {
-                ""
-            }
-        );
-        histogram(path, &title, "solution time (s)", &seconds, 20)?;
-    }
-    if let Some(path) = &args.out.csv {
-        write_output(Some(path), &csv_of(&rows)?)?;
-    }
-    if args.out.json {
-        return print_json(&Report { summary, rows });
-    }
-    emit(&format!(
-        "{} suite, {} variant: {}/{} solved ({:.0} %) within {} nodes\n\
-         solved: time median {:.3} s, mean {:.3} s, p95 {:.3} s; nodes median {:.0}, mean {:.0}, \
-         p95 {:.0}\n{} outage queries, {:.0} per second\n",
+    let title = format!(
+        "{} triangles, {} RRT: {} of {} solved, mean {:.3} s{}",
         summary.suite,
         summary.variant,
         summary.solved,
         summary.trials,
-        100.0 * summary.success_rate,
-        summary.max_nodes,
-        summary.median_seconds,
         summary.mean_seconds,
-        summary.p95_seconds,
-        summary.median_nodes,
-        summary.mean_nodes,
-        summary.p95_nodes,
-        summary.outage_queries,
-        summary.outage_queries_per_second
-    ))
+        if args.rrt.variant == VariantArg::Thesis {
+            thesis
+        } else {
+            ""
+        }
+    );
+    let seconds: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.solved)
+        .map(|r| r.seconds)
+        .collect();
+    histogram(path, &title, "solution time (s)", &seconds, 20)
+}
+
+/// Log-log plots against the team size: the outage query's cost, and the solution time.
+fn cost_plot(path: &std::path::Path, summaries: &[Summary]) -> Result<()> {
+    let series = |label: &str, color, f: fn(&Summary) -> f64| Series {
+        label: label.into(),
+        points: summaries
+            .iter()
+            .map(|s| (s.paths as f64, f(s)))
+            .filter(|p| p.1 > 0.0 && p.1.is_finite())
+            .collect(),
+        color,
+        style: Style::Line,
+    };
+    let panels = [
+        Panel {
+            y_label: "outage query (us)".into(),
+            series: vec![
+                series("median", PALETTE[0], |s| s.median_query_us),
+                series("mean", PALETTE[1], |s| s.mean_query_us),
+            ],
+        },
+        Panel {
+            y_label: "solution time (s)".into(),
+            series: vec![
+                series("median", PALETTE[0], |s| s.median_seconds),
+                series("p95", PALETTE[1], |s| s.p95_seconds),
+            ],
+        },
+    ];
+    let s = &summaries[0];
+    let title = format!(
+        "{} RRT, {} triangles: cost against the team size",
+        s.variant, s.suite
+    );
+    loglog(path, &title, "robots", &panels)
 }
 
 fn exact(args: &ExactBenchArgs) -> Result<()> {

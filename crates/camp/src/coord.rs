@@ -8,7 +8,7 @@ use anyhow::Result;
 use camp_coord::cells;
 use camp_coord::connectivity::{Connectivity, MAX_ROBOTS};
 use camp_coord::geometry::MAX_COORDINATE;
-use camp_coord::outage::ExactDetector;
+use camp_coord::outage::{ExactDetector, OutageDetector};
 use camp_coord::plan::{Method, Plan, PlanStats, PlanStatus, state_at, timed};
 use camp_coord::rrt::{self, Outcome, Settings, Status, Variant};
 use camp_coord::scenario::{
@@ -256,7 +256,12 @@ pub struct PlanArgs {
 /// Runs the RRT on `world`, with a progress bar if `progress`, and checks any plan it returns
 /// with the independent verifier within the same time limit (a failure there is a bug, not bad
 /// input; running out of time there gives up).
-pub fn solve(world: &World, args: &RrtArgs, progress: bool) -> Result<Outcome> {
+pub fn solve(
+    world: &World,
+    args: &RrtArgs,
+    detector: &mut impl OutageDetector,
+    progress: bool,
+) -> Result<Outcome> {
     let deadline = deadline(args.time_limit);
     let settings = args.settings(deadline);
     let notion = args.notion();
@@ -267,8 +272,7 @@ pub fn solve(world: &World, args: &RrtArgs, progress: bool) -> Result<Outcome> {
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let mut detector = ExactDetector::new(world, notion);
-    let outcome = rrt::plan(&mut detector, &world.goal(), &settings, |p| {
+    let outcome = rrt::plan(detector, &world.goal(), &settings, |p| {
         bar.set_position(p.nodes as u64);
         bar.set_message(format!("{} samples", p.iterations));
     });
@@ -555,7 +559,8 @@ fn unverified(method: Method, seconds: f64, message: String) -> Answer {
 }
 
 fn plan_rrt(world: &World, args: &RrtArgs) -> Result<Answer> {
-    let outcome = match solve(world, args, true) {
+    let mut detector = ExactDetector::new(world, args.notion());
+    let outcome = match solve(world, args, &mut detector, true) {
         Ok(outcome) => outcome,
         Err(e) => {
             return match gave_up(&e) {

@@ -1012,9 +1012,9 @@ fn rows(r: &Results) -> Vec<Row> {
             "The thesis aborted 2 of 100 trials; its scenario is not given, so camp runs its own.",
         ),
     ] {
-        let solved = r.num(id, "/summary/success_rate").map(|s| s * 100.0);
-        let camp_mean = r.num(id, "/summary/mean_seconds");
-        let trials = r.num(id, "/summary/trials");
+        let solved = r.num(id, "/summaries/0/success_rate").map(|s| s * 100.0);
+        let camp_mean = r.num(id, "/summaries/0/mean_seconds");
+        let trials = r.num(id, "/summaries/0/trials");
         push(
             6,
             &format!("{label}: solved (%)"),

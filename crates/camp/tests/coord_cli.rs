@@ -6,6 +6,7 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use common::{assert_bad_input, camp, json, stderr};
+use serde_json::Value;
 
 fn scenario(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenarios/{name}"))
@@ -151,6 +152,71 @@ fn two_robots_that_cannot_pass_a_block_exhaust_the_budget_with_exit_code_4() {
         let plan = written_json(dir.path(), "p.json");
         assert_eq!(plan["status"], "gave_up");
     }
+}
+
+#[test]
+fn a_sweep_over_team_sizes_gives_the_same_trials_on_any_number_of_threads() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let run = |threads: &str| {
+        let out = camp(
+            &[
+                "bench",
+                "plan",
+                "--suite",
+                "large",
+                "--paths",
+                "3,6",
+                "--trials",
+                "4",
+                "--max-nodes",
+                "3000",
+                "--threads",
+                threads,
+                "--cost-plot",
+                "cost.svg",
+                "--json",
+                "--quiet",
+            ],
+            dir.path(),
+        );
+        assert!(out.status.success(), "{}", stderr(&out));
+        json(&out)
+    };
+    let (one, two) = (run("1"), run("2"));
+    let rows = |report: &Value| -> Vec<Value> {
+        let mut rows = report["rows"].as_array().expect("rows").clone();
+        for row in &mut rows {
+            // Only the times may differ.
+            for timing in ["seconds", "outage_seconds"] {
+                row.as_object_mut().expect("a row").remove(timing);
+            }
+        }
+        rows
+    };
+    assert_eq!(rows(&one), rows(&two));
+    assert_eq!(rows(&one).len(), 8);
+    let summaries = one["summaries"].as_array().expect("summaries");
+    assert_eq!(summaries.len(), 2);
+    for (s, paths) in summaries.iter().zip([3, 6]) {
+        assert_eq!(s["paths"], paths);
+        let links = s["links_per_query"].as_f64().expect("links per query");
+        // A connected group of n robots needs at least n - 1 open links.
+        assert!(links >= f64::from(paths - 1) && links.is_finite(), "{s}");
+        assert!(s["median_query_us"].as_f64().expect("median") > 0.0, "{s}");
+    }
+    assert!(dir.path().join("cost.svg").exists());
+    let refused = camp(
+        &[
+            "bench", "plan", "--paths", "3,6", "--trials", "1", "--plot", "h.svg",
+        ],
+        dir.path(),
+    );
+    assert_eq!(refused.status.code(), Some(2), "{}", stderr(&refused));
+    assert!(
+        stderr(&refused).contains("--cost-plot"),
+        "{}",
+        stderr(&refused)
+    );
 }
 
 #[test]
@@ -325,7 +391,7 @@ fn corridor_scenarios_are_written_and_benchmarked() {
         ],
         dir.path(),
     ));
-    let summary = &report["summary"];
+    let summary = &report["summaries"][0];
     for field in [
         "success_rate",
         "median_seconds",

@@ -284,6 +284,7 @@ mod tests {
         else {
             return 0;
         };
+        let diagonal = world.goal().iter().map(|l| l * l).sum::<f64>().sqrt();
         for m in 0..moves {
             let y = configuration(rng, world);
             assert_eq!(
@@ -304,8 +305,15 @@ mod tests {
             }
             let mut reached = vec![0.0; x.len()];
             along(&x, &y, lazy.fraction, &mut reached);
-            if m % 8 == 0 {
-                assert!(verifier.segment(&x, &reached).is_ok(), "{}", context());
+            // As the RRT does, a step too short to resolve is no progress: the tip stays.
+            let step: f64 = x.iter().zip(&reached).map(|(a, b)| (a - b).powi(2)).sum();
+            if step.sqrt() <= 1e-9 * diagonal {
+                continue;
+            }
+            if m % 8 == 0
+                && let Err(e) = verifier.segment(&x, &reached)
+            {
+                panic!("{}: {e}", context());
             }
             x = reached;
         }

@@ -175,6 +175,85 @@ where
     Ok(())
 }
 
+/// Writes panels stacked vertically over a shared x axis, both axes logarithmic, as SVG or PNG
+/// by `path`'s extension; every value must be positive.
+pub fn loglog(path: &Path, title: &str, x_label: &str, panels: &[Panel]) -> Result<()> {
+    let height = 40 + 300 * panels.len() as u32;
+    render!(path, (900, height), draw_loglog(title, x_label, panels))
+}
+
+fn draw_loglog<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    x_label: &str,
+    panels: &[Panel],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
+    let root = titled(root, title, 22)?;
+    let span = |values: &mut dyn Iterator<Item = f64>| {
+        let (lo, hi) = values
+            .filter(|v| *v > 0.0 && v.is_finite())
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            });
+        if lo.is_finite() {
+            lo / 1.3..hi * 1.3
+        } else {
+            1.0..10.0
+        }
+    };
+    let xs = span(
+        &mut panels
+            .iter()
+            .flat_map(|p| p.series.iter().flat_map(|s| s.points.iter().map(|p| p.0))),
+    );
+    for (panel, area) in panels.iter().zip(root.split_evenly((panels.len(), 1))) {
+        let ys = span(
+            &mut panel
+                .series
+                .iter()
+                .flat_map(|s| s.points.iter().map(|p| p.1)),
+        );
+        let mut chart = ChartBuilder::on(&area)
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(xs.clone().log_scale(), ys.log_scale())
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .light_line_style(TRANSPARENT)
+            .x_labels(8)
+            .y_labels(8)
+            .x_desc(x_label)
+            .y_desc(panel.y_label.as_str())
+            .label_style((FONT, 14))
+            .x_label_formatter(&|v| tidy(*v).to_string())
+            .y_label_formatter(&|v| tidy(*v).to_string())
+            .axis_desc_style((FONT, 16))
+            .draw()
+            .map_err(err)?;
+        for s in &panel.series {
+            let style = ShapeStyle::from(&s.color).stroke_width(2);
+            let points = s.points.iter().copied();
+            chart
+                .draw_series(LineSeries::new(points.clone(), style))
+                .map_err(err)?
+                .label(s.label.as_str())
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
+            chart
+                .draw_series(points.map(|p| Circle::new(p, 4, style)))
+                .map_err(err)?;
+        }
+        legend(&mut chart)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
 /// `root` filled white under a title of `size` points.
 pub(super) fn titled<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
