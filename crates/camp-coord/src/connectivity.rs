@@ -124,7 +124,8 @@ impl Connectivity {
     /// Whether the group is connected under this notion, learning the state of a link not
     /// yet `known` from `probe` only where it could decide: `open` holds the known links that
     /// are open, and both are updated with what was learnt. Under general connectivity the
-    /// links between components are probed shortest first by `length` (Kruskal's order),
+    /// links between components are probed those in `likely` first, then shortest first by
+    /// `length` (Kruskal's order),
     /// under local connectivity the neighbour links, then the two-hop links around the one
     /// broken neighbour link. Both notions are monotone (more links never disconnect), so the
     /// links left unknown cannot change the verdict. `queue` is scratch.
@@ -132,9 +133,10 @@ impl Connectivity {
         self,
         open: &mut Links,
         known: &mut Links,
+        likely: &Links,
         length: impl Fn(usize, usize) -> f64,
         mut probe: impl FnMut(usize, usize) -> bool,
-        queue: &mut Vec<Reverse<(u64, u8, u8)>>,
+        queue: &mut Vec<Reverse<(bool, u64, u8, u8)>>,
     ) -> bool {
         match self {
             Connectivity::General => {
@@ -157,12 +159,13 @@ impl Connectivity {
                     let across = !mine & !row & later & seen;
                     // Lengths are not negative, so their bits order as they do.
                     for_each_bit(across, |j| {
-                        queue.push(Reverse((length(i, j).to_bits(), i as u8, j as u8)));
+                        let key = (!likely.has(i, j), length(i, j).to_bits());
+                        queue.push(Reverse((key.0, key.1, i as u8, j as u8)));
                     });
                 }
                 let mut candidates = BinaryHeap::from(std::mem::take(queue));
                 let mut connected = false;
-                while let Some(Reverse((_, i, j))) = candidates.pop() {
+                while let Some(Reverse((_, _, i, j))) = candidates.pop() {
                     let (i, j) = (usize::from(i), usize::from(j));
                     if component[i] >> j & 1 == 1 {
                         continue;

@@ -186,13 +186,15 @@ impl<'w> Scene<'w> {
             .all(|&k| !self.boxes[k].meets(&sight) || !self.world.obstacles()[k].blocks(a, b))
     }
 
-    /// Whether robots at `positions` are connected, testing only the links that decide it.
-    fn connected_at(&self, positions: &[Point], still: &mut Still) -> bool {
+    /// Whether robots at `positions` are connected, testing only the links that decide it,
+    /// those in `likely` first.
+    fn connected_at(&self, positions: &[Point], likely: &Links, still: &mut Still) -> bool {
         still.open.clear();
         still.known.clear();
         self.notion.decide(
             &mut still.open,
             &mut still.known,
+            likely,
             |i, j| distance2(positions[i], positions[j]),
             |i, j| self.open_at(self.link(i, j), positions),
             &mut still.queue,
@@ -211,7 +213,7 @@ impl<'w> Scene<'w> {
 struct Still {
     open: Links,
     known: Links,
-    queue: Vec<Reverse<(u64, u8, u8)>>,
+    queue: Vec<Reverse<(bool, u64, u8, u8)>>,
 }
 
 fn distance2(a: Point, b: Point) -> f64 {
@@ -273,7 +275,9 @@ struct Sweep {
     found: Vec<f64>,
     /// Links followed over all queries.
     followed: u64,
-    candidates: Vec<Reverse<(u64, u8, u8)>>,
+    candidates: Vec<Reverse<(bool, u64, u8, u8)>>,
+    /// The links open where the last query ended: likely open where the next one starts.
+    likely: Links,
     /// For static tests.
     point: Vec<f64>,
     still: Still,
@@ -290,6 +294,7 @@ impl Sweep {
         self.event_g.clear();
         self.queue.clear();
         self.known.clear();
+        std::mem::swap(&mut self.likely, &mut self.open);
         self.open.clear();
     }
 
@@ -307,15 +312,17 @@ impl Sweep {
             std::mem::take(&mut self.known),
         );
         let mut candidates = std::mem::take(&mut self.candidates);
+        let likely = std::mem::take(&mut self.likely);
         let connected = scene.notion.decide(
             &mut open,
             &mut known,
+            &likely,
             |i, j| distance2(positions[i], positions[j]),
             |i, j| self.follow_link(scene, scene.link(i, j), g),
             &mut candidates,
         );
-        (self.positions, self.open, self.known, self.candidates) =
-            (positions, open, known, candidates);
+        (self.positions, self.open, self.known) = (positions, open, known);
+        (self.candidates, self.likely) = (candidates, likely);
         connected
     }
 
@@ -479,7 +486,7 @@ impl Sweep {
         let paths = scene.world.paths();
         self.positions
             .extend(paths.iter().zip(x).map(|(p, &s)| p.at(s)));
-        scene.connected_at(&self.positions, &mut self.still)
+        scene.connected_at(&self.positions, &self.open, &mut self.still)
     }
 
     /// The answer when the graph is disconnected on `(g, next)` and connected on `(prev, g)`:
@@ -552,6 +559,7 @@ impl<'w> ExactDetector<'w> {
             sweep: Sweep {
                 known: Links::empty(n),
                 open: Links::empty(n),
+                likely: Links::empty(n),
                 still: Still {
                     open: Links::empty(n),
                     known: Links::empty(n),

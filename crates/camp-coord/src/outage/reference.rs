@@ -293,7 +293,9 @@ mod tests {
                 "static tests at {y:?}"
             );
             let (lazy, all) = (detector.reach(&x, &y), reference.reach(&x, &y));
-            let context = || format!("{x:?} -> {y:?}: lazy {lazy:?}, every link {all:?}");
+            let context = || {
+                format!("{notion:?} {x:?} -> {y:?}: lazy {lazy:?}, every link {all:?} in {world:?}")
+            };
             assert_eq!(lazy.fraction, all.fraction, "{}", context());
             match (lazy.outage, all.outage) {
                 (None, None) => {}
