@@ -60,9 +60,9 @@ impl Move {
         world.paths()[r].motion(self.x[r], self.d[r], g)
     }
 
-    /// Calls `visit` with each piece `[g0, g1]` of the move over which robots `i` and `j` both
-    /// move affinely, in order.
-    pub fn pieces(&self, i: usize, j: usize, mut visit: impl FnMut(f64, f64)) {
+    /// Appends to `out` each piece of the move over which robots `i` and `j` both move
+    /// affinely, in order.
+    pub fn pieces(&self, world: &World, (i, j): (usize, usize), out: &mut Vec<Piece>) {
         let (bi, bj) = (&self.breaks[i], &self.breaks[j]);
         let (mut a, mut b) = (0, 0);
         let mut g0 = 0.0;
@@ -71,35 +71,41 @@ impl Move {
             let next_j = bj.get(b).copied().unwrap_or(1.0);
             let g1 = next_i.min(next_j).min(1.0);
             if g1 > g0 {
-                visit(g0, g1);
+                let mid = 0.5 * (g0 + g1);
+                let ends = [self.motion(world, i, mid), self.motion(world, j, mid)];
+                out.push(Piece { g0, g1, ends });
             }
             a += usize::from(next_i <= g1);
             b += usize::from(next_j <= g1);
             g0 = g1;
         }
     }
+}
 
-    /// Pushes to `out` every event in (0, 1) of the pair of link `i`-`j` and `polygon` (whose
-    /// strictly convex vertices `convex` marks), in no order.
-    pub fn pair_events(
-        &self,
-        world: &World,
-        (i, j): (usize, usize),
-        polygon: &Polygon,
-        convex: &[bool],
-        out: &mut Vec<f64>,
-    ) {
-        self.pieces(i, j, |g0, g1| {
-            let mid = 0.5 * (g0 + g1);
-            let ends = [self.motion(world, i, mid), self.motion(world, j, mid)];
-            piece_events(&ends, polygon, convex, &mut |g| {
-                if g >= g0 - ROOT_WINDOW && g <= g1 + ROOT_WINDOW {
-                    let g = g.clamp(g0, g1);
-                    if g > 0.0 && g < 1.0 {
-                        out.push(g);
-                    }
+/// A stretch `[g0, g1]` of a move over which a link's two robots move affinely, as `ends`.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Piece {
+    g0: f64,
+    g1: f64,
+    ends: [Motion; 2],
+}
+
+/// Pushes to `out` every event in (0, 1) of a link moving through `pieces` and `polygon`
+/// (whose strictly convex vertices `convex` marks), in no order.
+pub(super) fn pair_events(
+    pieces: &[Piece],
+    polygon: &Polygon,
+    convex: &[bool],
+    out: &mut Vec<f64>,
+) {
+    for &Piece { g0, g1, ends } in pieces {
+        piece_events(&ends, polygon, convex, &mut |g| {
+            if g >= g0 - ROOT_WINDOW && g <= g1 + ROOT_WINDOW {
+                let g = g.clamp(g0, g1);
+                if g > 0.0 && g < 1.0 {
+                    out.push(g);
                 }
-            });
+            }
         });
     }
 }

@@ -35,7 +35,7 @@ use std::collections::BinaryHeap;
 use crate::connectivity::{Connectivity, Links};
 use crate::geometry::{Aabb, Point, convex_hull, convex_polygons_meet};
 use crate::world::World;
-use events::Move;
+use events::{Move, Piece, pair_events};
 
 /// How far a straight move from `x` towards `y` stays connected.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -261,8 +261,10 @@ struct Pair {
 struct Sweep {
     motion: Move,
     follow: Vec<Follow>,
-    /// Per followed link: its pairs, `pairs[range.0..range.1]`.
+    /// Per followed link: its pairs, `pairs[range.0..range.1]`, and its pieces.
     link_pairs: Vec<(u32, u32)>,
+    link_pieces: Vec<(u32, u32)>,
+    pieces: Vec<Piece>,
     pairs: Vec<Pair>,
     event_g: Vec<f64>,
     /// Each followed pair's next event: (fraction as ordered bits, pair, stamp).
@@ -290,6 +292,8 @@ impl Sweep {
         self.follow.clear();
         self.follow.resize(scene.links.len(), Follow::No);
         self.link_pairs.resize(scene.links.len(), (0, 0));
+        self.link_pieces.resize(scene.links.len(), (0, 0));
+        self.pieces.clear();
         self.pairs.clear();
         self.event_g.clear();
         self.queue.clear();
@@ -346,6 +350,10 @@ impl Sweep {
             }
         }
         self.link_pairs[l] = (first, self.pairs.len() as u32);
+        let before = self.pieces.len() as u32;
+        self.motion
+            .pieces(scene.world, (link.i, link.j), &mut self.pieces);
+        self.link_pieces[l] = (before, self.pieces.len() as u32);
         self.settle(scene, l, g)
     }
 
@@ -403,9 +411,9 @@ impl Sweep {
             Some(range) => range,
             None => {
                 self.found.clear();
-                self.motion.pair_events(
-                    scene.world,
-                    (link.i, link.j),
+                let (from, to) = self.link_pieces[pair.link as usize];
+                pair_events(
+                    &self.pieces[from as usize..to as usize],
                     &scene.world.obstacles()[k],
                     &scene.convex[k],
                     &mut self.found,

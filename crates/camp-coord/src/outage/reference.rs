@@ -2,7 +2,7 @@
 //! every obstacle its swept box meets, all their events merged into one sorted list, the graph
 //! tested after each. The lazy sweep must give its answers; the tests hold it to them.
 
-use super::events::Move;
+use super::events::{Move, pair_events};
 use super::{BACKOFF, RESOLUTION, Reach, Scene, along};
 use crate::connectivity::Links;
 
@@ -55,12 +55,13 @@ impl<'s, 'w> Reference<'s, 'w> {
             }
         }
         let mut events = Vec::new();
-        let mut found = Vec::new();
+        let (mut found, mut pieces) = (Vec::new(), Vec::new());
         for (pair, &(l, k)) in pairs.iter().enumerate() {
             let link = &scene.links[l];
-            found.clear();
+            (found.clear(), pieces.clear());
+            m.pieces(world, (link.i, link.j), &mut pieces);
             let (polygon, convex) = (&world.obstacles()[k], &scene.convex[k]);
-            m.pair_events(world, (link.i, link.j), polygon, convex, &mut found);
+            pair_events(&pieces, polygon, convex, &mut found);
             events.extend(found.iter().map(|&g| Event { g, pair, next: 1.0 }));
         }
         events.sort_by(|a, b| a.g.total_cmp(&b.g));
