@@ -58,7 +58,8 @@ impl<'s, 'w> Reference<'s, 'w> {
         let (mut found, mut pieces) = (Vec::new(), Vec::new());
         for (pair, &(l, k)) in pairs.iter().enumerate() {
             let link = &scene.links[l];
-            (found.clear(), pieces.clear());
+            found.clear();
+            pieces.clear();
             m.pieces(world, (link.i, link.j), &mut pieces);
             let (polygon, convex) = (&world.obstacles()[k], &scene.convex[k]);
             pair_events(&pieces, polygon, convex, &mut found);
