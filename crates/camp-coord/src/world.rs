@@ -49,6 +49,29 @@ pub enum WorldError {
 /// error inside or outside it, so that its lines of sight flicker.
 pub const MIN_CLEARANCE: f64 = 1e-6;
 
+/// Whether `path` keeps [`MIN_CLEARANCE`] from `obstacle`, as [`World::new`] asks of every
+/// pair: for generators that redraw one obstacle rather than a whole world.
+pub fn clear_of(path: &Polyline, obstacle: &Polygon) -> bool {
+    path.vertices()
+        .windows(2)
+        .all(|w| fault(w[0], w[1], obstacle).is_none())
+}
+
+/// How a path segment fails to keep clear of an obstacle.
+enum Fault {
+    Enters,
+    /// Closer than [`MIN_CLEARANCE`], by this distance, m.
+    Touches(f64),
+}
+
+fn fault(a: Point, b: Point, obstacle: &Polygon) -> Option<Fault> {
+    if obstacle.blocks(a, b) {
+        return Some(Fault::Enters);
+    }
+    let clearance_m = obstacle.distance_to_segment(a, b);
+    (clearance_m < MIN_CLEARANCE).then_some(Fault::Touches(clearance_m))
+}
+
 impl World {
     /// The world, if every path keeps [`MIN_CLEARANCE`] from every obstacle.
     pub fn new(paths: Vec<Polyline>, obstacles: Vec<Polygon>) -> Result<Self, WorldError> {
@@ -58,21 +81,23 @@ impl World {
         for (robot, path) in paths.iter().enumerate() {
             for (segment, w) in path.vertices().windows(2).enumerate() {
                 for (obstacle, o) in obstacles.iter().enumerate() {
-                    if o.blocks(w[0], w[1]) {
-                        return Err(WorldError::PathEntersObstacle {
-                            robot,
-                            segment,
-                            obstacle,
-                        });
-                    }
-                    let clearance_m = o.distance_to_segment(w[0], w[1]);
-                    if clearance_m < MIN_CLEARANCE {
-                        return Err(WorldError::PathTouchesObstacle {
-                            robot,
-                            segment,
-                            obstacle,
-                            clearance_m,
-                        });
+                    match fault(w[0], w[1], o) {
+                        None => {}
+                        Some(Fault::Enters) => {
+                            return Err(WorldError::PathEntersObstacle {
+                                robot,
+                                segment,
+                                obstacle,
+                            });
+                        }
+                        Some(Fault::Touches(clearance_m)) => {
+                            return Err(WorldError::PathTouchesObstacle {
+                                robot,
+                                segment,
+                                obstacle,
+                                clearance_m,
+                            });
+                        }
                     }
                 }
             }

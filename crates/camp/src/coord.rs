@@ -12,10 +12,11 @@ use camp_coord::outage::ExactDetector;
 use camp_coord::plan::{Method, Plan, PlanStats, PlanStatus, state_at, timed};
 use camp_coord::rrt::{self, Outcome, Settings, Status, Variant};
 use camp_coord::scenario::{
-    CorridorError, Corridors, Format, MAX_TRIANGLES, MIN_SPACING, Scenario,
+    CorridorError, Corridors, Field, FieldError, Format, MAX_DENSITY, MAX_TRIANGLES, MIN_LENGTH,
+    MIN_SIZE, MIN_SPACING, OutOfRange, Scenario,
 };
 use camp_coord::verify::{PlanError, Verifier};
-use camp_coord::world::World;
+use camp_coord::world::{MIN_CLEARANCE, World};
 use clap::{Args, Subcommand, ValueEnum};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -891,6 +892,9 @@ pub fn trajectory(args: &TrajectoryArgs) -> Result<()> {
 pub enum ScenarioCommand {
     /// The random scenarios of Figs 6.8-6.11: parallel paths with triangles between them.
     Corridors(CorridorArgs),
+    /// A field of random obstacles crossed by straight, non-parallel paths from its left edge
+    /// to its right; the obstacle count grows with the area.
+    Field(FieldArgs),
 }
 
 /// The corridor generator's parameters (the thesis' experiment: 5 paths, 2 triangles per
@@ -942,30 +946,108 @@ impl CorridorArgs {
     }
 }
 
-/// A generator's complaint, with the flag that sets the field.
+/// A corridor generator's complaint, with the flags that set what it names.
 pub fn corridor_error(error: CorridorError) -> anyhow::Error {
     let flag = match &error {
-        CorridorError::Value { field, .. } => match *field {
-            "paths" => "--paths",
-            "spacing_m" => "--spacing",
-            "length_m" => "--length",
-            "triangles" => "--triangles or --obstacles",
-            "base" => "--base",
-            _ => "--margin",
-        },
-        CorridorError::NoDraw { .. } => "--spacing, --length, --margin and --base",
+        CorridorError::Value(OutOfRange { field, .. }) if *field == "triangles" => {
+            "--triangles or --obstacles".into()
+        }
+        CorridorError::Value(e) => flag_of(e),
+        CorridorError::NoDraw { .. } => "--spacing, --length, --margin and --base".into(),
     };
-    BadInput(format!("{error} (set by {flag})")).into()
+    set_by(error, &flag)
 }
 
-/// `camp scenario`.
+/// The flag that sets a generator's field: its name without the unit (`spacing_m` is
+/// `--spacing`, `density_per_m2` `--density`).
+fn flag_of(e: &OutOfRange) -> String {
+    let name = e.field.trim_end_matches("_per_m2").trim_end_matches("_m");
+    format!("--{}", name.replace('_', "-"))
+}
+
+/// `error` for the user, naming the flags to change.
+fn set_by(error: impl std::fmt::Display, flags: &str) -> anyhow::Error {
+    BadInput(format!("{error} (set by {flags})")).into()
+}
+
+/// The field generator's parameters: `Field`'s defaults, but for the team's size.
+#[derive(Debug, Clone, Args)]
+pub struct FieldArgs {
+    /// Paths, one per robot.
+    #[arg(long, default_value_t = Field::default().paths,
+          value_parser = flags::count(2..=MAX_ROBOTS))]
+    pub paths: usize,
+    /// Field length, from the starts (left edge) to the goals (right edge), m.
+    #[arg(long, default_value_t = Field::default().length_m,
+          value_parser = flags::real(MIN_LENGTH, MAX_COORDINATE))]
+    pub length: f64,
+    /// Field height per path, m.
+    #[arg(long, default_value_t = Field::default().spacing_m,
+          value_parser = flags::real(MIN_SPACING, MAX_COORDINATE))]
+    pub spacing: f64,
+    /// Obstacles per square metre of the field: their number is density x area, rounded.
+    #[arg(long, default_value_t = Field::default().density_per_m2,
+          value_parser = flags::real(0.0, MAX_DENSITY))]
+    pub density: f64,
+    /// Obstacle size: the diameter of the circle its corners lie on, m.
+    #[arg(long, default_value_t = Field::default().size_m,
+          value_parser = flags::real(MIN_SIZE, MAX_COORDINATE))]
+    pub size: f64,
+    /// No obstacle closer than this to the left or right edge, m.
+    #[arg(long, default_value_t = Field::default().margin_m,
+          value_parser = flags::real(MIN_CLEARANCE, MAX_COORDINATE))]
+    pub margin: f64,
+    /// The seed.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Write the scenario (TOML) here instead of stdout.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+impl FieldArgs {
+    /// The generator, checked.
+    pub fn field(&self) -> Result<Field> {
+        let spec = Field {
+            paths: self.paths,
+            spacing_m: self.spacing,
+            length_m: self.length,
+            density_per_m2: self.density,
+            size_m: self.size,
+            margin_m: self.margin,
+        };
+        spec.check().map_err(field_error)?;
+        Ok(spec)
+    }
+}
+
+/// A field generator's complaint, with the flags that set what it names.
+pub fn field_error(error: FieldError) -> anyhow::Error {
+    let flag = match &error {
+        FieldError::Value(e) => flag_of(e),
+        FieldError::NoDraw { .. } => "--size, --density and --spacing".into(),
+    };
+    set_by(error, &flag)
+}
+
+/// `camp scenario`: the generated scenario, named with its seed.
 pub fn scenario(command: &ScenarioCommand) -> Result<()> {
-    let ScenarioCommand::Corridors(args) = command;
-    let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
-    let mut s = args
-        .corridors()?
-        .generate(&mut rng)
-        .map_err(corridor_error)?;
-    s.name = format!("{} (seed {})", s.name, args.seed);
-    write_output(args.output.as_deref(), s.to_toml().as_bytes())
+    let (mut s, seed, output) = match command {
+        ScenarioCommand::Corridors(args) => (
+            args.corridors()?
+                .generate(&mut ChaCha8Rng::seed_from_u64(args.seed))
+                .map_err(corridor_error)?,
+            args.seed,
+            &args.output,
+        ),
+        ScenarioCommand::Field(args) => (
+            args.field()?
+                .generate(&mut ChaCha8Rng::seed_from_u64(args.seed))
+                .map_err(field_error)?,
+            args.seed,
+            &args.output,
+        ),
+    };
+    s.name = format!("{} (seed {seed})", s.name);
+    write_output(output.as_deref(), s.to_toml().as_bytes())
 }

@@ -65,7 +65,7 @@ enum Command {
     Verify(coord::VerifyArgs),
     /// Time a plan under speed bounds: one trajectory per robot.
     Trajectory(coord::TrajectoryArgs),
-    /// Write scenario files (the random corridors of Figs 6.8-6.11).
+    /// Write random scenario files: the corridors of Figs 6.8-6.11, or a field of obstacles.
     #[command(subcommand)]
     Scenario(coord::ScenarioCommand),
     /// Write an animated viewer of a scenario and a plan: one HTML file.

@@ -328,6 +328,82 @@ fn corridor_scenarios_are_written_and_benchmarked() {
 }
 
 #[test]
+fn field_scenarios_follow_their_flags_repeat_by_seed_and_plan() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let write = |seed: &str, file: &str| {
+        let args = [
+            "scenario",
+            "field",
+            "--paths",
+            "6",
+            "--length",
+            "8",
+            "--spacing",
+            "1.5",
+            "--density",
+            "0.25",
+            "--seed",
+            seed,
+            "-o",
+            file,
+        ];
+        let out = camp(&args, dir.path());
+        assert!(out.status.success(), "{}", stderr(&out));
+        std::fs::read_to_string(dir.path().join(file)).expect("written")
+    };
+    let first = write("3", "a.toml");
+    assert_eq!(first, write("3", "b.toml"), "one seed, one scenario");
+    assert_ne!(first, write("4", "c.toml"));
+    let s = camp_coord::scenario::Scenario::parse(&first, camp_coord::scenario::Format::Toml)
+        .expect("a scenario file");
+    // 0.25 obstacles per m^2 on a field 8 m long and 6 x 1.5 m high.
+    assert_eq!(s.obstacles.len(), (0.25_f64 * 8.0 * 9.0).round() as usize);
+    assert_eq!(s.robots.len(), 6);
+    assert!(s.world().is_ok());
+    let plan = camp(
+        &["plan", "a.toml", "--variant", "bidirectional", "--quiet"],
+        dir.path(),
+    );
+    assert_eq!(plan.status.code(), Some(0), "{}", stderr(&plan));
+    assert_bad_input(
+        dir.path(),
+        &[
+            (
+                &["scenario", "field", "--density", "2e6"],
+                "for '--density <DENSITY>'",
+            ),
+            (
+                &["scenario", "field", "--margin", "0"],
+                "for '--margin <MARGIN>'",
+            ),
+            (
+                &["scenario", "field", "--size", "20"],
+                "size_m must be within [0.001, 8] m (the field's height, and its length less \
+                 both margins), got 20 (set by --size)",
+            ),
+            (
+                &[
+                    "scenario",
+                    "field",
+                    "--paths",
+                    "64",
+                    "--spacing",
+                    "0.1",
+                    "--size",
+                    "6.4",
+                ],
+                "do not fit between the paths (a smaller size_m or density_per_m2, or a larger \
+                 spacing_m, leaves them room) (set by --size, --density and --spacing)",
+            ),
+            (
+                &["scenario", "field", "--length", "1e6", "--paths", "64"],
+                "density_per_m2 must be within [0, 0.00015625] per m^2 (at most 10000 obstacles",
+            ),
+        ],
+    );
+}
+
+#[test]
 fn the_exact_method_solves_fig_6_14_and_lists_its_topology_switches() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let fig = scenario("fig6_14.toml");

@@ -55,7 +55,7 @@ fn base(path: &str) -> Option<Vec<&'static str>> {
         "plan" => &["fig6_4.toml"],
         "verify" | "trajectory" => &["fig6_4.toml", "plan.json"],
         "view" => &["fig6_4.toml", "plan.json", "-o", "view.html"],
-        "scenario corridors" => &[],
+        "scenario corridors" | "scenario field" => &[],
         "bench plan" => &["--trials", "1"],
         "bench exact" => &["--trials", "1", "--paths", "3", "--obstacles", "2"],
         "reproduce" => &["--out", "report"],
