@@ -1,11 +1,13 @@
 //! Chapter 6's computations: outage queries on the 7-robot, 19-obstacle scenario, whole RRT
-//! solves of both example scenarios, and exact solves of Figs 6.14 and 6.15's sizes.
+//! solves of both example scenarios, exact solves of Figs 6.14 and 6.15's sizes, and the RRT
+//! tree's NEAREST at 15 and 50 robots.
 
 use std::hint::black_box;
 
 use camp_coord::cells;
 use camp_coord::connectivity::Connectivity;
 use camp_coord::outage::{ExactDetector, OutageDetector};
+use camp_coord::rrt::tree::Tree;
 use camp_coord::rrt::{Settings, Variant, plan};
 use camp_coord::scenario::{Format, Scenario};
 use camp_coord::world::World;
@@ -94,5 +96,51 @@ fn exact_solves(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, outage_queries, solves, exact_solves);
+/// A uniform random point of the unit cube.
+fn uniform(rng: &mut ChaCha8Rng, dimension: usize) -> Vec<f64> {
+    (0..dimension).map(|_| rng.random_range(0.0..=1.0)).collect()
+}
+
+/// A tree grown as the RRT grows one in the unit cube, each move stopped at a uniform random
+/// fraction of the way (as an outage would stop it), until it holds `edges` edges.
+fn grown_tree(dimension: usize, edges: usize, rng: &mut ChaCha8Rng) -> Tree {
+    let spacing = 0.01 * (dimension as f64).sqrt();
+    let mut tree = Tree::new(&vec![0.0; dimension], spacing);
+    let mut near = vec![0.0; dimension];
+    for _ in 0..edges {
+        let target = uniform(rng, dimension);
+        let at = tree.nearest(&target);
+        tree.point(at, &mut near);
+        let fraction = rng.random_range(0.0..=1.0);
+        let reached: Vec<f64> = near
+            .iter()
+            .zip(&target)
+            .map(|(p, q)| p + fraction * (q - p))
+            .collect();
+        tree.grow(at, &reached);
+    }
+    tree
+}
+
+fn nearest(c: &mut Criterion) {
+    let mut group = c.benchmark_group("RRT nearest, 2000 grown edges");
+    group.sample_size(10);
+    let queries = 200;
+    group.throughput(Throughput::Elements(queries as u64));
+    for dimension in [15, 50] {
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let mut tree = grown_tree(dimension, 2000, &mut rng);
+        let targets: Vec<Vec<f64>> = (0..queries).map(|_| uniform(&mut rng, dimension)).collect();
+        group.bench_function(format!("{dimension} robots, {queries} queries"), |b| {
+            b.iter(|| {
+                for y in &targets {
+                    black_box(tree.nearest(y));
+                }
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, outage_queries, solves, exact_solves, nearest);
 criterion_main!(benches);

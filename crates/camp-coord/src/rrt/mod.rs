@@ -8,7 +8,8 @@
 //! moves the detector finds connected.
 
 mod index;
-mod tree;
+#[doc(hidden)]
+pub mod tree;
 
 use std::time::{Duration, Instant};
 

@@ -6,12 +6,14 @@
 //! each, so any point of a segment is within `spacing / 2` of one of its index points: the
 //! nearest index point gives a first distance `d`, and every segment that could be closer has
 //! an index point within `d + spacing / 2`.
+//!
+//! Public only for the crate's benches; not part of the API.
 
 use super::distance2;
 use super::index::{PointIndex, for_dimension};
 
 /// A rapidly exploring tree in configuration space.
-pub(super) struct Tree {
+pub struct Tree {
     dimension: usize,
     /// Vertex coordinates, `dimension` per vertex.
     vertices: Vec<f64>,
@@ -33,7 +35,7 @@ struct Segment {
 
 /// The point of the tree nearest to a query.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) enum Nearest {
+pub enum Nearest {
     /// A vertex.
     Vertex(usize),
     /// A point inside segment `segment`, at parameter `t` in (0, 1).
@@ -48,7 +50,7 @@ pub(super) enum Nearest {
 impl Tree {
     /// A tree holding only `root`; segments are indexed every `spacing` (in configuration
     /// space units, positive).
-    pub(super) fn new(root: &[f64], spacing: f64) -> Self {
+    pub fn new(root: &[f64], spacing: f64) -> Self {
         Tree {
             dimension: root.len(),
             vertices: root.to_vec(),
@@ -61,17 +63,17 @@ impl Tree {
     }
 
     /// The number of vertices.
-    pub(super) fn len(&self) -> usize {
+    pub fn len(&self) -> usize {
         self.parents.len()
     }
 
     /// Vertex `v`'s coordinates.
-    pub(super) fn vertex(&self, v: usize) -> &[f64] {
+    pub fn vertex(&self, v: usize) -> &[f64] {
         &self.vertices[v * self.dimension..(v + 1) * self.dimension]
     }
 
     /// The point of the tree nearest to `y`.
-    pub(super) fn nearest(&mut self, y: &[f64]) -> Nearest {
+    pub fn nearest(&mut self, y: &[f64]) -> Nearest {
         let Some((first, _)) = self.index.nearest(y) else {
             return Nearest::Vertex(0);
         };
@@ -101,7 +103,7 @@ impl Tree {
     }
 
     /// Writes the coordinates of `near` to `out`.
-    pub(super) fn point(&self, near: Nearest, out: &mut [f64]) {
+    pub fn point(&self, near: Nearest, out: &mut [f64]) {
         match near {
             Nearest::Vertex(v) => out.copy_from_slice(self.vertex(v)),
             Nearest::Inside { segment, t } => {
@@ -116,7 +118,7 @@ impl Tree {
 
     /// Makes `near` a vertex (splitting its edge if it lies inside one) and joins a new
     /// vertex `y` to it; returns the new vertex.
-    pub(super) fn grow(&mut self, near: Nearest, y: &[f64]) -> usize {
+    pub fn grow(&mut self, near: Nearest, y: &[f64]) -> usize {
         let from = self.vertex_at(near);
         let to = self.push_vertex(y, from);
         let (a, b) = (self.vertex(from).to_vec(), self.vertex(to).to_vec());
@@ -140,7 +142,7 @@ impl Tree {
     }
 
     /// The vertices from the root to `v`.
-    pub(super) fn path_to(&self, mut v: usize) -> Vec<Vec<f64>> {
+    pub fn path_to(&self, mut v: usize) -> Vec<Vec<f64>> {
         let mut path = vec![self.vertex(v).to_vec()];
         while self.parents[v] != v {
             v = self.parents[v];
