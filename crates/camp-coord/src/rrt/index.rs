@@ -1,5 +1,5 @@
 //! Nearest points among many in configuration space: a k-d tree (kiddo) for up to 10
-//! dimensions, where it pays, and a linear scan above, where it no longer does (deps.md).
+//! dimensions, where it pays; above, the tree scans its segments instead.
 
 use kiddo::SquaredEuclidean;
 
@@ -15,16 +15,16 @@ pub(super) trait PointIndex {
     fn within(&self, point: &[f64], radius2: f64, out: &mut Vec<usize>);
 }
 
-/// An index for `dimension`-dimensional points.
-pub(super) fn for_dimension(dimension: usize) -> Box<dyn PointIndex> {
+/// An index for `dimension`-dimensional points, if one pays at that dimension.
+pub(super) fn for_dimension(dimension: usize) -> Option<Box<dyn PointIndex>> {
     macro_rules! kd {
         ($($k:literal)*) => {
             match dimension {
-                $($k => Box::new(Kd::<$k> {
+                $($k => Some(Box::new(Kd::<$k> {
                     tree: kiddo::MutableKdTree::default(),
                     overflow: Vec::new(),
-                }),)*
-                _ => Box::new(Scan { dimension, points: Vec::new() }),
+                })),)*
+                _ => None,
             }
         };
     }
@@ -88,72 +88,47 @@ impl<const K: usize> PointIndex for Kd<K> {
     }
 }
 
-/// Every point in one flat list.
-struct Scan {
-    dimension: usize,
-    points: Vec<(Vec<f64>, usize)>,
-}
-
-impl PointIndex for Scan {
-    fn add(&mut self, point: &[f64], item: usize) {
-        debug_assert_eq!(point.len(), self.dimension);
-        self.points.push((point.to_vec(), item));
-    }
-
-    fn nearest(&self, point: &[f64]) -> Option<(usize, f64)> {
-        self.points
-            .iter()
-            .map(|(p, item)| (*item, distance2(p, point)))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-    }
-
-    fn within(&self, point: &[f64], radius2: f64, out: &mut Vec<usize>) {
-        out.extend(
-            self.points
-                .iter()
-                .filter(|(p, _)| distance2(p, point) <= radius2)
-                .map(|(_, item)| *item),
-        );
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn the_tree_and_the_scan_agree() {
+    fn the_tree_agrees_with_a_scan_of_every_point() {
         for dimension in [3, 7] {
-            let mut index = for_dimension(dimension);
-            let mut scan = Scan {
-                dimension,
-                points: Vec::new(),
-            };
+            let mut index = for_dimension(dimension).expect("an index pays");
             assert!(index.nearest(&vec![0.0; dimension]).is_none());
-            let point = |i: usize| -> Vec<f64> {
-                (0..dimension)
-                    .map(|k| ((i * 7919 + k * 104_729) % 1000) as f64 / 100.0)
-                    .collect()
-            };
-            for i in 0..500 {
-                index.add(&point(i), i);
-                scan.add(&point(i), i);
+            let points: Vec<Vec<f64>> = (0..500)
+                .map(|i: usize| {
+                    (0..dimension)
+                        .map(|k| ((i * 7919 + k * 104_729) % 1000) as f64 / 100.0)
+                        .collect()
+                })
+                .collect();
+            for (i, p) in points.iter().enumerate() {
+                index.add(p, i);
             }
             let q = vec![5.0; dimension];
-            assert_eq!(index.nearest(&q), scan.nearest(&q));
-            let (mut a, mut b) = (Vec::new(), Vec::new());
-            index.within(&q, 8.0 * dimension as f64, &mut a);
-            scan.within(&q, 8.0 * dimension as f64, &mut b);
-            a.sort_unstable();
-            b.sort_unstable();
-            assert_eq!(a, b);
-            assert!(!a.is_empty());
+            let scan = points
+                .iter()
+                .enumerate()
+                .map(|(i, p)| (i, distance2(p, &q)))
+                .min_by(|a, b| a.1.total_cmp(&b.1));
+            assert_eq!(index.nearest(&q), scan);
+            let radius2 = 8.0 * dimension as f64;
+            let mut found = Vec::new();
+            index.within(&q, radius2, &mut found);
+            found.sort_unstable();
+            let within: Vec<usize> = (0..points.len())
+                .filter(|&i| distance2(&points[i], &q) <= radius2)
+                .collect();
+            assert_eq!(found, within);
+            assert!(!found.is_empty());
         }
     }
 
     #[test]
     fn near_repeats_and_shared_axes_do_not_break_the_tree() {
-        let mut index = for_dimension(2);
+        let mut index = for_dimension(2).expect("an index pays");
         for i in 0..5000 {
             let f = f64::from(i);
             index.add(&[1.0 + f * 1e-15, 2.0], i as usize);

@@ -2,14 +2,17 @@
 //! nearest point of the tree may lie inside an edge, which is then split there.
 //!
 //! Every edge ever added is kept as a straight *segment* whose interior vertices (the splits)
-//! are listed along it. The segments are indexed by points spaced at most `spacing` apart along
+//! are listed along it, and as its line (start, direction, squared length) in one flat array.
+//! Above 10 dimensions NEAREST scans every line with the exact point-segment distance, leaving a
+//! segment as soon as its partial sum of squares reaches the best so far. Up to 10, where a
+//! k-d tree pays, the segments are also indexed by points spaced at most `spacing` apart along
 //! each, so any point of a segment is within `spacing / 2` of one of its index points: the
-//! nearest index point gives a first distance `d`, and every segment that could be closer has
-//! an index point within `d + spacing / 2`.
+//! nearest index point gives a first distance `d`, and only the segments with an index point
+//! within `d + spacing / 2` are measured. Both give the same point: the same arithmetic on the
+//! same candidates, the first strictly nearest kept.
 //!
 //! Public only for the crate's benches; not part of the API.
 
-use super::distance2;
 use super::index::{PointIndex, for_dimension};
 
 /// A rapidly exploring tree in configuration space.
@@ -20,9 +23,35 @@ pub struct Tree {
     /// Each vertex's parent; the root's is itself.
     parents: Vec<usize>,
     segments: Vec<Segment>,
-    index: Box<dyn PointIndex>,
+    /// Each segment's start `a` and direction `b - a`, `2 * dimension` numbers per segment.
+    lines: Vec<f64>,
+    /// Each segment's squared length.
+    lengths2: Vec<f64>,
+    /// The index points, where a k-d tree pays.
+    index: Option<Index>,
+}
+
+/// Points along the segments, each carrying its segment.
+struct Index {
+    points: Box<dyn PointIndex>,
     spacing: f64,
     candidates: Vec<usize>,
+}
+
+impl Index {
+    /// Indexes segment `id`, from `a` to `b` and `length` long, by points at most `spacing`
+    /// apart.
+    fn add(&mut self, a: &[f64], b: &[f64], length: f64, id: usize) {
+        let pieces = (length / self.spacing).ceil().max(1.0) as usize;
+        let mut point = vec![0.0; a.len()];
+        for k in 0..pieces {
+            let t = (k as f64 + 0.5) / pieces as f64;
+            for ((o, &p), &q) in point.iter_mut().zip(a).zip(b) {
+                *o = p + t * (q - p);
+            }
+            self.points.add(&point, id);
+        }
+    }
 }
 
 /// An edge as it was added: from `from` to `to`, with the vertices later inserted into it,
@@ -47,18 +76,38 @@ pub enum Nearest {
     },
 }
 
+/// The nearest segment found so far: which, where along it, and its squared distance.
+#[derive(Clone, Copy)]
+struct Best {
+    segment: usize,
+    t: f64,
+    distance2: f64,
+}
+
+impl Best {
+    const NONE: Best = Best {
+        segment: usize::MAX,
+        t: 0.0,
+        distance2: f64::INFINITY,
+    };
+}
+
 impl Tree {
     /// A tree holding only `root`; segments are indexed every `spacing` (in configuration
-    /// space units, positive).
+    /// space units, positive) where the dimension calls for an index.
     pub fn new(root: &[f64], spacing: f64) -> Self {
         Tree {
             dimension: root.len(),
             vertices: root.to_vec(),
             parents: vec![0],
             segments: Vec::new(),
-            index: for_dimension(root.len()),
-            spacing,
-            candidates: Vec::new(),
+            lines: Vec::new(),
+            lengths2: Vec::new(),
+            index: for_dimension(root.len()).map(|points| Index {
+                points,
+                spacing,
+                candidates: Vec::new(),
+            }),
         }
     }
 
@@ -74,32 +123,42 @@ impl Tree {
 
     /// The point of the tree nearest to `y`.
     pub fn nearest(&mut self, y: &[f64]) -> Nearest {
-        let Some((first, _)) = self.index.nearest(y) else {
+        let best = match self.index.take() {
+            Some(mut index) => {
+                let best = self.indexed(&mut index, y);
+                self.index = Some(index);
+                best
+            }
+            None => (0..self.segments.len()).fold(Best::NONE, |best, s| self.offer(s, y, best)),
+        };
+        let Some(segment) = self.segments.get(best.segment) else {
             return Nearest::Vertex(0);
         };
-        let (mut best_segment, (mut best_t, mut best)) = (first, self.closest(first, y));
-        let radius = best.sqrt() + 0.5 * self.spacing;
-        let mut candidates = std::mem::take(&mut self.candidates);
-        candidates.clear();
-        self.index.within(y, radius * radius, &mut candidates);
-        for &s in &candidates {
-            let (t, d) = self.closest(s, y);
-            if d < best {
-                (best_segment, best_t, best) = (s, t, d);
-            }
-        }
-        self.candidates = candidates;
-        let segment = &self.segments[best_segment];
-        if best_t <= 0.0 {
+        if best.t <= 0.0 {
             Nearest::Vertex(segment.from)
-        } else if best_t >= 1.0 {
+        } else if best.t >= 1.0 {
             Nearest::Vertex(segment.to)
         } else {
             Nearest::Inside {
-                segment: best_segment,
-                t: best_t,
+                segment: best.segment,
+                t: best.t,
             }
         }
+    }
+
+    /// The nearest segment among those `index` names as candidates.
+    fn indexed(&self, index: &mut Index, y: &[f64]) -> Best {
+        let Some((first, _)) = index.points.nearest(y) else {
+            return Best::NONE;
+        };
+        let best = self.offer(first, y, Best::NONE);
+        let radius = best.distance2.sqrt() + 0.5 * index.spacing;
+        index.candidates.clear();
+        index.points.within(y, radius * radius, &mut index.candidates);
+        index
+            .candidates
+            .iter()
+            .fold(best, |best, &s| self.offer(s, y, best))
     }
 
     /// Writes the coordinates of `near` to `out`.
@@ -121,23 +180,25 @@ impl Tree {
     pub fn grow(&mut self, near: Nearest, y: &[f64]) -> usize {
         let from = self.vertex_at(near);
         let to = self.push_vertex(y, from);
-        let (a, b) = (self.vertex(from).to_vec(), self.vertex(to).to_vec());
-        let length = distance2(&a, &b).sqrt();
-        let pieces = (length / self.spacing).ceil().max(1.0) as usize;
         let id = self.segments.len();
-        let mut point = vec![0.0; self.dimension];
-        for k in 0..pieces {
-            let t = (k as f64 + 0.5) / pieces as f64;
-            for ((o, &p), &q) in point.iter_mut().zip(&a).zip(&b) {
-                *o = p + t * (q - p);
-            }
-            self.index.add(&point, id);
-        }
         self.segments.push(Segment {
             from,
             to,
             splits: Vec::new(),
         });
+        let (a, b) = (from * self.dimension, to * self.dimension);
+        self.lines
+            .extend_from_slice(&self.vertices[a..a + self.dimension]);
+        for k in 0..self.dimension {
+            self.lines.push(self.vertices[b + k] - self.vertices[a + k]);
+        }
+        let (_, direction) = self.line(id);
+        self.lengths2.push(direction.iter().map(|d| d * d).sum());
+        let dimension = self.dimension;
+        if let Some(index) = &mut self.index {
+            let vertex = |v: usize| &self.vertices[v * dimension..(v + 1) * dimension];
+            index.add(vertex(from), vertex(to), self.lengths2[id].sqrt(), id);
+        }
         to
     }
 
@@ -185,36 +246,50 @@ impl Tree {
         v
     }
 
-    /// Where on segment `s` the point nearest to `y` is (clamped parameter) and its squared
-    /// distance.
-    fn closest(&self, s: usize, y: &[f64]) -> (f64, f64) {
-        let seg = &self.segments[s];
-        let (a, b) = (self.vertex(seg.from), self.vertex(seg.to));
-        let (mut ab2, mut ay_ab) = (0.0, 0.0);
-        for ((&p, &q), &z) in a.iter().zip(b).zip(y) {
-            ab2 += (q - p) * (q - p);
-            ay_ab += (z - p) * (q - p);
-        }
+    /// Segment `s`'s start and direction.
+    fn line(&self, s: usize) -> (&[f64], &[f64]) {
+        let at = 2 * self.dimension * s;
+        self.lines[at..at + 2 * self.dimension].split_at(self.dimension)
+    }
+
+    /// `best`, or segment `s` if its point nearest to `y` (clamped parameter) is strictly
+    /// closer. The sum of squares stops once it reaches the best: its terms are never negative.
+    fn offer(&self, s: usize, y: &[f64], best: Best) -> Best {
+        let (a, ab) = self.line(s);
+        let ab2 = self.lengths2[s];
+        let ay_ab: f64 = a.iter().zip(ab).zip(y).map(|((&p, &q), &z)| (z - p) * q).sum();
         let t = if ab2 > 0.0 {
             (ay_ab / ab2).clamp(0.0, 1.0)
         } else {
             0.0
         };
-        let d = a
-            .iter()
-            .zip(b)
-            .zip(y)
-            .map(|((&p, &q), &z)| {
-                let c = p + t * (q - p) - z;
-                c * c
-            })
-            .sum();
-        (t, d)
+        let mut d = 0.0;
+        for ((a, ab), y) in a.chunks(CHUNK).zip(ab.chunks(CHUNK)).zip(y.chunks(CHUNK)) {
+            for ((&p, &q), &z) in a.iter().zip(ab).zip(y) {
+                let c = p + t * q - z;
+                d += c * c;
+            }
+            if d >= best.distance2 {
+                return best;
+            }
+        }
+        Best {
+            segment: s,
+            t,
+            distance2: d,
+        }
     }
 }
 
+/// Coordinates summed between two checks against the best distance.
+const CHUNK: usize = 8;
+
 #[cfg(test)]
 mod tests {
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::super::distance2;
     use super::*;
 
     #[test]
@@ -296,6 +371,84 @@ mod tests {
             let half: Vec<f64> = p.iter().zip(&y).map(|(a, b)| 0.5 * (a + b)).collect();
             edges.push((p, half.clone()));
             tree.grow(near, &half);
+        }
+    }
+
+    /// Where on the segment from `a` to `b` the point nearest to `y` is (clamped parameter)
+    /// and its squared distance, computed as the tree did before it kept lines.
+    fn brute_closest(a: &[f64], b: &[f64], y: &[f64]) -> (f64, f64) {
+        let (mut ab2, mut ay_ab) = (0.0, 0.0);
+        for ((&p, &q), &z) in a.iter().zip(b).zip(y) {
+            ab2 += (q - p) * (q - p);
+            ay_ab += (z - p) * (q - p);
+        }
+        let t = if ab2 > 0.0 {
+            (ay_ab / ab2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let d = a
+            .iter()
+            .zip(b)
+            .zip(y)
+            .map(|((&p, &q), &z)| {
+                let c = p + t * (q - p) - z;
+                c * c
+            })
+            .sum();
+        (t, d)
+    }
+
+    /// `near` is a point of `tree` at the least distance to `y` over every segment, with that
+    /// segment's own parameter.
+    fn assert_nearest(tree: &Tree, y: &[f64], near: Nearest) {
+        let all: Vec<(f64, f64)> = tree
+            .segments
+            .iter()
+            .map(|s| brute_closest(tree.vertex(s.from), tree.vertex(s.to), y))
+            .collect();
+        let least = all.iter().map(|&(_, d)| d).fold(f64::INFINITY, f64::min);
+        let ok = match near {
+            Nearest::Inside { segment, t } => all[segment] == (t, least),
+            Nearest::Vertex(v) => {
+                all.is_empty() && v == 0
+                    || all.iter().zip(&tree.segments).any(|(&(t, d), s)| {
+                        d == least && (t <= 0.0 && s.from == v || t >= 1.0 && s.to == v)
+                    })
+            }
+        };
+        assert!(ok, "{near:?} is not nearest to {y:?}");
+    }
+
+    #[test]
+    fn the_scan_and_the_index_find_the_least_distance_over_every_segment() {
+        for dimension in [2, 5, 10, 11, 15, 30, 50] {
+            let mut rng = ChaCha8Rng::seed_from_u64(dimension as u64);
+            let mut tree = Tree::new(&vec![0.0; dimension], 0.05);
+            // Coordinates on a coarse lattice, so points repeat and distances tie.
+            let mut lattice = |rng: &mut ChaCha8Rng| -> Vec<f64> {
+                (0..dimension)
+                    .map(|_| f64::from(rng.random_range(0..5u8)) / 4.0)
+                    .collect()
+            };
+            let mut p = vec![0.0; dimension];
+            for i in 0..300 {
+                let y = if i % 3 == 0 {
+                    lattice(&mut rng)
+                } else {
+                    (0..dimension).map(|_| rng.random_range(0.0..=1.0)).collect()
+                };
+                let near = tree.nearest(&y);
+                assert_nearest(&tree, &y, near);
+                tree.point(near, &mut p);
+                // None of the way (a zero-length edge), half of it, or all of it.
+                let fraction = f64::from(rng.random_range(0..3u8)) / 2.0;
+                let reached: Vec<f64> = p.iter().zip(&y).map(|(a, b)| a + fraction * (b - a)).collect();
+                tree.grow(near, &reached);
+            }
+            let splits: usize = tree.segments.iter().map(|s| s.splits.len()).sum();
+            assert!(splits > 10, "{dimension}: {splits} splits");
+            assert!(tree.segments.iter().any(|s| tree.vertex(s.from) == tree.vertex(s.to)));
         }
     }
 }
