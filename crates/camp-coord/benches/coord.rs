@@ -98,7 +98,9 @@ fn exact_solves(c: &mut Criterion) {
 
 /// A uniform random point of the unit cube.
 fn uniform(rng: &mut ChaCha8Rng, dimension: usize) -> Vec<f64> {
-    (0..dimension).map(|_| rng.random_range(0.0..=1.0)).collect()
+    (0..dimension)
+        .map(|_| rng.random_range(0.0..=1.0))
+        .collect()
 }
 
 /// A tree grown as the RRT grows one in the unit cube, each move stopped at a uniform random

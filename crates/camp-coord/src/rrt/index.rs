@@ -1,5 +1,6 @@
-//! Nearest points among many in configuration space: a k-d tree (kiddo) for up to 10
-//! dimensions, where it pays; above, the tree scans its segments instead.
+//! Nearest points among many in configuration space: a k-d tree (kiddo) for up to 6
+//! dimensions, where it pays. Above, the tree scans its segments instead: at 7 dimensions and
+//! 10 000 edges the scan already answers 1.6 times faster, at 10 dimensions 7 times.
 
 use kiddo::SquaredEuclidean;
 
@@ -28,7 +29,7 @@ pub(super) fn for_dimension(dimension: usize) -> Option<Box<dyn PointIndex>> {
             }
         };
     }
-    kd!(1 2 3 4 5 6 7 8 9 10)
+    kd!(1 2 3 4 5 6)
 }
 
 /// A k-d tree, and the rare points it should not hold (repeats of a point), scanned.
@@ -94,7 +95,7 @@ mod tests {
 
     #[test]
     fn the_tree_agrees_with_a_scan_of_every_point() {
-        for dimension in [3, 7] {
+        for dimension in [3, 6] {
             let mut index = for_dimension(dimension).expect("an index pays");
             assert!(index.nearest(&vec![0.0; dimension]).is_none());
             let points: Vec<Vec<f64>> = (0..500)

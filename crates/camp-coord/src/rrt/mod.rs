@@ -8,6 +8,7 @@
 //! moves the detector finds connected.
 
 mod index;
+mod lines;
 #[doc(hidden)]
 pub mod tree;
 

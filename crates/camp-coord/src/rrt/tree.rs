@@ -2,18 +2,19 @@
 //! nearest point of the tree may lie inside an edge, which is then split there.
 //!
 //! Every edge ever added is kept as a straight *segment* whose interior vertices (the splits)
-//! are listed along it, and as its line (start, direction, squared length) in one flat array.
-//! Above 10 dimensions NEAREST scans every line with the exact point-segment distance, leaving a
-//! segment as soon as its partial sum of squares reaches the best so far. Up to 10, where a
-//! k-d tree pays, the segments are also indexed by points spaced at most `spacing` apart along
-//! each, so any point of a segment is within `spacing / 2` of one of its index points: the
-//! nearest index point gives a first distance `d`, and only the segments with an index point
-//! within `d + spacing / 2` are measured. Both give the same point: the same arithmetic on the
-//! same candidates, the first strictly nearest kept.
+//! are listed along it, and as its line (start, direction, squared length, see [`Lines`]).
+//! Above 6 dimensions NEAREST measures every line with the exact point-segment distance, a
+//! block of [`LANES`] at a time, leaving a block once its partial sums of squares all reach the
+//! best so far. Up to 6, where a k-d tree pays, the segments are also indexed by points spaced
+//! at most `spacing` apart along each, so any point of a segment is within `spacing / 2` of one
+//! of its index points: the nearest index point gives a first distance `d`, and only segments
+//! with an index point within `d + spacing / 2` are measured. Both answer the first segment,
+//! in the order they were added, strictly nearest by the same arithmetic.
 //!
 //! Public only for the crate's benches; not part of the API.
 
 use super::index::{PointIndex, for_dimension};
+use super::lines::{LANES, Lines, Measured};
 
 /// A rapidly exploring tree in configuration space.
 pub struct Tree {
@@ -23,10 +24,8 @@ pub struct Tree {
     /// Each vertex's parent; the root's is itself.
     parents: Vec<usize>,
     segments: Vec<Segment>,
-    /// Each segment's start `a` and direction `b - a`, `2 * dimension` numbers per segment.
-    lines: Vec<f64>,
-    /// Each segment's squared length.
-    lengths2: Vec<f64>,
+    /// The segments' lines, in the order of `segments`.
+    lines: Lines,
     /// The index points, where a k-d tree pays.
     index: Option<Index>,
 }
@@ -90,6 +89,20 @@ impl Best {
         t: 0.0,
         distance2: f64::INFINITY,
     };
+
+    /// This, or segment `s` measured in `m` (its block) if strictly closer.
+    fn or(self, s: usize, m: &Measured) -> Best {
+        let (t, distance2) = (m.t[s % LANES], m.distance2[s % LANES]);
+        if distance2 < self.distance2 {
+            Best {
+                segment: s,
+                t,
+                distance2,
+            }
+        } else {
+            self
+        }
+    }
 }
 
 impl Tree {
@@ -101,8 +114,7 @@ impl Tree {
             vertices: root.to_vec(),
             parents: vec![0],
             segments: Vec::new(),
-            lines: Vec::new(),
-            lengths2: Vec::new(),
+            lines: Lines::new(root.len()),
             index: for_dimension(root.len()).map(|points| Index {
                 points,
                 spacing,
@@ -112,12 +124,12 @@ impl Tree {
     }
 
     /// The number of vertices.
-    pub fn len(&self) -> usize {
+    pub(super) fn len(&self) -> usize {
         self.parents.len()
     }
 
     /// Vertex `v`'s coordinates.
-    pub fn vertex(&self, v: usize) -> &[f64] {
+    pub(super) fn vertex(&self, v: usize) -> &[f64] {
         &self.vertices[v * self.dimension..(v + 1) * self.dimension]
     }
 
@@ -129,7 +141,7 @@ impl Tree {
                 self.index = Some(index);
                 best
             }
-            None => (0..self.segments.len()).fold(Best::NONE, |best, s| self.offer(s, y, best)),
+            None => self.nearest_among(0..self.lines.len(), y),
         };
         let Some(segment) = self.segments.get(best.segment) else {
             return Nearest::Vertex(0);
@@ -151,14 +163,30 @@ impl Tree {
         let Some((first, _)) = index.points.nearest(y) else {
             return Best::NONE;
         };
-        let best = self.offer(first, y, Best::NONE);
-        let radius = best.distance2.sqrt() + 0.5 * index.spacing;
+        let radius = self.nearest_among([first], y).distance2.sqrt() + 0.5 * index.spacing;
         index.candidates.clear();
-        index.points.within(y, radius * radius, &mut index.candidates);
         index
-            .candidates
-            .iter()
-            .fold(best, |best, &s| self.offer(s, y, best))
+            .points
+            .within(y, radius * radius, &mut index.candidates);
+        index.candidates.sort_unstable();
+        index.candidates.dedup();
+        self.nearest_among(index.candidates.iter().copied(), y)
+    }
+
+    /// The segment of `segments` (ascending) strictly nearest to `y`, the first of equals;
+    /// each block they fall in is measured once.
+    fn nearest_among(&self, segments: impl IntoIterator<Item = usize>, y: &[f64]) -> Best {
+        let mut best = Best::NONE;
+        let mut block: Option<(usize, Option<Measured>)> = None;
+        for s in segments {
+            if block.as_ref().is_none_or(|&(b, _)| b != s / LANES) {
+                block = Some((s / LANES, self.lines.measure(s / LANES, y, best.distance2)));
+            }
+            if let Some((_, Some(m))) = &block {
+                best = best.or(s, m);
+            }
+        }
+        best
     }
 
     /// Writes the coordinates of `near` to `out`.
@@ -187,23 +215,20 @@ impl Tree {
             splits: Vec::new(),
         });
         let (a, b) = (from * self.dimension, to * self.dimension);
-        self.lines
-            .extend_from_slice(&self.vertices[a..a + self.dimension]);
-        for k in 0..self.dimension {
-            self.lines.push(self.vertices[b + k] - self.vertices[a + k]);
-        }
-        let (_, direction) = self.line(id);
-        self.lengths2.push(direction.iter().map(|d| d * d).sum());
+        self.lines.push(
+            &self.vertices[a..a + self.dimension],
+            &self.vertices[b..b + self.dimension],
+        );
         let dimension = self.dimension;
         if let Some(index) = &mut self.index {
             let vertex = |v: usize| &self.vertices[v * dimension..(v + 1) * dimension];
-            index.add(vertex(from), vertex(to), self.lengths2[id].sqrt(), id);
+            index.add(vertex(from), vertex(to), self.lines.length2(id).sqrt(), id);
         }
         to
     }
 
     /// The vertices from the root to `v`.
-    pub fn path_to(&self, mut v: usize) -> Vec<Vec<f64>> {
+    pub(super) fn path_to(&self, mut v: usize) -> Vec<Vec<f64>> {
         let mut path = vec![self.vertex(v).to_vec()];
         while self.parents[v] != v {
             v = self.parents[v];
@@ -245,44 +270,7 @@ impl Tree {
         self.segments[segment].splits.insert(at, (t, v));
         v
     }
-
-    /// Segment `s`'s start and direction.
-    fn line(&self, s: usize) -> (&[f64], &[f64]) {
-        let at = 2 * self.dimension * s;
-        self.lines[at..at + 2 * self.dimension].split_at(self.dimension)
-    }
-
-    /// `best`, or segment `s` if its point nearest to `y` (clamped parameter) is strictly
-    /// closer. The sum of squares stops once it reaches the best: its terms are never negative.
-    fn offer(&self, s: usize, y: &[f64], best: Best) -> Best {
-        let (a, ab) = self.line(s);
-        let ab2 = self.lengths2[s];
-        let ay_ab: f64 = a.iter().zip(ab).zip(y).map(|((&p, &q), &z)| (z - p) * q).sum();
-        let t = if ab2 > 0.0 {
-            (ay_ab / ab2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let mut d = 0.0;
-        for ((a, ab), y) in a.chunks(CHUNK).zip(ab.chunks(CHUNK)).zip(y.chunks(CHUNK)) {
-            for ((&p, &q), &z) in a.iter().zip(ab).zip(y) {
-                let c = p + t * q - z;
-                d += c * c;
-            }
-            if d >= best.distance2 {
-                return best;
-            }
-        }
-        Best {
-            segment: s,
-            t,
-            distance2: d,
-        }
-    }
 }
-
-/// Coordinates summed between two checks against the best distance.
-const CHUNK: usize = 8;
 
 #[cfg(test)]
 mod tests {
@@ -422,11 +410,16 @@ mod tests {
 
     #[test]
     fn the_scan_and_the_index_find_the_least_distance_over_every_segment() {
-        for dimension in [2, 5, 10, 11, 15, 30, 50] {
+        for dimension in [2, 5, 6, 7, 10, 15, 30, 50] {
             let mut rng = ChaCha8Rng::seed_from_u64(dimension as u64);
             let mut tree = Tree::new(&vec![0.0; dimension], 0.05);
+            // The same tree scanned, where `tree` is indexed (up to 6 dimensions).
+            let mut scanned = Tree {
+                index: None,
+                ..Tree::new(&vec![0.0; dimension], 0.05)
+            };
             // Coordinates on a coarse lattice, so points repeat and distances tie.
-            let mut lattice = |rng: &mut ChaCha8Rng| -> Vec<f64> {
+            let lattice = |rng: &mut ChaCha8Rng| -> Vec<f64> {
                 (0..dimension)
                     .map(|_| f64::from(rng.random_range(0..5u8)) / 4.0)
                     .collect()
@@ -436,19 +429,31 @@ mod tests {
                 let y = if i % 3 == 0 {
                     lattice(&mut rng)
                 } else {
-                    (0..dimension).map(|_| rng.random_range(0.0..=1.0)).collect()
+                    (0..dimension)
+                        .map(|_| rng.random_range(0.0..=1.0))
+                        .collect()
                 };
                 let near = tree.nearest(&y);
                 assert_nearest(&tree, &y, near);
+                assert_eq!(scanned.nearest(&y), near, "{dimension}: query {i}");
                 tree.point(near, &mut p);
                 // None of the way (a zero-length edge), half of it, or all of it.
                 let fraction = f64::from(rng.random_range(0..3u8)) / 2.0;
-                let reached: Vec<f64> = p.iter().zip(&y).map(|(a, b)| a + fraction * (b - a)).collect();
+                let reached: Vec<f64> = p
+                    .iter()
+                    .zip(&y)
+                    .map(|(a, b)| a + fraction * (b - a))
+                    .collect();
                 tree.grow(near, &reached);
+                scanned.grow(near, &reached);
             }
             let splits: usize = tree.segments.iter().map(|s| s.splits.len()).sum();
             assert!(splits > 10, "{dimension}: {splits} splits");
-            assert!(tree.segments.iter().any(|s| tree.vertex(s.from) == tree.vertex(s.to)));
+            assert!(
+                tree.segments
+                    .iter()
+                    .any(|s| tree.vertex(s.from) == tree.vertex(s.to))
+            );
         }
     }
 }
