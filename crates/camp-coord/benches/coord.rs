@@ -6,7 +6,7 @@ use std::hint::black_box;
 
 use camp_coord::cells;
 use camp_coord::connectivity::Connectivity;
-use camp_coord::outage::{ExactDetector, OutageDetector};
+use camp_coord::outage::{ExactDetector, OutageDetector, along};
 use camp_coord::rrt::tree::Tree;
 use camp_coord::rrt::{Settings, Variant, plan};
 use camp_coord::scenario::{Format, Scenario};
@@ -108,17 +108,12 @@ fn uniform(rng: &mut ChaCha8Rng, dimension: usize) -> Vec<f64> {
 fn grown_tree(dimension: usize, edges: usize, rng: &mut ChaCha8Rng) -> Tree {
     let spacing = 0.01 * (dimension as f64).sqrt();
     let mut tree = Tree::new(&vec![0.0; dimension], spacing);
-    let mut near = vec![0.0; dimension];
+    let (mut near, mut reached) = (vec![0.0; dimension], vec![0.0; dimension]);
     for _ in 0..edges {
         let target = uniform(rng, dimension);
         let at = tree.nearest(&target);
         tree.point(at, &mut near);
-        let fraction = rng.random_range(0.0..=1.0);
-        let reached: Vec<f64> = near
-            .iter()
-            .zip(&target)
-            .map(|(p, q)| p + fraction * (q - p))
-            .collect();
+        along(&near, &target, rng.random_range(0.0..=1.0), &mut reached);
         tree.grow(at, &reached);
     }
     tree

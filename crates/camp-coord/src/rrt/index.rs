@@ -1,6 +1,6 @@
 //! Nearest points among many in configuration space: a k-d tree (kiddo) for up to 6
-//! dimensions, where it pays. Above, the tree scans its segments instead: at 7 dimensions and
-//! 10 000 edges the scan already answers 1.6 times faster, at 10 dimensions 7 times.
+//! dimensions, where it pays. Above, the tree scans its segments instead: at 10 000 edges the
+//! scan answers 1.7 times faster at 7 dimensions, 3.5 times at 8.
 
 use kiddo::SquaredEuclidean;
 

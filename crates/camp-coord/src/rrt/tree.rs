@@ -279,6 +279,7 @@ mod tests {
 
     use super::super::distance2;
     use super::*;
+    use crate::outage::along;
 
     #[test]
     fn the_nearest_point_may_split_an_edge() {
@@ -424,7 +425,7 @@ mod tests {
                     .map(|_| f64::from(rng.random_range(0..5u8)) / 4.0)
                     .collect()
             };
-            let mut p = vec![0.0; dimension];
+            let (mut p, mut reached) = (vec![0.0; dimension], vec![0.0; dimension]);
             for i in 0..300 {
                 let y = if i % 3 == 0 {
                     lattice(&mut rng)
@@ -439,11 +440,7 @@ mod tests {
                 tree.point(near, &mut p);
                 // None of the way (a zero-length edge), half of it, or all of it.
                 let fraction = f64::from(rng.random_range(0..3u8)) / 2.0;
-                let reached: Vec<f64> = p
-                    .iter()
-                    .zip(&y)
-                    .map(|(a, b)| a + fraction * (b - a))
-                    .collect();
+                along(&p, &y, fraction, &mut reached);
                 tree.grow(near, &reached);
                 scanned.grow(near, &reached);
             }
