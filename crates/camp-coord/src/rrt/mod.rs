@@ -8,7 +8,9 @@
 //! that replaces runs of waypoints by straight moves the detector finds connected.
 
 mod index;
-mod tree;
+mod lines;
+#[doc(hidden)]
+pub mod tree;
 
 use std::time::{Duration, Instant};
 
