@@ -21,8 +21,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::coord::{
-    CorridorArgs, DEFAULT_TIME_LIMIT_S, MAX_TIME_LIMIT_S, RrtArgs, VariantArg, corridor_error,
-    deadline, gave_up, left, solve,
+    CorridorArgs, DEFAULT_TIME_LIMIT_S, FieldArgs, MAX_TIME_LIMIT_S, RrtArgs, VariantArg,
+    corridor_error, deadline, field_error, gave_up, left, solve,
 };
 use crate::plot::{PALETTE, Panel, Series, Style, figure_file, histogram, loglog};
 use crate::{BadInput, check_outputs, csv_of, emit, flags, print_json, write_output};
@@ -129,10 +129,39 @@ pub enum Suite {
     Large,
 }
 
+/// The random scenarios of `camp bench plan`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Family {
+    /// Parallel paths with triangles between them (`camp scenario corridors`, Figs 6.8-6.11).
+    Corridors,
+    /// Crossing paths over a field of random obstacles (`camp scenario field`, its defaults).
+    Field,
+}
+
+/// One team size's scenario generator.
+enum Generator {
+    Corridors(camp_coord::scenario::Corridors),
+    Field(camp_coord::scenario::Field),
+}
+
+impl Generator {
+    /// The world of one draw.
+    fn world(&self, rng: &mut ChaCha8Rng) -> Result<World> {
+        let scenario = match self {
+            Generator::Corridors(c) => c.generate(rng).map_err(corridor_error)?,
+            Generator::Field(f) => f.generate(rng).map_err(field_error)?,
+        };
+        Ok(scenario.world()?)
+    }
+}
+
 /// `camp bench plan`.
 #[derive(Debug, Args)]
 pub struct PlanBenchArgs {
-    /// Which obstacle size.
+    /// Which random scenarios.
+    #[arg(long, value_enum, default_value_t = Family::Corridors)]
+    pub scenario: Family,
+    /// Which obstacle size (corridors).
     #[arg(long, value_enum, default_value_t = Suite::Small)]
     pub suite: Suite,
     /// Trials per team size.
@@ -145,10 +174,10 @@ pub struct PlanBenchArgs {
     #[arg(long, value_delimiter = ',', default_values_t = [5],
           value_parser = flags::count(2..=camp_coord::connectivity::MAX_ROBOTS))]
     pub paths: Vec<usize>,
-    /// Path length, m (with 1 m spacing).
+    /// Path length, m (with 1 m spacing; the field's width).
     #[arg(long, default_value_t = 10.0, value_parser = flags::above(0.0, 1e6))]
     pub length: f64,
-    /// No triangle centre closer than this to either end of the paths, m.
+    /// No triangle centre closer than this to either end of the paths, m (corridors).
     #[arg(long, default_value_t = 1.0, value_parser = flags::real(0.0, 1e6))]
     pub margin: f64,
     #[command(flatten)]
@@ -208,6 +237,7 @@ struct Trial {
 #[derive(Debug, Serialize)]
 struct Summary {
     paths: usize,
+    scenario: String,
     suite: String,
     variant: String,
     trials: u64,
@@ -334,8 +364,8 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
     let specs = args
         .paths
         .iter()
-        .map(|&paths| {
-            CorridorArgs {
+        .map(|&paths| match args.scenario {
+            Family::Corridors => CorridorArgs {
                 paths,
                 spacing: 1.0,
                 length: args.length,
@@ -347,6 +377,22 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
                 output: None,
             }
             .corridors()
+            .map(Generator::Corridors),
+            Family::Field => {
+                let defaults = camp_coord::scenario::Field::default();
+                FieldArgs {
+                    paths,
+                    length: args.length,
+                    spacing: defaults.spacing_m,
+                    density: defaults.density_per_m2,
+                    size: defaults.size_m,
+                    margin: defaults.margin_m,
+                    seed: args.rrt.seed,
+                    output: None,
+                }
+                .field()
+                .map(Generator::Field)
+            }
         })
         .collect::<Result<Vec<_>>>()?;
     let bar = crate::progress::bar(
@@ -366,10 +412,7 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
         let stream = if args.same_scenario { 0 } else { t };
         let mut rng = ChaCha8Rng::seed_from_u64(args.rrt.seed);
         rng.set_stream(stream);
-        let world = specs[k]
-            .generate(&mut rng)
-            .map_err(corridor_error)?
-            .world()?;
+        let world = specs[k].world(&mut rng)?;
         let mut rrt = args.rrt.clone();
         rrt.seed = args.rrt.seed.wrapping_add(t);
         let row = Trial {
@@ -418,11 +461,12 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
     let mut text = String::new();
     for s in &summaries {
         text += &format!(
-            "{} paths, {} suite, {} variant: {}/{} solved ({:.0} %) within {} nodes\n\
+            "{} paths, {} ({} suite), {} variant: {}/{} solved ({:.0} %) within {} nodes\n\
              solved: time median {:.3} s, mean {:.3} s, p95 {:.3} s; nodes median {:.0}, mean \
              {:.0}, p95 {:.0}\n{} outage queries, {:.0} per second: median {:.1} us, mean {:.1} \
              us, {:.1} links followed per query\n",
             s.paths,
+            s.scenario,
             s.suite,
             s.variant,
             s.solved,
@@ -467,6 +511,7 @@ fn summarize(args: &PlanBenchArgs, paths: usize, trials: &[&(Trial, Vec<f32>)]) 
     let queries = sum(|t| t.outage_queries as f64);
     Summary {
         paths,
+        scenario: format!("{:?}", args.scenario).to_lowercase(),
         suite: format!("{:?}", args.suite).to_lowercase(),
         variant: format!("{:?}", args.rrt.variant).to_lowercase(),
         trials: trials.len() as u64,
@@ -552,8 +597,8 @@ fn cost_plot(path: &std::path::Path, summaries: &[Summary]) -> Result<()> {
     ];
     let s = &summaries[0];
     let title = format!(
-        "{} RRT, {} triangles: cost against the team size",
-        s.variant, s.suite
+        "{} RRT on {} ({} suite): cost against the team size",
+        s.variant, s.scenario, s.suite
     );
     loglog(path, &title, "robots", &panels)
 }
