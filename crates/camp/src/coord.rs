@@ -892,8 +892,8 @@ pub fn trajectory(args: &TrajectoryArgs) -> Result<()> {
 pub enum ScenarioCommand {
     /// The random scenarios of Figs 6.8-6.11: parallel paths with triangles between them.
     Corridors(CorridorArgs),
-    /// A field of random obstacles crossed by straight, non-parallel paths from its left edge
-    /// to its right; the obstacle count grows with the area.
+    /// Straight, non-parallel paths across a field of random obstacles whose count grows with
+    /// the area.
     Field(FieldArgs),
 }
 
@@ -970,7 +970,7 @@ fn set_by(error: impl std::fmt::Display, flags: &str) -> anyhow::Error {
     BadInput(format!("{error} (set by {flags})")).into()
 }
 
-/// The field generator's parameters: `Field`'s defaults, but for the team's size.
+/// The field generator's parameters, defaulting to `Field::default()`.
 #[derive(Debug, Clone, Args)]
 pub struct FieldArgs {
     /// Paths, one per robot.

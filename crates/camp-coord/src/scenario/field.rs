@@ -370,7 +370,9 @@ mod tests {
             ..Field::default()
         };
         assert!(tight.check().is_ok());
-        let s = tight.generate(&mut rng(0)).expect("room above and below the paths");
+        let s = tight
+            .generate(&mut rng(0))
+            .expect("room above and below the paths");
         assert!(s.world().is_ok());
     }
 
