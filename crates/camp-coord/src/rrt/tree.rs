@@ -214,15 +214,12 @@ impl Tree {
             to,
             splits: Vec::new(),
         });
-        let (a, b) = (from * self.dimension, to * self.dimension);
-        self.lines.push(
-            &self.vertices[a..a + self.dimension],
-            &self.vertices[b..b + self.dimension],
-        );
         let dimension = self.dimension;
+        let vertex = |v: usize| &self.vertices[v * dimension..(v + 1) * dimension];
+        let (a, b) = (vertex(from), vertex(to));
+        self.lines.push(a, b);
         if let Some(index) = &mut self.index {
-            let vertex = |v: usize| &self.vertices[v * dimension..(v + 1) * dimension];
-            index.add(vertex(from), vertex(to), self.lines.length2(id).sqrt(), id);
+            index.add(a, b, self.lines.length2(id).sqrt(), id);
         }
         to
     }
