@@ -186,5 +186,12 @@ fn nearest(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, outage_queries, team_sizes, solves, exact_solves, nearest);
+criterion_group!(
+    benches,
+    outage_queries,
+    team_sizes,
+    solves,
+    exact_solves,
+    nearest
+);
 criterion_main!(benches);

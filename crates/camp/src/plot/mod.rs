@@ -123,7 +123,33 @@ pub mod scene;
 /// Writes panels stacked vertically over a shared x axis, as SVG or PNG by `path`'s extension.
 pub fn stacked(path: &Path, title: &str, x_label: &str, panels: &[Panel]) -> Result<()> {
     let height = 40 + 300 * panels.len() as u32;
-    render!(path, (900, height), draw_stacked(title, x_label, panels))
+    render!(
+        path,
+        (900, height),
+        draw_stacked(title, x_label, panels, Ticks::Plain)
+    )
+}
+
+/// What an axis' tick labels say.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Ticks {
+    /// The value.
+    Plain,
+    /// Ten to the value, for data plotted as its logarithm.
+    Log,
+}
+
+impl Ticks {
+    fn label(self, v: f64) -> String {
+        match self {
+            Ticks::Plain => tidy(v).to_string(),
+            Ticks::Log => {
+                let x = 10f64.powf(v);
+                let digits = (2 - x.log10().floor() as i32 - 1).max(0) as usize;
+                format!("{x:.digits$}")
+            }
+        }
+    }
 }
 
 fn draw_stacked<DB: DrawingBackend>(
@@ -131,6 +157,7 @@ fn draw_stacked<DB: DrawingBackend>(
     title: &str,
     x_label: &str,
     panels: &[Panel],
+    ticks: Ticks,
 ) -> Result<()>
 where
     DB::ErrorType: 'static,
@@ -149,7 +176,8 @@ where
                 .iter()
                 .flat_map(|s| s.points.iter().map(|p| p.1)),
         );
-        let mut chart = axes(&area, x_range.clone(), y_range, x_label, &panel.y_label)?;
+        let labels = (x_label, panel.y_label.as_str());
+        let mut chart = axes(&area, x_range.clone(), y_range, labels, ticks)?;
         for s in &panel.series {
             let style = ShapeStyle::from(&s.color).stroke_width(2);
             let points = s.points.iter().copied();
@@ -176,82 +204,35 @@ where
 }
 
 /// Writes panels stacked vertically over a shared x axis, both axes logarithmic, as SVG or PNG
-/// by `path`'s extension; every value must be positive.
+/// by `path`'s extension; values that are not positive are left out.
 pub fn loglog(path: &Path, title: &str, x_label: &str, panels: &[Panel]) -> Result<()> {
-    let height = 40 + 300 * panels.len() as u32;
-    render!(path, (900, height), draw_loglog(title, x_label, panels))
-}
-
-fn draw_loglog<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
-    title: &str,
-    x_label: &str,
-    panels: &[Panel],
-) -> Result<()>
-where
-    DB::ErrorType: 'static,
-{
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
-    let root = titled(root, title, 22)?;
-    let span = |values: &mut dyn Iterator<Item = f64>| {
-        let (lo, hi) = values
-            .filter(|v| *v > 0.0 && v.is_finite())
-            .fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
-                (lo.min(v), hi.max(v))
-            });
-        if lo.is_finite() {
-            lo / 1.3..hi * 1.3
-        } else {
-            1.0..10.0
-        }
-    };
-    let xs = span(
-        &mut panels
-            .iter()
-            .flat_map(|p| p.series.iter().flat_map(|s| s.points.iter().map(|p| p.0))),
-    );
-    for (panel, area) in panels.iter().zip(root.split_evenly((panels.len(), 1))) {
-        let ys = span(
-            &mut panel
+    let logs: Vec<Panel> = panels
+        .iter()
+        .map(|p| Panel {
+            y_label: p.y_label.clone(),
+            series: p
                 .series
                 .iter()
-                .flat_map(|s| s.points.iter().map(|p| p.1)),
-        );
-        let mut chart = ChartBuilder::on(&area)
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(xs.clone().log_scale(), ys.log_scale())
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .light_line_style(TRANSPARENT)
-            .x_labels(8)
-            .y_labels(8)
-            .x_desc(x_label)
-            .y_desc(panel.y_label.as_str())
-            .label_style((FONT, 14))
-            .x_label_formatter(&|v| tidy(*v).to_string())
-            .y_label_formatter(&|v| tidy(*v).to_string())
-            .axis_desc_style((FONT, 16))
-            .draw()
-            .map_err(err)?;
-        for s in &panel.series {
-            let style = ShapeStyle::from(&s.color).stroke_width(2);
-            let points = s.points.iter().copied();
-            chart
-                .draw_series(LineSeries::new(points.clone(), style))
-                .map_err(err)?
-                .label(s.label.as_str())
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
-            chart
-                .draw_series(points.map(|p| Circle::new(p, 4, style)))
-                .map_err(err)?;
-        }
-        legend(&mut chart)?;
-    }
-    root.present().map_err(err)?;
-    Ok(())
+                .map(|s| Series {
+                    label: s.label.clone(),
+                    points: s
+                        .points
+                        .iter()
+                        .filter(|(x, y)| *x > 0.0 && *y > 0.0)
+                        .map(|(x, y)| (x.log10(), y.log10()))
+                        .collect(),
+                    color: s.color,
+                    style: s.style,
+                })
+                .collect(),
+        })
+        .collect();
+    let height = 40 + 300 * panels.len() as u32;
+    render!(
+        path,
+        (900, height),
+        draw_stacked(title, x_label, &logs, Ticks::Log)
+    )
 }
 
 /// `root` filled white under a title of `size` points.
@@ -289,8 +270,8 @@ pub(super) fn axes<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     xs: std::ops::Range<f64>,
     ys: std::ops::Range<f64>,
-    x_label: &str,
-    y_label: &str,
+    (x_label, y_label): (&str, &str),
+    ticks: Ticks,
 ) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>>
 where
     DB::ErrorType: 'static,
@@ -307,8 +288,8 @@ where
         .x_desc(x_label)
         .y_desc(y_label)
         .label_style((FONT, 14))
-        .x_label_formatter(&|v| tidy(*v).to_string())
-        .y_label_formatter(&|v| tidy(*v).to_string())
+        .x_label_formatter(&|v| ticks.label(*v))
+        .y_label_formatter(&|v| ticks.label(*v))
         .axis_desc_style((FONT, 16))
         .draw()
         .map_err(err)?;
@@ -373,7 +354,8 @@ where
         .filter_map(|c| c.4.map(f64::abs))
         .fold(0.0, f64::max)
         .max(1e-12);
-    let mut chart = axes(&root, xs, ys, &map.x_label, &map.y_label)?;
+    let labels = (map.x_label.as_str(), map.y_label.as_str());
+    let mut chart = axes(&root, xs, ys, labels, Ticks::Plain)?;
     let shade = |v: Option<f64>| {
         let Some(v) = v else {
             return RGBColor(200, 200, 200);
@@ -426,7 +408,8 @@ where
             .flat_map(|s| s.points.iter().map(|p| p.1))
             .chain(stems.iter().flat_map(|((_, y), h)| [*y, y + h])),
     );
-    let mut chart = axes(&root, xs, ys, "x (m)", "y (m); stems: buffer z")?;
+    let labels = ("x (m)", "y (m); stems: buffer z");
+    let mut chart = axes(&root, xs, ys, labels, Ticks::Plain)?;
     for s in lines {
         chart
             .draw_series(LineSeries::new(
@@ -493,8 +476,8 @@ where
         &root,
         0.0..top * 1.02,
         0.0..highest * 1.1 + 1.0,
-        x_label,
-        "trials",
+        (x_label, "trials"),
+        Ticks::Plain,
     )?;
     chart
         .draw_series(counts.iter().enumerate().map(|(k, &c)| {

@@ -10,7 +10,7 @@ use camp_coord::world::World;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{FONT, Kind, PALETTE, axes, legend, register_font, titled};
+use super::{FONT, Kind, PALETTE, Ticks, axes, legend, register_font, titled};
 
 /// How a line of sight is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -204,8 +204,8 @@ where
         &root,
         0.0..l0,
         0.0..l1,
-        "robot 0 along its path (m)",
-        "robot 1 along its path (m)",
+        ("robot 0 along its path (m)", "robot 1 along its path (m)"),
+        Ticks::Plain,
     )?;
     let (w0, w1) = (l0 / g as f64, l1 / g as f64);
     chart
