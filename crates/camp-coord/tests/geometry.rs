@@ -44,41 +44,26 @@ fn geo_blocks(vertices: &[Point], a: Point, b: Point) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(4000))]
+    #![proptest_config(ProptestConfig::with_cases(8000))]
 
     #[test]
-    fn blocks_agrees_with_geo(vertices in star(), a in grid_point(), b in grid_point()) {
+    fn blocks_agrees_with_geo(vertices in star(), shape in 0u8..3, a in grid_point(), b in grid_point()) {
+        // Stars (often not convex, which takes the general test), their convex hulls, and
+        // the hulls with a straight vertex in the middle of every edge (the separating axes).
+        let ring: Vec<Point> = match shape {
+            0 => vertices,
+            1 => convex_hull(&vertices),
+            _ => {
+                let hull = convex_hull(&vertices);
+                (0..hull.len())
+                    .flat_map(|i| {
+                        let (p, q) = (hull[i], hull[(i + 1) % hull.len()]);
+                        [p, [0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])]]
+                    })
+                    .collect()
+            }
+        };
         // Only simple polygons: the rounding to the grid can fold a star onto itself.
-        let Ok(polygon) = Polygon::new(vertices.clone()) else {
-            return Ok(());
-        };
-        prop_assume!(a != b);
-        prop_assert_eq!(
-            polygon.blocks(a, b),
-            geo_blocks(polygon.vertices(), a, b),
-            "polygon {:?}, segment {:?} -> {:?}", polygon.vertices(), a, b
-        );
-    }
-
-    #[test]
-    fn blocks_agrees_with_geo_on_convex_polygons(
-        vertices in star(),
-        midpoints in proptest::bool::ANY,
-        a in grid_point(),
-        b in grid_point(),
-    ) {
-        // Convex hulls, with a straight vertex in the middle of every edge half the time.
-        let hull = convex_hull(&vertices);
-        let ring: Vec<Point> = if midpoints {
-            (0..hull.len())
-                .flat_map(|i| {
-                    let (p, q) = (hull[i], hull[(i + 1) % hull.len()]);
-                    [p, [0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])]]
-                })
-                .collect()
-        } else {
-            hull
-        };
         let Ok(polygon) = Polygon::new(ring) else {
             return Ok(());
         };
