@@ -101,6 +101,10 @@ impl Links {
     }
 }
 
+/// Scratch of [`Connectivity::decide`]: links to probe, keyed by (not likely, length's bits,
+/// robots).
+pub type Candidates = Vec<Reverse<(bool, u64, u8, u8)>>;
+
 /// Which connectedness the group must keep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -124,10 +128,9 @@ impl Connectivity {
     /// Whether the group is connected under this notion, learning the state of a link not
     /// yet `known` from `probe` only where it could decide: `open` holds the known links that
     /// are open, and both are updated with what was learnt. Under general connectivity the
-    /// links between components are probed those in `likely` first, then shortest first by
-    /// `length` (Kruskal's order),
-    /// under local connectivity the neighbour links, then the two-hop links around the one
-    /// broken neighbour link. Both notions are monotone (more links never disconnect), so the
+    /// links between components are probed, those in `likely` first, each group shortest
+    /// first by `length` (Kruskal's order); under local connectivity the neighbour links, then
+    /// the two-hop links around the one broken neighbour link. Both notions are monotone (more links never disconnect), so the
     /// links left unknown cannot change the verdict. `queue` is scratch.
     pub fn decide(
         self,
@@ -136,7 +139,7 @@ impl Connectivity {
         likely: &Links,
         length: impl Fn(usize, usize) -> f64,
         mut probe: impl FnMut(usize, usize) -> bool,
-        queue: &mut Vec<Reverse<(bool, u64, u8, u8)>>,
+        queue: &mut Candidates,
     ) -> bool {
         match self {
             Connectivity::General => {
@@ -159,8 +162,13 @@ impl Connectivity {
                     let across = !mine & !row & later & seen;
                     // Lengths are not negative, so their bits order as they do.
                     for_each_bit(across, |j| {
-                        let key = (!likely.has(i, j), length(i, j).to_bits());
-                        queue.push(Reverse((key.0, key.1, i as u8, j as u8)));
+                        let unlikely = !likely.has(i, j);
+                        queue.push(Reverse((
+                            unlikely,
+                            length(i, j).to_bits(),
+                            i as u8,
+                            j as u8,
+                        )));
                     });
                 }
                 let mut candidates = BinaryHeap::from(std::mem::take(queue));

@@ -213,7 +213,7 @@ pub struct OutputArgs {
 }
 
 /// One trial.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Default, Serialize)]
 struct Trial {
     paths: usize,
     trial: u64,
@@ -420,15 +420,7 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
             trial: t,
             scenario_seed: stream,
             rrt_seed: rrt.seed,
-            solved: false,
-            exhausted: "",
-            seconds: 0.0,
-            nodes: 0,
-            iterations: 0,
-            outage_queries: 0,
-            outage_links: 0,
-            outage_seconds: 0.0,
-            waypoints: 0,
+            ..Trial::default()
         };
         let done = trial(&world, &rrt, row);
         bar.inc(1);

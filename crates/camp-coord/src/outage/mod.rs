@@ -32,7 +32,7 @@ mod reference;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use crate::connectivity::{Connectivity, Links};
+use crate::connectivity::{Candidates, Connectivity, Links};
 use crate::geometry::{Aabb, Point, convex_hull, convex_polygons_meet};
 use crate::world::World;
 use events::{Move, Piece, pair_events};
@@ -213,7 +213,7 @@ impl<'w> Scene<'w> {
 struct Still {
     open: Links,
     known: Links,
-    queue: Vec<Reverse<(bool, u64, u8, u8)>>,
+    queue: Candidates,
 }
 
 fn distance2(a: Point, b: Point) -> f64 {
@@ -235,8 +235,9 @@ enum Follow {
     No,
     /// Open: every pair of it is followed, none blocks.
     Open,
-    /// Blocked by the obstacle of this pair, followed until the pair's next event.
-    Closed(u32),
+    /// Blocked: only the pair of its witness, an obstacle that blocks it, is followed (its
+    /// stamp alone is current), until the pair's next event.
+    Closed,
 }
 
 /// A link and an obstacle that its swept box meets, along the current move.
@@ -248,17 +249,35 @@ struct Pair {
     events: Option<(u32, u32)>,
     /// The first of its events after the sweep's position.
     cursor: u32,
-    /// Whether it blocks from the sweep's position until `until`, its next event (NaN when
-    /// not known).
+    /// Whether it blocks from the sweep's position to its next event (known once its events
+    /// are).
     blocking: bool,
-    until: f64,
     /// The stamp of its entry in the queue; older entries are void.
     stamp: u32,
 }
 
-/// The state of one query, kept between queries so that they do not allocate.
+/// The state of one query, kept between queries so that they do not allocate: the links
+/// followed, and the certificate they make.
 #[derive(Debug, Default)]
 struct Sweep {
+    tracks: Tracks,
+    /// The links followed, and those of them open.
+    known: Links,
+    open: Links,
+    /// The links open where the last query ended: likely open where the next one starts.
+    likely: Links,
+    candidates: Candidates,
+    /// Where the robots are, for the test in hand.
+    positions: Vec<Point>,
+    /// For static tests.
+    point: Vec<f64>,
+    still: Still,
+}
+
+/// How each followed link is followed along the move: its pairs, their events and the queue
+/// of the next ones.
+#[derive(Debug, Default)]
+struct Tracks {
     motion: Move,
     follow: Vec<Follow>,
     /// Per followed link: its pairs, `pairs[range.0..range.1]`, and its pieces.
@@ -269,23 +288,12 @@ struct Sweep {
     event_g: Vec<f64>,
     /// Each followed pair's next event: (fraction as ordered bits, pair, stamp).
     queue: BinaryHeap<Reverse<(u64, u32, u32)>>,
-    /// The links followed, and those of them open.
-    known: Links,
-    open: Links,
-    /// Where the robots are, for the test in hand.
-    positions: Vec<Point>,
     found: Vec<f64>,
     /// Links followed over all queries.
     followed: u64,
-    candidates: Vec<Reverse<(bool, u64, u8, u8)>>,
-    /// The links open where the last query ended: likely open where the next one starts.
-    likely: Links,
-    /// For static tests.
-    point: Vec<f64>,
-    still: Still,
 }
 
-impl Sweep {
+impl Tracks {
     /// Starts the move from `x` to `y`: no link followed.
     fn start(&mut self, scene: &Scene, x: &[f64], y: &[f64]) {
         self.motion.set(scene.world, x, y);
@@ -297,37 +305,6 @@ impl Sweep {
         self.pairs.clear();
         self.event_g.clear();
         self.queue.clear();
-        self.known.clear();
-        std::mem::swap(&mut self.likely, &mut self.open);
-        self.open.clear();
-    }
-
-    /// Whether the graph is connected just after `g`: follows more links until those open
-    /// connect it, or none that could is left.
-    fn connected_after(&mut self, scene: &Scene, g: f64) -> bool {
-        if scene.notion.holds(&self.open) {
-            return true;
-        }
-        let mut positions = std::mem::take(&mut self.positions);
-        positions.clear();
-        positions.extend((0..scene.robots()).map(|r| self.motion.position(scene.world, r, g)));
-        let (mut open, mut known) = (
-            std::mem::take(&mut self.open),
-            std::mem::take(&mut self.known),
-        );
-        let mut candidates = std::mem::take(&mut self.candidates);
-        let likely = std::mem::take(&mut self.likely);
-        let connected = scene.notion.decide(
-            &mut open,
-            &mut known,
-            &likely,
-            |i, j| distance2(positions[i], positions[j]),
-            |i, j| self.follow_link(scene, scene.link(i, j), g),
-            &mut candidates,
-        );
-        (self.positions, self.open, self.known) = (positions, open, known);
-        (self.candidates, self.likely) = (candidates, likely);
-        connected
     }
 
     /// Follows link `l` from just after `g`; returns whether it is open then.
@@ -344,7 +321,6 @@ impl Sweep {
                     events: None,
                     cursor: 0,
                     blocking: false,
-                    until: f64::NAN,
                     stamp: 0,
                 });
             }
@@ -393,7 +369,7 @@ impl Sweep {
         for p in first..end {
             self.pairs[p as usize].stamp += 1;
         }
-        self.follow[l] = Follow::Closed(w);
+        self.follow[l] = Follow::Closed;
         self.schedule(w);
     }
 
@@ -402,13 +378,19 @@ impl Sweep {
     /// leaves its cursor at its first event after `g`.
     fn blocks_after(&mut self, scene: &Scene, p: u32, g: f64) -> bool {
         let pair = self.pairs[p as usize];
-        if g < pair.until {
-            return pair.blocking;
-        }
         let link = &scene.links[pair.link as usize];
         let k = pair.obstacle as usize;
         let (from, to) = match pair.events {
-            Some(range) => range,
+            Some((from, to)) => {
+                let next = self.event_g[from as usize..to as usize]
+                    .get((pair.cursor - from) as usize)
+                    .copied()
+                    .unwrap_or(1.0);
+                if g < next {
+                    return pair.blocking;
+                }
+                (from, to)
+            }
             None => {
                 self.found.clear();
                 let (from, to) = self.link_pieces[pair.link as usize];
@@ -435,7 +417,7 @@ impl Sweep {
         let b = self.motion.position(scene.world, link.j, mid);
         let blocking = scene.world.obstacles()[k].blocks(a, b);
         let pair = &mut self.pairs[p as usize];
-        (pair.cursor, pair.blocking, pair.until) = (from + c as u32, blocking, hi);
+        (pair.cursor, pair.blocking) = (from + c as u32, blocking);
         blocking
     }
 
@@ -461,8 +443,8 @@ impl Sweep {
         None
     }
 
-    /// Moves the sweep past every event at `g`.
-    fn advance(&mut self, scene: &Scene, g: f64) {
+    /// Moves past every event at `g`, keeping `open` the followed links open.
+    fn advance(&mut self, scene: &Scene, g: f64, open: &mut Links) {
         while let Some(&Reverse((bits, p, stamp))) = self.queue.peek() {
             if bits != g.to_bits() {
                 break;
@@ -476,16 +458,48 @@ impl Sweep {
             match (self.follow[l], self.blocks_after(scene, p, g)) {
                 (Follow::Open, true) => {
                     self.close(l, p);
-                    self.open.remove(i, j);
+                    open.remove(i, j);
                 }
-                (Follow::Closed(_), false) => {
+                (Follow::Closed, false) => {
                     if self.settle(scene, l, g) {
-                        self.open.insert(i, j);
+                        open.insert(i, j);
                     }
                 }
                 _ => self.schedule(p),
             }
         }
+    }
+}
+
+impl Sweep {
+    /// Starts the move from `x` to `y`: no link followed, those open at the end of the last
+    /// move likely.
+    fn start(&mut self, scene: &Scene, x: &[f64], y: &[f64]) {
+        self.tracks.start(scene, x, y);
+        self.known.clear();
+        std::mem::swap(&mut self.likely, &mut self.open);
+        self.open.clear();
+    }
+
+    /// Whether the graph is connected just after `g`: follows more links until those open
+    /// connect it, or none that could is left.
+    fn connected_after(&mut self, scene: &Scene, g: f64) -> bool {
+        if scene.notion.holds(&self.open) {
+            return true;
+        }
+        let tracks = &mut self.tracks;
+        self.positions.clear();
+        let at = (0..scene.robots()).map(|r| tracks.motion.position(scene.world, r, g));
+        self.positions.extend(at);
+        let positions = &self.positions;
+        scene.notion.decide(
+            &mut self.open,
+            &mut self.known,
+            &self.likely,
+            |i, j| distance2(positions[i], positions[j]),
+            |i, j| tracks.follow_link(scene, scene.link(i, j), g),
+            &mut self.candidates,
+        )
     }
 
     /// Whether the configuration `x` is connected, by the exact static test.
@@ -526,10 +540,10 @@ impl Sweep {
             if !self.connected_after(scene, at) {
                 // An outage starts at `at`, unless it is over within the resolution.
                 let (prev, start) = (before, at);
-                let end = self.next_event().unwrap_or(1.0);
+                let end = self.tracks.next_event().unwrap_or(1.0);
                 let mut over = false;
-                while let Some(g) = self.next_event().filter(|&g| g < start + RESOLUTION) {
-                    self.advance(scene, g);
+                while let Some(g) = self.tracks.next_event().filter(|&g| g < start + RESOLUTION) {
+                    self.tracks.advance(scene, g, &mut self.open);
                     at = g;
                     if self.connected_after(scene, g) {
                         over = true;
@@ -540,7 +554,7 @@ impl Sweep {
                     return self.stop(scene, x, y, [prev, start, end]);
                 }
             }
-            let Some(g) = self.next_event() else {
+            let Some(g) = self.tracks.next_event() else {
                 // Connected up to y; y itself too, unless an event rounded past it.
                 if !self.connected_at(scene, y) {
                     return self.stop(scene, x, y, [at, 1.0, 1.0]);
@@ -550,7 +564,7 @@ impl Sweep {
                     outage: None,
                 };
             };
-            self.advance(scene, g);
+            self.tracks.advance(scene, g, &mut self.open);
             (before, at) = (at, g);
         }
     }
@@ -601,7 +615,7 @@ impl OutageDetector for ExactDetector<'_> {
     fn counts(&self) -> Counts {
         Counts {
             queries: self.queries,
-            links: self.sweep.followed,
+            links: self.sweep.tracks.followed,
         }
     }
 }

@@ -30,14 +30,7 @@ impl<'s, 'w> Reference<'s, 'w> {
 
     /// Whether `x` is connected: every link tested.
     pub(crate) fn free(&self, x: &[f64]) -> bool {
-        let positions = self.scene.world.positions(x);
-        let mut graph = Links::empty(positions.len());
-        for (l, link) in self.scene.links.iter().enumerate() {
-            if self.scene.open_at(l, &positions) {
-                graph.insert(link.i, link.j);
-            }
-        }
-        self.scene.notion.holds(&graph)
+        self.scene.world.free(x, self.scene.notion)
     }
 
     pub(crate) fn reach(&mut self, x: &[f64], y: &[f64]) -> Reach {
