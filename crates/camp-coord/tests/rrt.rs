@@ -5,7 +5,7 @@ use camp_coord::connectivity::Connectivity;
 use camp_coord::geometry::{Polygon, Polyline};
 use camp_coord::outage::ExactDetector;
 use camp_coord::rrt::{Budget, Settings, Status, Variant, plan};
-use camp_coord::scenario::{Format, Scenario};
+use camp_coord::scenario::{Corridors, Format, Scenario};
 use camp_coord::verify::verify;
 use camp_coord::world::World;
 
@@ -28,11 +28,12 @@ fn every_variant_solves_fig_6_4_with_plans_the_verifier_accepts() {
         "moving abreast in one straight line must not work, or the scenario shows nothing"
     );
     for variant in [Variant::Thesis, Variant::Bidirectional] {
-        for shortcut in [false, true] {
+        for (shortcut, partial) in [(false, 0.0), (true, 0.0), (true, 0.5)] {
             for seed in 0..5 {
                 let settings = Settings {
                     variant,
                     shortcut,
+                    partial,
                     seed,
                     ..Settings::default()
                 };
@@ -40,7 +41,7 @@ fn every_variant_solves_fig_6_4_with_plans_the_verifier_accepts() {
                 let out = plan(&mut detector, &world.goal(), &settings, |_| {});
                 assert_eq!(out.status, Status::Solved, "{variant:?} seed {seed}");
                 if let Err(e) = verify(&world, &out.waypoints, Connectivity::General) {
-                    panic!("{variant:?}, shortcut {shortcut}, seed {seed}: {e}");
+                    panic!("{variant:?}, shortcut {shortcut}, partial {partial}, seed {seed}: {e}");
                 }
             }
         }
@@ -66,5 +67,32 @@ fn two_robots_with_a_block_between_their_paths_are_never_solved() {
             (Status::GaveUp, Some(Budget::Nodes)),
             "{variant:?}"
         );
+    }
+}
+
+#[test]
+fn the_default_search_plans_for_thirty_robots_in_corridors() {
+    // Large triangles, two per corridor: the uniform bidirectional search solved 15 of 20
+    // such instances within 5 s, moving a few robots at a time all 20, each in under 0.1 s.
+    for seed in 0..3 {
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(seed);
+        let corridors = Corridors {
+            paths: 30,
+            triangles: 58,
+            base: 0.5,
+            ..Corridors::default()
+        };
+        let world = corridors.generate(&mut rng).unwrap().world().unwrap();
+        let settings = Settings {
+            seed,
+            max_nodes: 5000,
+            ..Settings::default()
+        };
+        let mut detector = ExactDetector::new(&world, Connectivity::General);
+        let out = plan(&mut detector, &world.goal(), &settings, |_| {});
+        assert_eq!(out.status, Status::Solved, "seed {seed}: {:?}", out.stats);
+        if let Err(e) = verify(&world, &out.waypoints, Connectivity::General) {
+            panic!("seed {seed}: {e}");
+        }
     }
 }

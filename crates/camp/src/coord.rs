@@ -157,6 +157,11 @@ pub struct RrtArgs {
     /// Keep the plan as the trees gave it.
     #[arg(long, overrides_with = "shortcut")]
     pub no_shortcut: bool,
+    /// The share of random samples that move only 1-3 robots of the tree's nearest point, the
+    /// others staying put: what lets the trees grow in large teams [default: 0.5, 0 for the
+    /// thesis variant].
+    #[arg(long, value_parser = flags::real(0.0, 1.0))]
+    pub partial: Option<f64>,
     /// The seed of the random samples.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -205,6 +210,10 @@ impl RrtArgs {
             seed: self.seed,
             shortcut: self.shortcut
                 || (!self.no_shortcut && self.variant == VariantArg::Bidirectional),
+            partial: self.partial.unwrap_or(match self.variant {
+                VariantArg::Thesis => Settings::thesis().partial,
+                VariantArg::Bidirectional => Settings::default().partial,
+            }),
             ..Settings::default()
         }
     }

@@ -1,8 +1,13 @@
-//! Nearest points among many in configuration space: a k-d tree (kiddo) for up to 6
-//! dimensions, where it pays. Above, the tree scans its segments instead: at 10 000 edges the
-//! scan answers 1.7 times faster at 7 dimensions, 3.5 times at 8.
-
-use kiddo::SquaredEuclidean;
+//! Nearest points among many in configuration space, for up to 6 dimensions, where an index
+//! pays. Above, the tree scans its segments instead: at 10 000 edges the index answers in 13
+//! and 33 us at 5 and 6 dimensions against the scan's 65 and 73, about as fast at 7, and
+//! slower from 8 (147 against 93 us).
+//!
+//! The points live in static k-d trees of sizes 2^k (Bentley and Saxe's logarithmic method):
+//! a new point merges the smallest trees into one, built afresh by median splits. Median
+//! splits cut by rank, not by value, so points that share coordinates (an RRT that moves a
+//! few robots at a time makes many) or repeat are no harder than any others, where a mutable
+//! k-d tree that splits leaves by value (kiddo's) cannot split them.
 
 use super::distance2;
 
@@ -18,74 +23,167 @@ pub(super) trait PointIndex {
 
 /// An index for `dimension`-dimensional points, if one pays at that dimension.
 pub(super) fn for_dimension(dimension: usize) -> Option<Box<dyn PointIndex>> {
-    macro_rules! kd {
-        ($($k:literal)*) => {
-            match dimension {
-                $($k => Some(Box::new(Kd::<$k> {
-                    tree: kiddo::MutableKdTree::default(),
-                    overflow: Vec::new(),
-                })),)*
-                _ => None,
-            }
-        };
-    }
-    kd!(1 2 3 4 5 6)
+    (1..=6).contains(&dimension).then(|| {
+        Box::new(Forest {
+            dimension,
+            trees: Vec::new(),
+        }) as Box<dyn PointIndex>
+    })
 }
 
-/// A k-d tree, and the rare points it should not hold (repeats of a point), scanned.
-struct Kd<const K: usize> {
-    tree: kiddo::MutableKdTree<f64, K>,
-    overflow: Vec<([f64; K], usize)>,
+/// Ranges of at most this many points are scanned rather than split.
+const LEAF: usize = 8;
+
+/// Static k-d trees, the `k`-th holding `2^k` points or none.
+struct Forest {
+    dimension: usize,
+    trees: Vec<Option<KdTree>>,
 }
 
-impl<const K: usize> Kd<K> {
-    fn key(point: &[f64]) -> [f64; K] {
-        point.try_into().expect("a point of the index's dimension")
-    }
+/// A static k-d tree over points in an implicit layout: the range `lo..hi` splits at its
+/// middle point `m`, along `axes[m]`, into `lo..m` (not above it on that axis) and `m + 1..hi`
+/// (not below); ranges of up to [`LEAF`] points are leaves.
+struct KdTree {
+    dimension: usize,
+    /// The points, `dimension` coordinates each, in the tree's order.
+    coordinates: Vec<f64>,
+    items: Vec<usize>,
+    axes: Vec<u8>,
 }
 
-impl<const K: usize> PointIndex for Kd<K> {
-    fn add(&mut self, point: &[f64], item: usize) {
-        let key = Self::key(point);
-        let id = u32::try_from(item).expect("fewer than 2^32 segments");
-        // kiddo cannot hold many points at one spot: repeats go to the scanned list.
-        let repeat = self.nearest(point).is_some_and(|(_, d)| d == 0.0);
-        if repeat || self.tree.add(&key, id).is_err() {
-            self.overflow.push((key, item));
+impl KdTree {
+    /// The tree of `points` (flat coordinates) carrying `items`.
+    fn build(dimension: usize, points: &[f64], items: &[usize]) -> Self {
+        let mut order: Vec<usize> = (0..items.len()).collect();
+        let mut axes = vec![0u8; items.len()];
+        Self::split(dimension, points, &mut order, &mut axes);
+        KdTree {
+            dimension,
+            coordinates: order
+                .iter()
+                .flat_map(|&i| &points[i * dimension..(i + 1) * dimension])
+                .copied()
+                .collect(),
+            items: order.iter().map(|&i| items[i]).collect(),
+            axes,
         }
+    }
+
+    /// Orders `order` (indices into `points`) as the tree lays them out, splitting each range
+    /// along the axis of its widest spread.
+    fn split(dimension: usize, points: &[f64], order: &mut [usize], axes: &mut [u8]) {
+        if order.len() <= LEAF {
+            return;
+        }
+        let at = |i: usize, axis: usize| points[i * dimension + axis];
+        let spread = |axis: usize| {
+            let (lo, hi) = order
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &i| {
+                    (lo.min(at(i, axis)), hi.max(at(i, axis)))
+                });
+            hi - lo
+        };
+        let axis = (0..dimension)
+            .max_by(|&a, &b| spread(a).total_cmp(&spread(b)))
+            .unwrap_or(0);
+        let m = order.len() / 2;
+        order.select_nth_unstable_by(m, |&i, &j| at(i, axis).total_cmp(&at(j, axis)));
+        axes[m] = axis as u8;
+        let (left, right) = order.split_at_mut(m);
+        let (left_axes, right_axes) = axes.split_at_mut(m);
+        Self::split(dimension, points, left, left_axes);
+        Self::split(dimension, points, &mut right[1..], &mut right_axes[1..]);
+    }
+
+    fn point(&self, i: usize) -> &[f64] {
+        &self.coordinates[i * self.dimension..(i + 1) * self.dimension]
+    }
+
+    /// Improves `best` (index in this tree, squared distance) by the points of `lo..hi`.
+    fn nearest(&self, q: &[f64], lo: usize, hi: usize, best: &mut (usize, f64)) {
+        if hi - lo <= LEAF {
+            for i in lo..hi {
+                let d = distance2(self.point(i), q);
+                if d < best.1 {
+                    *best = (i, d);
+                }
+            }
+            return;
+        }
+        let m = lo + (hi - lo) / 2;
+        let d = distance2(self.point(m), q);
+        if d < best.1 {
+            *best = (m, d);
+        }
+        let off = q[usize::from(self.axes[m])] - self.point(m)[usize::from(self.axes[m])];
+        let (near, far) = if off < 0.0 {
+            ((lo, m), (m + 1, hi))
+        } else {
+            ((m + 1, hi), (lo, m))
+        };
+        self.nearest(q, near.0, near.1, best);
+        if off * off < best.1 {
+            self.nearest(q, far.0, far.1, best);
+        }
+    }
+
+    /// Appends the items of `lo..hi` within squared distance `radius2` of `q`.
+    fn within(&self, q: &[f64], radius2: f64, lo: usize, hi: usize, out: &mut Vec<usize>) {
+        if hi - lo <= LEAF {
+            let inside = (lo..hi).filter(|&i| distance2(self.point(i), q) <= radius2);
+            out.extend(inside.map(|i| self.items[i]));
+            return;
+        }
+        let m = lo + (hi - lo) / 2;
+        if distance2(self.point(m), q) <= radius2 {
+            out.push(self.items[m]);
+        }
+        let off = q[usize::from(self.axes[m])] - self.point(m)[usize::from(self.axes[m])];
+        if off <= 0.0 || off * off <= radius2 {
+            self.within(q, radius2, lo, m, out);
+        }
+        if off >= 0.0 || off * off <= radius2 {
+            self.within(q, radius2, m + 1, hi, out);
+        }
+    }
+}
+
+impl PointIndex for Forest {
+    fn add(&mut self, point: &[f64], item: usize) {
+        let (mut points, mut items) = (point.to_vec(), vec![item]);
+        for slot in &mut self.trees {
+            match slot.take() {
+                Some(tree) => {
+                    points.extend_from_slice(&tree.coordinates);
+                    items.extend_from_slice(&tree.items);
+                }
+                None => {
+                    *slot = Some(KdTree::build(self.dimension, &points, &items));
+                    return;
+                }
+            }
+        }
+        self.trees
+            .push(Some(KdTree::build(self.dimension, &points, &items)));
     }
 
     fn nearest(&self, point: &[f64]) -> Option<(usize, f64)> {
-        let key = Self::key(point);
-        let tree = (self.tree.size() > 0).then(|| {
-            let n = self
-                .tree
-                .query(&key)
-                .nearest_one::<SquaredEuclidean<f64>>()
-                .execute();
-            (n.item as usize, n.distance)
-        });
-        tree.into_iter()
-            .chain(self.overflow.iter().map(|(p, i)| (*i, distance2(p, point))))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
+        let mut best: Option<(usize, f64)> = None;
+        for tree in self.trees.iter().flatten() {
+            let mut found = (usize::MAX, best.map_or(f64::INFINITY, |b| b.1));
+            tree.nearest(point, 0, tree.items.len(), &mut found);
+            if found.0 != usize::MAX {
+                best = Some((tree.items[found.0], found.1));
+            }
+        }
+        best
     }
 
     fn within(&self, point: &[f64], radius2: f64, out: &mut Vec<usize>) {
-        if self.tree.size() > 0 {
-            let found = self
-                .tree
-                .query(&Self::key(point))
-                .within::<SquaredEuclidean<f64>>(radius2)
-                .unsorted()
-                .execute();
-            out.extend(found.into_iter().map(|n| n.item as usize));
+        for tree in self.trees.iter().flatten() {
+            tree.within(point, radius2, 0, tree.items.len(), out);
         }
-        out.extend(
-            self.overflow
-                .iter()
-                .filter(|(p, _)| distance2(p, point) <= radius2)
-                .map(|(_, i)| *i),
-        );
     }
 }
 
@@ -137,5 +235,17 @@ mod tests {
             index.add(&[5.0, 5.0], 10_000 + i as usize);
         }
         assert!(index.nearest(&[5.0, 5.0]).is_some());
+        // Axis-parallel lines of points, as moves of one robot at a time make them.
+        let mut index = for_dimension(3).expect("an index pays");
+        for i in 0..3000 {
+            let f = f64::from(i % 1000) / 100.0;
+            let point = [[f, 1.0, 2.0], [3.0, f, 2.0], [1.0, 2.0, f]][i as usize / 1000];
+            index.add(&point, i as usize);
+        }
+        assert_eq!(index.nearest(&[5.02, 1.0, 2.0]), Some((502, 0.0)));
+        let mut found = Vec::new();
+        index.within(&[3.0, 1.0, 2.0], 0.0101 * 0.0101, &mut found);
+        found.sort_unstable();
+        assert_eq!(found, [299, 300, 301, 1099, 1100, 1101]);
     }
 }

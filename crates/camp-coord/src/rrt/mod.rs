@@ -19,7 +19,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::outage::{OutageDetector, along};
-use tree::Tree;
+use tree::{Nearest, Tree};
 
 /// Which tree search.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -48,6 +48,12 @@ pub struct Settings {
     pub goal_every: u64,
     /// Shorten the plan afterwards by straight moves the detector finds connected.
     pub shortcut: bool,
+    /// The share in `[0, 1]` of random samples that move only a few robots (up to
+    /// [`PARTIAL_ROBOTS`], drawn at random) of the tree's point nearest to a uniform sample,
+    /// the others staying where they are. A move of a few robots keeps most links as they
+    /// were, so it is far less likely to break the group than a move of all of them; in large
+    /// teams this is what lets the trees grow (Settings::default: 0.5, 0 for the thesis).
+    pub partial: f64,
 }
 
 impl Default for Settings {
@@ -56,6 +62,7 @@ impl Default for Settings {
         Settings {
             variant: Variant::Bidirectional,
             shortcut: true,
+            partial: 0.5,
             ..Settings::thesis()
         }
     }
@@ -72,6 +79,7 @@ impl Settings {
             seed: 0,
             goal_every: 100,
             shortcut: false,
+            partial: 0.0,
         }
     }
 }
@@ -141,6 +149,10 @@ const REPORT_EVERY: u64 = 256;
 
 /// Trees index their edges every this fraction of the configuration space's diagonal.
 const SPACING: f64 = 0.01;
+
+/// The most robots a partial sample moves (see [`Settings::partial`]): 2 to 5 measured alike
+/// on corridors and fields of 10-50 robots.
+pub const PARTIAL_ROBOTS: usize = 3;
 
 /// The shortest move that counts as progress, as a fraction of the diagonal (the scale of the
 /// detector's [`crate::outage::BACKOFF`]).
@@ -247,21 +259,36 @@ impl Search<'_> {
         self.exhausted(nodes).map_or(Ok(()), Err)
     }
 
-    fn draw(&mut self) {
+    /// Draws a random sample for `tree` into `self.sample`, uniform or partial
+    /// ([`Settings::partial`]), and returns the tree's point to grow towards it from.
+    fn draw(&mut self, tree: &mut Tree) -> Nearest {
         for (s, &l) in self.sample.iter_mut().zip(self.goal) {
             *s = self.rng.random_range(0.0..=l);
         }
+        let near = tree.nearest(&self.sample);
+        if self.settings.partial > 0.0 && self.rng.random_bool(self.settings.partial) {
+            tree.point(near, &mut self.near);
+            let n = self.sample.len();
+            let moving = self.rng.random_range(1..=PARTIAL_ROBOTS.min(n));
+            let drawn: Vec<(usize, f64)> = rand::seq::index::sample(&mut self.rng, n, moving)
+                .into_iter()
+                .map(|r| (r, self.sample[r]))
+                .collect();
+            self.sample.copy_from_slice(&self.near);
+            drawn.into_iter().for_each(|(r, s)| self.sample[r] = s);
+        }
+        near
     }
 
-    /// Grows `tree` from its point nearest to `target` as far towards it as stays connected;
+    /// Grows `tree` from its point `near` as far towards `target` as stays connected;
     /// returns the new vertex and whether it is `target` itself.
     fn extend(
         &mut self,
         tree: &mut Tree,
         detector: &mut impl OutageDetector,
+        near: Nearest,
         target: &[f64],
     ) -> Option<(usize, bool)> {
-        let near = tree.nearest(target);
         tree.point(near, &mut self.near);
         let reach = detector.reach(&self.near, target);
         along(&self.near, target, reach.fraction, &mut self.reached);
@@ -282,13 +309,12 @@ impl Search<'_> {
             self.tick(tree.len(), observe)
                 .map_err(|b| (b, tree.len()))?;
             let goal_attempt = self.iterations.is_multiple_of(self.settings.goal_every);
-            let target = if goal_attempt {
-                self.goal.to_vec()
+            let (near, target) = if goal_attempt {
+                (tree.nearest(self.goal), self.goal.to_vec())
             } else {
-                self.draw();
-                self.sample.clone()
+                (self.draw(&mut tree), self.sample.clone())
             };
-            if let Some((v, true)) = self.extend(&mut tree, detector, &target)
+            if let Some((v, true)) = self.extend(&mut tree, detector, near, &target)
                 && goal_attempt
             {
                 return Ok((tree.path_to(v), tree.len()));
@@ -311,17 +337,18 @@ impl Search<'_> {
         loop {
             let nodes = trees[0].len() + trees[1].len();
             self.tick(nodes, observe).map_err(|b| (b, nodes))?;
-            self.draw();
-            let sample = self.sample.clone();
             let [first, second] = &mut trees;
             let (grow, other) = if a == 0 {
                 (first, second)
             } else {
                 (second, first)
             };
-            if let Some((va, _)) = self.extend(grow, detector, &sample) {
+            let near = self.draw(grow);
+            let sample = self.sample.clone();
+            if let Some((va, _)) = self.extend(grow, detector, near, &sample) {
                 let joint = grow.vertex(va).to_vec();
-                if let Some((vb, true)) = self.extend(other, detector, &joint) {
+                let near = other.nearest(&joint);
+                if let Some((vb, true)) = self.extend(other, detector, near, &joint) {
                     let (from_start, from_goal) = if a == 0 {
                         (grow.path_to(va), other.path_to(vb))
                     } else {
@@ -443,6 +470,49 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn partial_samples_move_one_to_three_robots_from_the_nearest_point() {
+        /// Ten robots that never lose each other; records every move.
+        struct Free(Vec<(Vec<f64>, Vec<f64>)>);
+        impl OutageDetector for Free {
+            fn robots(&self) -> usize {
+                10
+            }
+            fn reach(&mut self, x: &[f64], y: &[f64]) -> Reach {
+                self.0.push((x.to_vec(), y.to_vec()));
+                Reach {
+                    fraction: 1.0,
+                    outage: None,
+                }
+            }
+            fn free(&mut self, _: &[f64]) -> bool {
+                true
+            }
+            fn counts(&self) -> Counts {
+                Counts::default()
+            }
+        }
+        // One tree, every sample partial, the goal never tried: every move is a sample's.
+        let settings = Settings {
+            partial: 1.0,
+            goal_every: u64::MAX,
+            max_nodes: 300,
+            ..Settings::thesis()
+        };
+        let mut free = Free(Vec::new());
+        plan(&mut free, &[1.0; 10], &settings, |_| {});
+        let mut seen = [0; PARTIAL_ROBOTS + 1];
+        for (x, y) in &free.0 {
+            // A drawn robot may already be where the sample has it: the nearest point of an
+            // edge that moves only it.
+            let moved = x.iter().zip(y).filter(|(a, b)| a != b).count();
+            assert!(moved <= PARTIAL_ROBOTS, "{x:?} -> {y:?}");
+            seen[moved] += 1;
+        }
+        // Each count is drawn a third of the time: all appear in 300 moves.
+        assert!(seen[1..].iter().all(|&k| k > 50), "{seen:?}");
     }
 
     #[test]
