@@ -86,6 +86,16 @@ pub fn along(x: &[f64], y: &[f64], g: f64, out: &mut [f64]) {
 /// floating point sees it free.
 pub const BACKOFF: f64 = 1e-9;
 
+/// Where a move stops before an outage that starts at `g`: the first of these fractions, in
+/// order, at which the static test finds the group connected (else 0). The whole move before
+/// `g` is connected (but for stretches narrower than [`RESOLUTION`]), so they depend on `g`
+/// alone, not on which events a detector passed on the way.
+fn stops_before(g: f64) -> impl Iterator<Item = f64> {
+    [g - BACKOFF.min(0.5 * g), 0.5 * g]
+        .into_iter()
+        .filter(|&f| f > 0.0)
+}
+
 /// The resolution of connectivity along a move, as a fraction of it: a disconnected stretch
 /// narrower than this is rounding, not an outage. It arises where a path runs exactly through
 /// an obstacle vertex: the robot's computed position can fall 1e-16 inside the obstacle.
@@ -179,7 +189,12 @@ impl<'w> Scene<'w> {
     /// Whether link `l` is open between robots at `positions`, by the exact static test.
     fn open_at(&self, l: usize, positions: &[Point]) -> bool {
         let link = &self.links[l];
-        let (a, b) = (positions[link.i], positions[link.j]);
+        self.open_between(l, positions[link.i], positions[link.j])
+    }
+
+    /// Whether link `l` is open between its robots at `a` and `b`.
+    fn open_between(&self, l: usize, a: Point, b: Point) -> bool {
+        let link = &self.links[l];
         let sight = Aabb::around([a, b]);
         link.can_block
             .iter()
@@ -236,7 +251,8 @@ enum Follow {
     /// Open: every pair of it is followed, none blocks.
     Open,
     /// Blocked: only the pair of its witness, an obstacle that blocks it, is followed (its
-    /// stamp alone is current), until the pair's next event.
+    /// stamp alone is current), until the pair's next event; no pair when both robots stay
+    /// put, for the whole move.
     Closed,
 }
 
@@ -311,8 +327,17 @@ impl Tracks {
     fn follow_link(&mut self, scene: &Scene, l: usize, g: f64) -> bool {
         self.followed += 1;
         let link = &scene.links[l];
-        let swept = self.motion.swept[link.i].union(self.motion.swept[link.j]);
         let first = self.pairs.len() as u32;
+        if self.motion.d[link.i] == 0.0 && self.motion.d[link.j] == 0.0 {
+            // Both robots stay put (a move of a few robots): the link keeps its state, and
+            // follows no obstacle.
+            self.link_pairs[l] = (first, first);
+            let at = |r| self.motion.position(scene.world, r, g);
+            let open = scene.open_between(l, at(link.i), at(link.j));
+            self.follow[l] = if open { Follow::Open } else { Follow::Closed };
+            return open;
+        }
+        let swept = self.motion.swept[link.i].union(self.motion.swept[link.j]);
         for &k in &link.can_block {
             if scene.boxes[k].meets(&swept) {
                 self.pairs.push(Pair {
@@ -511,14 +536,12 @@ impl Sweep {
         scene.connected_at(&self.positions, &self.open, &mut self.still)
     }
 
-    /// The answer when the graph is disconnected on `(g, next)` and connected on `(prev, g)`:
-    /// a strictly free configuration just before `g`.
-    fn stop(&mut self, scene: &Scene, x: &[f64], y: &[f64], [prev, g, next]: [f64; 3]) -> Reach {
+    /// The answer when the graph is disconnected on `(g, next)` and connected before `g`: a
+    /// strictly free configuration just before `g`.
+    fn stop(&mut self, scene: &Scene, x: &[f64], y: &[f64], [g, next]: [f64; 2]) -> Reach {
         let mut point = std::mem::take(&mut self.point);
         point.resize(x.len(), 0.0);
-        let fraction = [g - BACKOFF.min(0.5 * (g - prev)), 0.5 * (prev + g)]
-            .into_iter()
-            .filter(|&f| f > 0.0)
+        let fraction = stops_before(g)
             .find(|&f| {
                 along(x, y, f, &mut point);
                 self.connected_at(scene, &point)
@@ -534,30 +557,29 @@ impl Sweep {
     /// The first outage of the move from `x` to `y`.
     fn reach(&mut self, scene: &Scene, x: &[f64], y: &[f64]) -> Reach {
         self.start(scene, x, y);
-        // The sweep is just after `at`, the last event passed; `before` is the one before it.
-        let (mut before, mut at) = (0.0, 0.0);
+        // The sweep is just after `at`, the last event passed.
+        let mut at = 0.0;
         loop {
             if !self.connected_after(scene, at) {
                 // An outage starts at `at`, unless it is over within the resolution.
-                let (prev, start) = (before, at);
+                let start = at;
                 let end = self.tracks.next_event().unwrap_or(1.0);
                 let mut over = false;
                 while let Some(g) = self.tracks.next_event().filter(|&g| g < start + RESOLUTION) {
                     self.tracks.advance(scene, g, &mut self.open);
-                    at = g;
                     if self.connected_after(scene, g) {
                         over = true;
                         break;
                     }
                 }
                 if !over {
-                    return self.stop(scene, x, y, [prev, start, end]);
+                    return self.stop(scene, x, y, [start, end]);
                 }
             }
             let Some(g) = self.tracks.next_event() else {
                 // Connected up to y; y itself too, unless an event rounded past it.
                 if !self.connected_at(scene, y) {
-                    return self.stop(scene, x, y, [at, 1.0, 1.0]);
+                    return self.stop(scene, x, y, [1.0, 1.0]);
                 }
                 return Reach {
                     fraction: 1.0,
@@ -565,7 +587,7 @@ impl Sweep {
                 };
             };
             self.tracks.advance(scene, g, &mut self.open);
-            (before, at) = (at, g);
+            at = g;
         }
     }
 }

@@ -3,7 +3,7 @@
 //! tested after each. The lazy sweep must give its answers; the tests hold it to them.
 
 use super::events::{Move, pair_events};
-use super::{BACKOFF, RESOLUTION, Reach, Scene, along};
+use super::{RESOLUTION, Reach, Scene, along, stops_before};
 use crate::connectivity::Links;
 
 /// An event of pair `pair`, and the pair's next event.
@@ -117,19 +117,13 @@ impl<'s, 'w> Reference<'s, 'w> {
                 }
                 if !holds(&graph) {
                     let end = events.get(k).map_or(1.0, |e| e.g);
-                    let before = events[..k]
-                        .iter()
-                        .rev()
-                        .map(|e| e.g)
-                        .find(|&e| e < start)
-                        .unwrap_or(0.0);
-                    return self.stop(x, y, before, start, end);
+                    return self.stop(x, y, start, end);
                 }
                 k = ahead;
             }
             if k == events.len() {
                 if !self.free(y) {
-                    return self.stop(x, y, prev, 1.0, 1.0);
+                    return self.stop(x, y, 1.0, 1.0);
                 }
                 return Reach {
                     fraction: 1.0,
@@ -141,11 +135,9 @@ impl<'s, 'w> Reference<'s, 'w> {
         }
     }
 
-    fn stop(&self, x: &[f64], y: &[f64], prev: f64, g: f64, next: f64) -> Reach {
+    fn stop(&self, x: &[f64], y: &[f64], g: f64, next: f64) -> Reach {
         let mut point = vec![0.0; x.len()];
-        let fraction = [g - BACKOFF.min(0.5 * (g - prev)), 0.5 * (prev + g)]
-            .into_iter()
-            .filter(|&f| f > 0.0)
+        let fraction = stops_before(g)
             .find(|&f| {
                 along(x, y, f, &mut point);
                 self.free(&point)
@@ -281,7 +273,14 @@ mod tests {
         };
         let diagonal = world.goal().iter().map(|l| l * l).sum::<f64>().sqrt();
         for m in 0..moves {
-            let y = configuration(rng, world);
+            let mut y = configuration(rng, world);
+            if rng.random_bool(0.5) {
+                // As the RRT's partial samples: a few robots move, the others stay exactly.
+                let moving = rng.random_range(1..=3.min(y.len()));
+                for r in rand::seq::index::sample(rng, y.len(), y.len() - moving) {
+                    y[r] = x[r];
+                }
+            }
             assert_eq!(
                 detector.free(&y),
                 reference.free(&y),
