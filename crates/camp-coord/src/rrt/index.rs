@@ -3,11 +3,13 @@
 //! and 33 us at 5 and 6 dimensions against the scan's 65 and 73, about as fast at 7, and
 //! slower from 8 (147 against 93 us).
 //!
-//! The points live in static k-d trees of sizes 2^k (Bentley and Saxe's logarithmic method):
-//! a new point merges the smallest trees into one, built afresh by median splits. Median
-//! splits cut by rank, not by value, so points that share coordinates (an RRT that moves a
-//! few robots at a time makes many) or repeat are no harder than any others, where a mutable
-//! k-d tree that splits leaves by value (kiddo's) cannot split them.
+//! The points live in static k-d trees of sizes `BLOCK 2^k` (Bentley and Saxe's logarithmic
+//! method): new points gather in a scanned block, and a full block merges the smallest trees
+//! into one, built afresh by median splits. Median splits cut by rank, not by value, so
+//! points that share coordinates (an RRT that moves a few robots at a time makes many) or
+//! repeat are no harder than any others, where a mutable k-d tree that splits leaves by value
+//! (kiddo's) cannot split them. kiddo was about 1.3 times faster in searches with large
+//! trees (docs/benchmarks.md).
 
 use super::distance2;
 
@@ -26,6 +28,8 @@ pub(super) fn for_dimension(dimension: usize) -> Option<Box<dyn PointIndex>> {
     (1..=6).contains(&dimension).then(|| {
         Box::new(Forest {
             dimension,
+            block: Vec::new(),
+            block_items: Vec::new(),
             trees: Vec::new(),
         }) as Box<dyn PointIndex>
     })
@@ -34,10 +38,27 @@ pub(super) fn for_dimension(dimension: usize) -> Option<Box<dyn PointIndex>> {
 /// Ranges of at most this many points are scanned rather than split.
 const LEAF: usize = 8;
 
-/// Static k-d trees, the `k`-th holding `2^k` points or none.
+/// New points are scanned until this many gather: rebuilding the smallest trees at every point
+/// cost more than the scan.
+const BLOCK: usize = 256;
+
+/// Static k-d trees, the `k`-th holding `BLOCK 2^k` points or none, and the newest points, in
+/// a block that is scanned.
 struct Forest {
     dimension: usize,
+    /// The block's points, `dimension` coordinates each, and their items.
+    block: Vec<f64>,
+    block_items: Vec<usize>,
     trees: Vec<Option<KdTree>>,
+}
+
+impl Forest {
+    /// The block's points with their items.
+    fn block(&self) -> impl Iterator<Item = (&[f64], usize)> {
+        self.block
+            .chunks_exact(self.dimension)
+            .zip(self.block_items.iter().copied())
+    }
 }
 
 /// A static k-d tree over points in an implicit layout: the range `lo..hi` splits at its
@@ -151,7 +172,13 @@ impl KdTree {
 
 impl PointIndex for Forest {
     fn add(&mut self, point: &[f64], item: usize) {
-        let (mut points, mut items) = (point.to_vec(), vec![item]);
+        self.block.extend_from_slice(point);
+        self.block_items.push(item);
+        if self.block_items.len() < BLOCK {
+            return;
+        }
+        let mut points = std::mem::take(&mut self.block);
+        let mut items = std::mem::take(&mut self.block_items);
         for slot in &mut self.trees {
             match slot.take() {
                 Some(tree) => {
@@ -169,7 +196,10 @@ impl PointIndex for Forest {
     }
 
     fn nearest(&self, point: &[f64]) -> Option<(usize, f64)> {
-        let mut best: Option<(usize, f64)> = None;
+        let mut best = self
+            .block()
+            .map(|(p, item)| (item, distance2(p, point)))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
         for tree in self.trees.iter().flatten() {
             let mut found = (usize::MAX, best.map_or(f64::INFINITY, |b| b.1));
             tree.nearest(point, 0, tree.items.len(), &mut found);
@@ -181,6 +211,8 @@ impl PointIndex for Forest {
     }
 
     fn within(&self, point: &[f64], radius2: f64, out: &mut Vec<usize>) {
+        let inside = self.block().filter(|(p, _)| distance2(p, point) <= radius2);
+        out.extend(inside.map(|(_, item)| item));
         for tree in self.trees.iter().flatten() {
             tree.within(point, radius2, 0, tree.items.len(), out);
         }
