@@ -5,8 +5,8 @@
 //! both notions of connectedness ([`connectivity`]), the world of paths and obstacles
 //! ([`world`]) and its file format ([`scenario`]), the exact outage detector FIRST_OUTAGE of
 //! Algorithm 6.2 ([`outage`]), an independent verifier of plans ([`verify`]), the RRT of
-//! Algorithm 6.1 with its variants ([`rrt`]), and plans with their timed trajectories
-//! ([`plan`]), and the exact cell-decomposition planner of Section 6.4 ([`cells`]), which
+//! Algorithm 6.1 with its variants ([`rrt`]), plans with their timed trajectories
+//! ([`plan`]) and what a viewer animates of them ([`movie`]), and the exact cell-decomposition planner of Section 6.4 ([`cells`]), which
 //! proves infeasibility. The crate knows nothing of radio.
 
 #[cfg(test)]
@@ -15,6 +15,7 @@ mod fixtures;
 pub mod cells;
 pub mod connectivity;
 pub mod geometry;
+pub mod movie;
 pub mod outage;
 pub mod plan;
 pub mod rrt;

@@ -373,6 +373,43 @@ impl Verifier<'_> {
         self.solids.iter().all(|s| s.misses(a, b))
     }
 
+    /// Pushes to `out` every fraction in the open `(g0, g1)` where the line of sight between
+    /// ends moving as `ma` and `mb` may start or stop missing the obstacles: the roots of the
+    /// polynomials whose signs decide it (`conditions` is scratch).
+    fn changes(
+        &self,
+        [ma, mb]: [&Motion; 2],
+        (g0, g1): (f64, f64),
+        conditions: &mut Vec<[f64; 3]>,
+        out: &mut Vec<f64>,
+    ) {
+        conditions.clear();
+        self.solids
+            .iter()
+            .for_each(|s| s.conditions(ma, mb, conditions));
+        out.extend(
+            conditions
+                .iter()
+                .flat_map(|c| quadratic_roots(c[0], c[1], c[2]))
+                .filter(|&g| g > g0 && g < g1),
+        );
+    }
+
+    /// The closed intervals of fractions in `[0, 1]` over which the line of sight between two
+    /// points moving straight, one from `a[0]` to `a[1]` and the other from `b[0]` to `b[1]`,
+    /// misses every obstacle, by the same exact test as a plan's: a blockage however short is
+    /// kept, an isolated instant of sight is not.
+    pub fn free_along(&self, a: [Point; 2], b: [Point; 2]) -> Vec<[f64; 2]> {
+        let motion = |[p, q]: [Point; 2]| Motion {
+            a: p,
+            b: [q[0] - p[0], q[1] - p[1]],
+        };
+        let (ma, mb) = (motion(a), motion(b));
+        let mut cuts = vec![0.0, 1.0];
+        self.changes([&ma, &mb], (0.0, 1.0), &mut Vec::new(), &mut cuts);
+        free_intervals(&mut cuts, |g| self.sees(ma.at(g), mb.at(g)))
+    }
+
     /// The obstacles whose interiors the segment `a b` crosses.
     fn blockers(&self, a: Point, b: Point) -> Vec<usize> {
         (0..self.solids.len())
@@ -462,8 +499,7 @@ impl Verifier<'_> {
                 cuts.extend(&breaks[i]);
                 cuts.extend(&breaks[j]);
                 cuts.sort_by(f64::total_cmp);
-                let mut roots = Vec::new();
-                let mut conditions = Vec::new();
+                let (mut roots, mut conditions) = (Vec::new(), Vec::new());
                 for piece in cuts.windows(2) {
                     let (g0, g1) = (piece[0], piece[1]);
                     if g1 <= g0 {
@@ -472,26 +508,15 @@ impl Verifier<'_> {
                     let mid = 0.5 * (g0 + g1);
                     let ma = paths[i].motion(x[i], d[i], mid);
                     let mb = paths[j].motion(x[j], d[j], mid);
-                    conditions.clear();
-                    self.solids
-                        .iter()
-                        .for_each(|s| s.conditions(&ma, &mb, &mut conditions));
-                    roots.extend(
-                        conditions
-                            .iter()
-                            .flat_map(|c| quadratic_roots(c[0], c[1], c[2]))
-                            .filter(|&g| g > g0 && g < g1),
-                    );
+                    self.changes([&ma, &mb], (g0, g1), &mut conditions, &mut roots);
                 }
                 roots.extend(cuts);
-                roots.sort_by(f64::total_cmp);
-                roots.dedup();
                 let sees_at = |g: f64| {
                     let a = paths[i].at(x[i] + g * d[i]);
                     let b = paths[j].at(x[j] + g * d[j]);
                     self.sees(a, b)
                 };
-                free.push((i, j, free_intervals(&roots, sees_at)));
+                free.push((i, j, free_intervals(&mut roots, sees_at)));
             }
         }
         // Every interval end, and a point between every two consecutive ends.
@@ -559,10 +584,12 @@ impl PlanError {
 }
 
 /// The closed intervals where a link is free, given every point where its state can change
-/// (`cuts`, ascending from 0 to 1) and a test of its state: between two cuts the state is that
-/// of the midpoint; a cut between two free stretches joins them, and one between two blocked
-/// stretches is counted blocked (an isolated free instant is no use to a plan).
-fn free_intervals(cuts: &[f64], sees_at: impl Fn(f64) -> bool) -> Vec<[f64; 2]> {
+/// (`cuts`, from 0 to 1, which it sorts) and a test of its state: between two cuts the state
+/// is that of the midpoint; a cut between two free stretches joins them, and one between two
+/// blocked stretches is counted blocked (an isolated free instant is no use to a plan).
+fn free_intervals(cuts: &mut Vec<f64>, sees_at: impl Fn(f64) -> bool) -> Vec<[f64; 2]> {
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup();
     let mut intervals: Vec<[f64; 2]> = Vec::new();
     for w in cuts.windows(2) {
         if sees_at(0.5 * (w[0] + w[1])) {

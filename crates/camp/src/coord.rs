@@ -453,7 +453,7 @@ fn draw_plan(world: &World, plan: &Plan, args: &PlanArgs, cspace: bool) -> Resul
     };
     if cspace && !args.plot_cspace.is_empty() {
         let grid = if n == 2 { 120 } else { 36 };
-        let blocked = crate::view::sample_cspace(world, notion, grid);
+        let blocked = camp_coord::movie::sample_cspace(world, notion, grid);
         let figure = scene::CSpaceFigure {
             lengths: &world.goal(),
             grid,
@@ -492,7 +492,7 @@ pub fn looks(world: &World, x: &[f64]) -> Vec<([usize; 2], Look)> {
 /// `count` evenly spaced instants of a plan timed at 1 m/s (the middle one alone for 1).
 fn timed_snapshots(world: &World, waypoints: &[Vec<f64>], count: usize) -> Vec<Snapshot> {
     let speeds = vec![1.0; world.paths().len()];
-    let (times, waypoint_times) = crate::view::frames(world, waypoints, &speeds);
+    let (times, waypoint_times) = camp_coord::movie::frames(world, waypoints, &speeds);
     let end = times.last().copied().unwrap_or(0.0);
     (0..count)
         .map(|k| {

@@ -22,7 +22,9 @@ use serde::Serialize;
 use crate::coord::{DEFAULT_TIME_LIMIT_S, looks};
 use crate::plot::scene::{self, Snapshot};
 use crate::plot::{PALETTE, Panel, Series, Style, stacked};
-use crate::view::{Movie, Readout, Station};
+use camp_coord::movie::{Movie, Readout, Station};
+
+use crate::view::page;
 use crate::{BadInput, Unsolved, check_outputs, csv_of, emit, print_json, write_output};
 
 /// The office of Fig 1.5, built into the binary so that `camp demo` runs anywhere.
@@ -526,7 +528,7 @@ fn write_outputs(files: &Files, mission: &Mission, outcomes: &[&Outcome]) -> Res
             3,
         )?;
     }
-    for (o, page) in outcomes.iter().zip(&files.views) {
+    for (o, page_file) in outcomes.iter().zip(&files.views) {
         let times: Vec<f64> = o.run.frames.iter().map(|f| f.time_s).collect();
         let positions: Vec<_> = o
             .run
@@ -560,7 +562,7 @@ fn write_outputs(files: &Files, mission: &Mission, outcomes: &[&Outcome]) -> Res
                 values: o.run.frames.iter().map(|f| utility.value(f.snr)).collect(),
             },
         ];
-        write_output(Some(page), movie.html()?.as_bytes())?;
+        write_output(Some(page_file), page(&movie)?.as_bytes())?;
     }
     Ok(())
 }

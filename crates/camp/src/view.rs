@@ -2,24 +2,19 @@
 //! lines of sight, with a time slider, and for two or three robots the configuration space
 //! with the plan drawn through the sampled C-obstacles.
 //!
-//! The geometry is decided here, by `camp-coord`'s exact predicates, and handed to the page as
-//! data: robots move in straight lines at constant speed between frames (the frames include
-//! every waypoint and every path vertex a robot passes, so the page's linear interpolation is
-//! exact), and each link carries the times at which it opens or closes, found by sampling and
-//! bisection to 1e-12 of a frame. A link that closes and opens again between two samples (a
-//! line of sight grazing a corner for less than a thousandth of the scene's size of motion) is
-//! not shown. The page only looks things up; it computes no geometry of its own.
+//! The geometry is decided by `camp-coord` ([`camp_coord::movie`]) and handed to the page as
+//! data: robots move in straight lines at constant speed between frames, and each link carries
+//! the exact times at which it opens or closes. The page only looks things up; it computes no
+//! geometry of its own.
 
 use std::path::PathBuf;
 
 use anyhow::Result;
-use camp_coord::connectivity::{Connectivity, Links};
-use camp_coord::geometry::{Point, Polygon};
-use camp_coord::plan::{Method, state_at, timed};
+use camp_coord::connectivity::Connectivity;
+use camp_coord::movie::{Movie, plan_movie};
+use camp_coord::plan::Method;
 use camp_coord::verify::check_shape;
-use camp_coord::world::World;
 use clap::Args;
-use serde::Serialize;
 
 use crate::coord::{ConnectivityArg, SpeedArgs, load_plan, read_scenario};
 use crate::{BadInput, check_outputs, emit, write_output};
@@ -51,257 +46,15 @@ pub struct ViewArgs {
     pub grid: Option<usize>,
 }
 
-/// What the page animates.
-#[derive(Debug, Clone, Serialize)]
-pub struct Movie {
-    /// The heading.
-    pub title: String,
-    /// A line under it: what is shown.
-    pub subtitle: String,
-    /// Each robot's path, m.
-    pub paths: Vec<Vec<Point>>,
-    /// The obstacles' vertices, m.
-    pub obstacles: Vec<Vec<Point>>,
-    /// Frame times, s, increasing from 0.
-    pub times: Vec<f64>,
-    /// `positions[frame][robot]`, m; straight lines at constant speed in between.
-    pub positions: Vec<Vec<Point>>,
-    /// Every pair of robots, with the times its line of sight changes.
-    pub links: Vec<LinkTrack>,
-    /// The configuration-space view, for two or three robots following a plan.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub cspace: Option<CSpace>,
-    /// A base station and the robot that talks to it, drawn with their radio link.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub station: Option<Station>,
-    /// Values shown beside the clock, one per frame, each shown for the frame nearest the
-    /// slider's time.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub readouts: Vec<Readout>,
-}
-
-/// A base station in the workspace.
-#[derive(Debug, Clone, Serialize)]
-pub struct Station {
-    /// Where it stands, m.
-    pub at: Point,
-    /// The robot it talks to.
-    pub robot: usize,
-}
-
-/// A value per frame, shown as `label value unit` (e.g. the SNR of the base-station link).
-#[derive(Debug, Clone, Serialize)]
-pub struct Readout {
-    /// What it is.
-    pub label: String,
-    /// Its unit.
-    pub unit: String,
-    /// Its value at each frame.
-    pub values: Vec<f64>,
-}
-
-/// One pair of robots' line of sight over time.
-#[derive(Debug, Clone, Serialize)]
-pub struct LinkTrack {
-    /// The two robots.
-    pub robots: [usize; 2],
-    /// `(time_s, open)`: the state from that time on; the first entry is at time 0.
-    pub changes: Vec<(f64, bool)>,
-}
-
-/// The plan in configuration space, over the C-obstacles sampled on a grid.
-#[derive(Debug, Clone, Serialize)]
-pub struct CSpace {
-    /// Each path's length: the box's sides, m.
-    pub lengths: Vec<f64>,
-    /// Samples per axis.
-    pub grid: usize,
-    /// The notion the shading follows: "general" or "local".
-    pub notion: &'static str,
-    /// One character per cell, '1' where the cell's centre is not connected; cell
-    /// `(i, j, k)` is at `i + grid * (j + grid * k)`.
-    pub blocked: String,
-    /// The plan's configurations, m.
-    pub waypoints: Vec<Vec<f64>>,
-    /// When the robots reach each, s.
-    pub waypoint_times: Vec<f64>,
-}
-
-/// A motion as frames: the times, and where each robot is at each.
-pub type Frames = (Vec<f64>, Vec<Vec<Point>>);
-
-impl Movie {
-    /// The movie of `world`'s robots at `positions` (a row per frame, at `times`), with every
-    /// line of sight tracked between frames ([`link_tracks`], sampled every thousandth of the
-    /// scene's diagonal).
-    pub fn of(
-        world: &World,
-        title: String,
-        subtitle: String,
-        (times, positions): Frames,
-        cspace: Option<CSpace>,
-    ) -> Movie {
-        let b = world.bounds();
-        let step = (b.max[0] - b.min[0]).hypot(b.max[1] - b.min[1]) / 1000.0;
-        Movie {
-            title,
-            subtitle,
-            paths: world
-                .paths()
-                .iter()
-                .map(|p| p.vertices().to_vec())
-                .collect(),
-            obstacles: world
-                .obstacles()
-                .iter()
-                .map(|o| o.vertices().to_vec())
-                .collect(),
-            links: link_tracks(&times, &positions, world.obstacles(), step),
-            times,
-            positions,
-            cspace,
-            station: None,
-            readouts: Vec::new(),
-        }
-    }
-
-    /// The page: the template with this movie inlined as JSON.
-    pub fn html(&self) -> Result<String> {
-        // No `<` may reach the script element (`</script>`, `<!--` change how it parses):
-        // JSON strings may spell it, and `>` and `&`, as \u escapes.
-        let json = serde_json::to_string(self)?
-            .replace('<', "\\u003c")
-            .replace('>', "\\u003e")
-            .replace('&', "\\u0026");
-        Ok(TEMPLATE.replacen(SLOT, &json, 1))
-    }
-}
-
-/// A plan's motion as frames: the union of every robot's trajectory samples, so each robot
-/// moves on one straight piece of its path at constant speed between two frames.
-pub fn frames(world: &World, waypoints: &[Vec<f64>], speeds: &[f64]) -> (Vec<f64>, Vec<f64>) {
-    let (waypoint_times, robots) = timed(world, waypoints, speeds);
-    let mut times: Vec<f64> = robots
-        .iter()
-        .flat_map(|r| r.samples.iter().map(|s| s.time_s))
-        .collect();
-    times.sort_by(f64::total_cmp);
-    times.dedup();
-    (times, waypoint_times)
-}
-
-/// Each pair's line of sight along frames of straight moves: sampled so that no robot moves
-/// more than `step` m between samples, and each change between two samples located by
-/// bisection.
-pub fn link_tracks(
-    times: &[f64],
-    positions: &[Vec<Point>],
-    obstacles: &[Polygon],
-    step: f64,
-) -> Vec<LinkTrack> {
-    let n = positions.first().map_or(0, Vec::len);
-    let at = |k: usize, g: f64| -> Vec<Point> {
-        positions[k]
-            .iter()
-            .zip(&positions[k + 1])
-            .map(|(a, b)| [a[0] + g * (b[0] - a[0]), a[1] + g * (b[1] - a[1])])
-            .collect()
-    };
-    let open = |p: &[Point], i: usize, j: usize| !obstacles.iter().any(|o| o.blocks(p[i], p[j]));
-    let first = Links::of(&positions[0], obstacles);
-    let mut tracks: Vec<LinkTrack> = (0..n)
-        .flat_map(|i| (i + 1..n).map(move |j| [i, j]))
-        .map(|[i, j]| LinkTrack {
-            robots: [i, j],
-            changes: vec![(0.0, first.has(i, j))],
-        })
-        .collect();
-    for k in 0..times.len().saturating_sub(1) {
-        let moved = positions[k]
-            .iter()
-            .zip(&positions[k + 1])
-            .map(|(a, b)| (b[0] - a[0]).hypot(b[1] - a[1]))
-            .fold(0.0, f64::max);
-        let samples = (moved / step).ceil().max(1.0) as usize;
-        let (t0, dt) = (times[k], times[k + 1] - times[k]);
-        let mut before = 0.0;
-        for s in 1..=samples {
-            let after = s as f64 / samples as f64;
-            let p = at(k, after);
-            for track in &mut tracks {
-                let [i, j] = track.robots;
-                let was = track
-                    .changes
-                    .last()
-                    .expect("every track starts with its state")
-                    .1;
-                if open(&p, i, j) == was {
-                    continue;
-                }
-                // The state flips in (lo, hi]: halve until the bracket is 1e-12 of the frame.
-                let (mut lo, mut hi) = (before, after);
-                while hi - lo > 1e-12 {
-                    let mid = 0.5 * (lo + hi);
-                    if open(&at(k, mid), i, j) == was {
-                        lo = mid;
-                    } else {
-                        hi = mid;
-                    }
-                }
-                track.changes.push((t0 + hi * dt, !was));
-            }
-            before = after;
-        }
-    }
-    tracks
-}
-
-/// The C-obstacles of `notion` sampled at cell centres of a `grid`-per-axis box: whether each
-/// cell's centre is not connected, cell `(i, j, k)` at `i + grid * (j + grid * k)`.
-pub fn sample_cspace(world: &World, notion: Connectivity, grid: usize) -> Vec<bool> {
-    let lengths = world.goal();
-    let cells = grid.pow(lengths.len() as u32);
-    let mut x = vec![0.0; lengths.len()];
-    (0..cells)
-        .map(|c| {
-            let mut rest = c;
-            for (xi, l) in x.iter_mut().zip(&lengths) {
-                *xi = ((rest % grid) as f64 + 0.5) / grid as f64 * l;
-                rest /= grid;
-            }
-            !world.free(&x, notion)
-        })
-        .collect()
-}
-
-/// The frames of `world` following `waypoints` at the given top speeds (times, and where
-/// each robot is), and its configuration space if asked for.
-pub fn plan_movie(
-    world: &World,
-    waypoints: &[Vec<f64>],
-    speeds: &[f64],
-    cspace: Option<(Connectivity, usize)>,
-) -> (Frames, Option<CSpace>) {
-    let (times, waypoint_times) = frames(world, waypoints, speeds);
-    let positions: Vec<Vec<Point>> = times
-        .iter()
-        .map(|&t| world.positions(&state_at(waypoints, &waypoint_times, t).0))
-        .collect();
-    let cspace = cspace.map(|(notion, grid)| CSpace {
-        lengths: world.goal(),
-        grid,
-        notion: match notion {
-            Connectivity::General => "general",
-            Connectivity::Local => "local",
-        },
-        blocked: sample_cspace(world, notion, grid)
-            .iter()
-            .map(|&b| if b { '1' } else { '0' })
-            .collect(),
-        waypoints: waypoints.to_vec(),
-        waypoint_times,
-    });
-    ((times, positions), cspace)
+/// The page: the template with `movie` inlined as JSON.
+pub fn page(movie: &Movie) -> Result<String> {
+    // No `<` may reach the script element (`</script>`, `<!--` change how it parses):
+    // JSON strings may spell it, and `>` and `&`, as \u escapes.
+    let json = serde_json::to_string(movie)?
+        .replace('<', "\\u003c")
+        .replace('>', "\\u003e")
+        .replace('&', "\\u0026");
+    Ok(TEMPLATE.replacen(SLOT, &json, 1))
 }
 
 /// `camp view`.
@@ -363,7 +116,7 @@ pub fn run(args: &ViewArgs) -> Result<()> {
     };
     let subtitle = format!("{what}; {duration:.1} s at the robots' top speeds");
     let movie = Movie::of(&world, name, subtitle, frames, cspace);
-    write_output(Some(&args.output), movie.html()?.as_bytes())?;
+    write_output(Some(&args.output), page(&movie)?.as_bytes())?;
     emit(&format!(
         "wrote {} ({n} robots, {duration:.1} s)\n",
         args.output.display()
@@ -373,7 +126,8 @@ pub fn run(args: &ViewArgs) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use camp_coord::geometry::Polyline;
+    use camp_coord::geometry::{Polygon, Polyline};
+    use camp_coord::world::World;
 
     fn world() -> World {
         let low = Polyline::new(vec![[0.0, 0.0], [4.0, 0.0]]).expect("two distinct vertices");
@@ -381,54 +135,6 @@ mod tests {
         let block =
             Polygon::new(vec![[1.5, 0.5], [2.5, 0.5], [2.5, 1.5], [1.5, 1.5]]).expect("a square");
         World::new(vec![low, high], vec![block]).expect("paths clear of the block")
-    }
-
-    #[test]
-    fn a_link_closes_and_opens_where_the_geometry_says() {
-        // Robot 1 waits at (0, 2) while robot 0 drives under the block, then robot 1 drives.
-        let w = world();
-        let plan = vec![vec![0.0, 0.0], vec![4.0, 0.0], vec![4.0, 4.0]];
-        let (frames, _) = plan_movie(&w, &plan, &[1.0, 1.0], None);
-        let movie = Movie::of(&w, String::new(), String::new(), frames, None);
-        assert_eq!(movie.times.first(), Some(&0.0));
-        assert_eq!(movie.times.last(), Some(&8.0));
-        let track = &movie.links[0];
-        assert_eq!(track.robots, [0, 1]);
-        // Closed when the line from (0, 2) to (s, 0) meets the block's corner (1.5, 0.5):
-        // s = 1.5 * 2 / 1.5 = 2.
-        assert_eq!(track.changes[0], (0.0, true));
-        assert!(
-            (track.changes[1].0 - 2.0).abs() < 1e-9,
-            "{:?}",
-            track.changes
-        );
-        assert!(!track.changes[1].1);
-        // Opened again when robot 1 at (s, 2) sees (4, 0) past the corner (2.5, 1.5):
-        // the line through (4, 0) and (2.5, 1.5) reaches y = 2 at x = 2, 4 s + 2 s in.
-        let reopen = track.changes[2];
-        assert!(
-            reopen.1 && (reopen.0 - 6.0).abs() < 1e-9,
-            "{:?}",
-            track.changes
-        );
-        assert_eq!(track.changes.len(), 3);
-        assert_eq!(movie.positions.last(), Some(&vec![[4.0, 0.0], [4.0, 2.0]]));
-    }
-
-    #[test]
-    fn the_sampled_cspace_matches_the_world_cell_by_cell() {
-        let w = world();
-        let grid = 8;
-        let blocked = sample_cspace(&w, Connectivity::General, grid);
-        assert_eq!(blocked.len(), grid * grid);
-        for (c, &b) in blocked.iter().enumerate() {
-            let x = [
-                ((c % grid) as f64 + 0.5) * 0.5,
-                ((c / grid) as f64 + 0.5) * 0.5,
-            ];
-            assert_eq!(b, !w.free(&x, Connectivity::General), "cell {c}");
-        }
-        assert!(blocked.contains(&true) && blocked.contains(&false));
     }
 
     #[test]
@@ -442,7 +148,7 @@ mod tests {
         );
         let title = "<!--<script></script><b>&amp;".to_string();
         let movie = Movie::of(&w, title, String::new(), frames, cspace);
-        let html = movie.html().expect("serialisable");
+        let html = page(&movie).expect("serialisable");
         assert!(!html.contains(SLOT));
         assert_eq!(TEMPLATE.matches(SLOT).count(), 1);
         for tag in ["</script>", "<script", "<!--", "<b>"] {
