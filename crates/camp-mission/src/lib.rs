@@ -5,9 +5,9 @@
 //!
 //! - [`office`]: the mission file (a scenario with a base station, a radio, speeds and the
 //!   base robot's tracking bound) and its radio map.
-//! - [`layers`]: the three layers as traits (mission planner, coordinator, motion controller)
-//!   with the file's routes, the RRT coordinator and the reference follower.
-//! - [`fading`]: the base robot's controllers of chapters 3-5 behind the motion-control trait.
+//! - [`layers`]: the mission planner and the coordinator as traits, with the file's routes and
+//!   the RRT coordinator; the motion controllers are camp-motion's
+//!   ([`camp_motion::control`]).
 //! - [`robot`]: the differential-drive robot driven through its offset point (L255-276).
 //! - [`sim`]: the team in closed loop under the connectivity guard, every step checked exactly.
 //! - [`mission`]: the office patrol of Fig. 1.5, run once per base-robot controller.
@@ -17,8 +17,9 @@
 //! team connected and the robot within its tracking bound whatever the controller asks.
 //!
 //! ```
-//! use camp_mission::layers::{FileRoutes, Follow, MotionController, RrtCoordinator, Sense};
+//! use camp_mission::layers::{FileRoutes, RrtCoordinator};
 //! use camp_mission::mission::Mission;
+//! use camp_motion::control::{Follow, MotionController, Sense};
 //! use camp_mission::office::MissionFile;
 //! use camp_mission::sim;
 //!
@@ -49,7 +50,6 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-pub mod fading;
 pub mod layers;
 pub mod mission;
 pub mod office;

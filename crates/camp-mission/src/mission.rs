@@ -14,8 +14,10 @@ use camp_motion::timed::{ClosedLoop, StopBudget, Stopper, TrackingLoop};
 use camp_radio::field::Field;
 use camp_radio::utility::Utility;
 
-use crate::fading::{ChannelTriggered, StateTriggered, TimeTriggered};
-use crate::layers::{Coordinator, Follow, LayerError, MissionPlanner, MotionController, Reference};
+use camp_motion::control::fading::{ChannelTriggered, StateTriggered, TimeTriggered};
+use camp_motion::control::{Follow, MotionController};
+
+use crate::layers::{Coordinator, LayerError, MissionPlanner, Reference};
 use crate::office::{MissionError, Office, RadioMap};
 use crate::sim::{self, Run, Stepping};
 

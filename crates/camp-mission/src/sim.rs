@@ -26,7 +26,9 @@ use camp_coord::geometry::Point;
 use camp_coord::verify::Verifier;
 use camp_radio::field::Field;
 
-use crate::layers::{Follow, MotionController, Reference, Sense};
+use camp_motion::control::{Follow, MotionController, Sense};
+
+use crate::layers::Reference;
 use crate::office::{Office, RadioMap};
 use crate::robot::{Chassis, DifferentialDrive, Tracker};
 

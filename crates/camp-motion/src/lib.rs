@@ -5,9 +5,12 @@
 //! - [`stopping`]: channel-triggered optimal stopping under a hard tracking bound (chapter 3).
 //! - [`timed`]: time-triggered stopping with a tracking feedback loop (chapter 4).
 //! - [`hybrid`]: state-triggered stopping by relaxed dynamic programming (chapter 5).
+//! - [`control`]: the interface a mission drives them through, a robot's speed at each
+//!   sample ([`control::MotionController`]), with a reference follower and the three behind it.
 //!
 //! The channel is seen only through [`camp_radio`]: SNR distributions, fields and utilities.
 
+pub mod control;
 mod error;
 pub mod hybrid;
 mod roots;

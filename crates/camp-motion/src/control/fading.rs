@@ -1,18 +1,17 @@
-//! The base-station robot's motion controllers that exploit multipath fading: the controllers
-//! of chapters 3-5 (camp-motion), each behind [`MotionController`], so the layers above see no
-//! difference. All three measure the tracking error as the lead on the reference,
-//! `Delta = position - reference` ([`Sense::lead_m`]), and drive at their own speeds as in the
-//! thesis; the guard of [`crate::sim`] overrules any step that would break the group's
-//! connectivity or the tracking bound.
+//! The motion controllers that exploit multipath fading: those of chapters 3-5, each behind
+//! [`MotionController`], so the layers above see no difference. All three measure the tracking
+//! error as the lead on the reference, `Delta = position - reference` ([`Sense::lead_m`]), and
+//! drive at their own speeds as in the thesis; the mission's guard overrules any step that
+//! would break the group's connectivity or the tracking bound.
 
 use std::collections::VecDeque;
 
-use camp_motion::hybrid::{self, Mode, State};
-use camp_motion::stopping::{Decision, StopAndGo, Strategy};
-use camp_motion::timed::Stopper;
 use camp_radio::utility::{Throughput, Utility};
 
-use crate::layers::{MotionController, Sense};
+use super::{MotionController, Sense};
+use crate::hybrid::{self, Mode, State};
+use crate::stopping::{Decision, StopAndGo, Strategy};
+use crate::timed::Stopper;
 
 /// Channel-triggered stopping (chapter 3): the robot samples the SNR at every step, drives at
 /// `v_max` or stands, and decides as its [`StopAndGo`] says. Driving a step at `v_max` covers
@@ -21,8 +20,8 @@ use crate::layers::{MotionController, Sense};
 /// `v_max = 2 v_ref`).
 ///
 /// The window keeps the hard tracking bound for a reference that moves forward at `v_ref`, as
-/// the thesis' does. A coordinated reference also slows, waits and reverses; then the guard of
-/// [`crate::sim`] keeps the bound.
+/// the thesis' does. A coordinated reference also slows, waits and reverses; then the
+/// mission's guard keeps the bound.
 #[derive(Debug, Clone)]
 pub struct ChannelTriggered<S> {
     stop_and_go: StopAndGo<S>,
