@@ -453,13 +453,12 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
     let mut text = String::new();
     for s in &summaries {
         text += &format!(
-            "{} paths, {} ({} suite), {} variant: {}/{} solved ({:.0} %) within {} nodes\n\
+            "{} paths, {}, {} variant: {}/{} solved ({:.0} %) within {} nodes\n\
              solved: time median {:.3} s, mean {:.3} s, p95 {:.3} s; nodes median {:.0}, mean \
              {:.0}, p95 {:.0}\n{} outage queries, {:.0} per second: median {:.1} us, mean {:.1} \
              us, {:.1} links followed per query\n",
             s.paths,
-            s.scenario,
-            s.suite,
+            s.scenario(),
             s.variant,
             s.solved,
             s.trials,
@@ -482,6 +481,17 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
 }
 
 /// The statistics of the trials of one team size.
+impl Summary {
+    /// The scenario as the text shows it: corridors with their suite (the triangles' size); a
+    /// field has none.
+    fn scenario(&self) -> String {
+        match self.scenario.as_str() {
+            "corridors" => format!("corridors ({} suite)", self.suite),
+            other => other.to_string(),
+        }
+    }
+}
+
 fn summarize(args: &PlanBenchArgs, paths: usize, trials: &[&(Trial, Vec<f32>)]) -> Summary {
     let solved = |f: fn(&Trial) -> f64| {
         let mut v: Vec<f64> = trials
@@ -589,8 +599,9 @@ fn cost_plot(path: &std::path::Path, summaries: &[Summary]) -> Result<()> {
     ];
     let s = &summaries[0];
     let title = format!(
-        "{} RRT on {} ({} suite): cost against the team size",
-        s.variant, s.scenario, s.suite
+        "{} RRT on {}: cost against the team size",
+        s.variant,
+        s.scenario()
     );
     loglog(path, &title, "robots", &panels)
 }
