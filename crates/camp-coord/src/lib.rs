@@ -8,6 +8,33 @@
 //! Algorithm 6.1 with its variants ([`rrt`]), plans with their timed trajectories
 //! ([`plan`]) and what a viewer animates of them ([`movie`]), and the exact cell-decomposition planner of Section 6.4 ([`cells`]), which
 //! proves infeasibility. The crate knows nothing of radio.
+//!
+//! From a scenario file to a verified plan, its timed trajectories and what a viewer shows:
+//!
+//! ```
+//! use camp_coord::connectivity::Connectivity;
+//! use camp_coord::movie::{Movie, plan_movie};
+//! use camp_coord::outage::ExactDetector;
+//! use camp_coord::plan::timed;
+//! use camp_coord::rrt::{self, Settings, Status};
+//! use camp_coord::scenario::{Format, Scenario};
+//! use camp_coord::verify::verify;
+//!
+//! let text = include_str!("../../../scenarios/fig6_4.toml");
+//! let world = Scenario::parse(text, Format::Toml)?.world()?;
+//! let mut detector = ExactDetector::new(&world, Connectivity::General);
+//! let outcome = rrt::plan(&mut detector, &world.goal(), &Settings::default(), |_| {});
+//! assert_eq!(outcome.status, Status::Solved);
+//! // The independent check: every point of every move keeps the group connected.
+//! verify(&world, &outcome.waypoints, Connectivity::General)?;
+//! let speeds = [0.5; 3]; // m/s, per robot
+//! let (arrivals, trajectories) = timed(&world, &outcome.waypoints, &speeds);
+//! assert_eq!(trajectories.len(), 3);
+//! let (frames, _) = plan_movie(&world, &outcome.waypoints, &speeds, None);
+//! let movie = Movie::of(&world, "Fig 6.4".into(), String::new(), frames, None);
+//! assert_eq!(movie.times.last(), arrivals.last());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 #[cfg(test)]
 mod fixtures;
