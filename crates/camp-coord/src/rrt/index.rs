@@ -106,8 +106,9 @@ impl KdTree {
             hi - lo
         };
         let axis = (0..dimension)
-            .max_by(|&a, &b| spread(a).total_cmp(&spread(b)))
-            .unwrap_or(0);
+            .map(|a| (a, spread(a)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map_or(0, |(a, _)| a);
         let m = order.len() / 2;
         order.select_nth_unstable_by(m, |&i, &j| at(i, axis).total_cmp(&at(j, axis)));
         axes[m] = axis as u8;

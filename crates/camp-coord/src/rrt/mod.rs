@@ -267,15 +267,14 @@ impl Search<'_> {
         }
         let near = tree.nearest(&self.sample);
         if self.settings.partial > 0.0 && self.rng.random_bool(self.settings.partial) {
+            // The nearest point, with the drawn robots where the uniform sample has them.
             tree.point(near, &mut self.near);
             let n = self.sample.len();
             let moving = self.rng.random_range(1..=PARTIAL_ROBOTS.min(n));
-            let drawn: Vec<(usize, f64)> = rand::seq::index::sample(&mut self.rng, n, moving)
-                .into_iter()
-                .map(|r| (r, self.sample[r]))
-                .collect();
+            for r in rand::seq::index::sample(&mut self.rng, n, moving) {
+                self.near[r] = self.sample[r];
+            }
             self.sample.copy_from_slice(&self.near);
-            drawn.into_iter().for_each(|(r, s)| self.sample[r] = s);
         }
         near
     }
