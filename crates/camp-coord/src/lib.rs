@@ -5,34 +5,27 @@
 //! both notions of connectedness ([`connectivity`]), the world of paths and obstacles
 //! ([`world`]) and its file format ([`scenario`]), the exact outage detector FIRST_OUTAGE of
 //! Algorithm 6.2 ([`outage`]), an independent verifier of plans ([`verify`]), the RRT of
-//! Algorithm 6.1 with its variants ([`rrt`]), plans with their timed trajectories
-//! ([`plan`]) and what a viewer animates of them ([`movie`]), and the exact cell-decomposition planner of Section 6.4 ([`cells`]), which
-//! proves infeasibility. The crate knows nothing of radio.
+//! Algorithm 6.1 with its variants ([`rrt`]), the exact cell-decomposition planner of Section
+//! 6.4 ([`cells`]), which proves infeasibility, and [`planner`], the one entry point to both
+//! that verifies what they find. Plans, their files and timed trajectories are in [`plan`],
+//! what a viewer animates of them in [`movie`]. The crate knows nothing of radio.
 //!
-//! From a scenario file to a verified plan, its timed trajectories and what a viewer shows:
+//! From a scenario file to a verified plan, its timed trajectories and a viewer page:
 //!
 //! ```
-//! use camp_coord::connectivity::Connectivity;
-//! use camp_coord::movie::{Movie, plan_movie};
-//! use camp_coord::outage::ExactDetector;
-//! use camp_coord::plan::timed;
-//! use camp_coord::rrt::{self, Settings, Status};
-//! use camp_coord::scenario::{Format, Scenario};
-//! use camp_coord::verify::verify;
+//! use camp_coord::{movie::{Movie, plan_movie}, plan::TimedPlan, planner, scenario::*};
 //!
 //! let text = include_str!("../../../scenarios/fig6_4.toml");
 //! let world = Scenario::parse(text, Format::Toml)?.world()?;
-//! let mut detector = ExactDetector::new(&world, Connectivity::General);
-//! let outcome = rrt::plan(&mut detector, &world.goal(), &Settings::default(), |_| {});
-//! assert_eq!(outcome.status, Status::Solved);
-//! // The independent check: every point of every move keeps the group connected.
-//! verify(&world, &outcome.waypoints, Connectivity::General)?;
-//! let speeds = [0.5; 3]; // m/s, per robot
-//! let (arrivals, trajectories) = timed(&world, &outcome.waypoints, &speeds);
-//! assert_eq!(trajectories.len(), 3);
-//! let (frames, _) = plan_movie(&world, &outcome.waypoints, &speeds, None);
-//! let movie = Movie::of(&world, "Fig 6.4".into(), String::new(), frames, None);
-//! assert_eq!(movie.times.last(), arrivals.last());
+//! let answer = planner::solve(&world, &planner::Request::default(), |_| {})?;
+//! let plan = answer.solution().expect("solved, and verified: every point is connected");
+//! let timed = TimedPlan::new(world.clone(), plan.waypoints.clone(), &[0.5; 3])?;
+//! let trajectories = timed.trajectories(); // per robot: time, arc length, x, y, speed
+//! let (frames, _) = plan_movie(&timed, None);
+//! let page = Movie::of(&world, "Fig 6.4".into(), String::new(), frames, None).page();
+//! # assert_eq!(trajectories.len(), 3);
+//! # assert_eq!(timed.at(timed.duration()).0, world.goal());
+//! # assert!(page.contains("Fig 6.4"));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -45,6 +38,7 @@ pub mod geometry;
 pub mod movie;
 pub mod outage;
 pub mod plan;
+pub mod planner;
 pub mod rrt;
 pub mod scenario;
 pub mod schema;

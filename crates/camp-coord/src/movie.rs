@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::connectivity::Connectivity;
 use crate::geometry::Point;
-use crate::plan::{state_at, timed};
+use crate::plan::TimedPlan;
 use crate::verify::Verifier;
 use crate::world::World;
 
@@ -127,18 +127,36 @@ impl Movie {
     }
 }
 
-/// A plan's motion as frames: the union of every robot's trajectory samples, so each robot
-/// moves on one straight piece of its path at constant speed between two frames; and when the
-/// robots reach each waypoint.
-pub fn frames(world: &World, waypoints: &[Vec<f64>], speeds: &[f64]) -> (Vec<f64>, Vec<f64>) {
-    let (waypoint_times, robots) = timed(world, waypoints, speeds);
-    let mut times: Vec<f64> = robots
+/// The viewer page, with `__CAMP_MOVIE__` where the data goes.
+const TEMPLATE: &str = include_str!("../assets/view.html");
+const SLOT: &str = "__CAMP_MOVIE__";
+
+impl Movie {
+    /// The movie as one self-contained HTML page that animates it, with a time slider (and
+    /// for two or three robots the configuration space); it needs no network.
+    pub fn page(&self) -> String {
+        // No `<` may reach the script element (`</script>`, `<!--` change how it parses):
+        // JSON strings may spell it, and `>` and `&`, as \u escapes.
+        let json = serde_json::to_string(self)
+            .expect("a movie is plain data")
+            .replace('<', "\\u003c")
+            .replace('>', "\\u003e")
+            .replace('&', "\\u0026");
+        TEMPLATE.replacen(SLOT, &json, 1)
+    }
+}
+
+/// A timed plan's frame times: the union of every robot's trajectory samples, so that each
+/// robot moves on one straight piece of its path at constant speed between two frames.
+pub fn frames(plan: &TimedPlan) -> Vec<f64> {
+    let mut times: Vec<f64> = plan
+        .trajectories()
         .iter()
         .flat_map(|r| r.samples.iter().map(|s| s.time_s))
         .collect();
     times.sort_by(f64::total_cmp);
     times.dedup();
-    (times, waypoint_times)
+    times
 }
 
 /// Each pair's line of sight along frames of straight moves past `world`'s obstacles: its
@@ -198,18 +216,17 @@ pub fn sample_cspace(world: &World, notion: Connectivity, grid: usize) -> Vec<bo
         .collect()
 }
 
-/// The frames of `world` following `waypoints` at the given top speeds (times, and where
-/// each robot is), and its configuration space sampled on a grid if asked for.
+/// A timed plan's frames (times, and where each robot is), and its configuration space
+/// sampled on a grid if asked for.
 pub fn plan_movie(
-    world: &World,
-    waypoints: &[Vec<f64>],
-    speeds: &[f64],
+    plan: &TimedPlan,
     cspace: Option<(Connectivity, usize)>,
 ) -> (Frames, Option<CSpace>) {
-    let (times, waypoint_times) = frames(world, waypoints, speeds);
+    let world = plan.world();
+    let times = frames(plan);
     let positions: Vec<Vec<Point>> = times
         .iter()
-        .map(|&t| world.positions(&state_at(waypoints, &waypoint_times, t).0))
+        .map(|&t| world.positions(&plan.at(t).0))
         .collect();
     let cspace = cspace.map(|(notion, grid)| CSpace {
         lengths: world.goal(),
@@ -222,8 +239,8 @@ pub fn plan_movie(
             .iter()
             .map(|&b| if b { '1' } else { '0' })
             .collect(),
-        waypoints: waypoints.to_vec(),
-        waypoint_times,
+        waypoints: plan.waypoints().to_vec(),
+        waypoint_times: plan.times().to_vec(),
     });
     ((times, positions), cspace)
 }
@@ -246,7 +263,8 @@ mod tests {
         // Robot 1 waits at (0, 2) while robot 0 drives under the block, then robot 1 drives.
         let w = world();
         let plan = vec![vec![0.0, 0.0], vec![4.0, 0.0], vec![4.0, 4.0]];
-        let (frames, _) = plan_movie(&w, &plan, &[1.0, 1.0], None);
+        let timed = TimedPlan::new(w.clone(), plan, &[1.0, 1.0]).expect("a plan for the world");
+        let (frames, _) = plan_movie(&timed, None);
         let movie = Movie::of(&w, String::new(), String::new(), frames, None);
         assert_eq!(movie.times.first(), Some(&0.0));
         assert_eq!(movie.times.last(), Some(&8.0));
@@ -271,7 +289,9 @@ mod tests {
         // scene apart, which is what the viewer used to look at.
         let square = block(2.0 - 5e-5, 2.0 + 5e-5, 1.0 - 5e-5, 1.0 + 5e-5);
         let w = World::new(vec![line(0.0, 4.0), line(2.0, 4.0)], vec![square]).expect("clear");
-        let (frames, _) = plan_movie(&w, &[vec![0.0, 0.0], w.goal()], &[1.0, 1.0], None);
+        let timed = TimedPlan::new(w.clone(), vec![vec![0.0, 0.0], w.goal()], &[1.0, 1.0])
+            .expect("a plan for the world");
+        let (frames, _) = plan_movie(&timed, None);
         let track = &Movie::of(&w, String::new(), String::new(), frames, None).links[0];
         let [_, close, open] = track.changes[..] else {
             panic!("{:?}", track.changes);
@@ -309,5 +329,30 @@ mod tests {
             assert_eq!(b, !w.free(&x, Connectivity::General), "cell {c}");
         }
         assert!(blocked.contains(&true) && blocked.contains(&false));
+    }
+
+    #[test]
+    fn the_page_holds_the_movie_once_and_no_closing_script_tag_from_data() {
+        let w = world();
+        let timed = TimedPlan::new(w.clone(), vec![vec![0.0, 0.0], w.goal()], &[1.0, 1.0])
+            .expect("a plan for the world");
+        let (frames, cspace) = plan_movie(&timed, Some((Connectivity::General, 4)));
+        let title = "<!--<script></script><b>&amp;".to_string();
+        let html = Movie::of(&w, title, String::new(), frames, cspace).page();
+        assert!(!html.contains(SLOT));
+        assert_eq!(TEMPLATE.matches(SLOT).count(), 1);
+        for tag in ["</script>", "<script", "<!--", "<b>"] {
+            assert_eq!(
+                html.matches(tag).count(),
+                TEMPLATE.matches(tag).count(),
+                "{tag}"
+            );
+        }
+        // The data still reads back as the movie's JSON.
+        let open = "type=\"application/json\">";
+        let start = html.find(open).expect("the data element") + open.len();
+        let end = start + html[start..].find("</script>").expect("its end");
+        let back: serde_json::Value = serde_json::from_str(&html[start..end]).expect("JSON");
+        assert_eq!(back["title"], "<!--<script></script><b>&amp;");
     }
 }

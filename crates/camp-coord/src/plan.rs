@@ -1,9 +1,10 @@
-//! Plan files (JSON, described in docs/formats.md): what a planner found, and the timed
-//! trajectories a plan becomes under speed bounds.
+//! Plan files (JSON, described in docs/formats.md): what a planner found, and the timed plan
+//! and trajectories a plan becomes under speed bounds.
 
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::Point;
+use crate::verify::{PlanError, check_shape};
 use crate::world::World;
 
 /// A planner's answer.
@@ -152,83 +153,133 @@ pub struct Sample {
     pub speed_m_per_s: f64,
 }
 
-/// Times `waypoints` as fast as the speed bounds allow while keeping the plan's curve in
-/// configuration space: each straight move takes the longest any robot needs at its bound,
-/// and every robot moves at constant speed during it. Returns the time at each waypoint and
-/// each robot's trajectory. Speeds must be positive.
-pub fn timed(world: &World, waypoints: &[Vec<f64>], speeds: &[f64]) -> (Vec<f64>, Vec<Trajectory>) {
-    let mut times = vec![0.0];
-    for w in waypoints.windows(2) {
-        let duration = w[0]
-            .iter()
-            .zip(&w[1])
-            .zip(speeds)
-            .map(|((a, b), v)| (b - a).abs() / v)
-            .fold(0.0, f64::max);
-        times.push(times[times.len() - 1] + duration);
-    }
-    let mut breaks = Vec::new();
-    let trajectories = world
-        .paths()
-        .iter()
-        .enumerate()
-        .map(|(r, path)| {
-            let sample = |t: f64, s: f64, speed: f64| {
-                let p: Point = path.at(s);
-                Sample {
-                    time_s: t,
-                    arc_length_m: s,
-                    x_m: p[0],
-                    y_m: p[1],
-                    speed_m_per_s: speed,
-                }
-            };
-            let mut samples = Vec::new();
-            for (k, w) in waypoints.windows(2).enumerate() {
-                let (s, d, t0, dt) = (
-                    w[0][r],
-                    w[1][r] - w[0][r],
-                    times[k],
-                    times[k + 1] - times[k],
-                );
-                let speed = if dt > 0.0 { d.abs() / dt } else { 0.0 };
-                samples.push(sample(t0, s, speed));
-                path.breaks(s, d, &mut breaks);
-                samples.extend(
-                    breaks
-                        .iter()
-                        .map(|&g| sample(t0 + g * dt, s + g * d, speed)),
-                );
-            }
-            let (last, t) = (waypoints.len() - 1, times[times.len() - 1]);
-            samples.push(sample(t, waypoints[last][r], 0.0));
-            Trajectory { samples }
-        })
-        .collect();
-    (times, trajectories)
+/// A plan timed as fast as the speed bounds allow while keeping its curve in configuration
+/// space: each straight move takes the longest any robot needs at its bound, and every robot
+/// moves at constant speed during it. It owns its world, so that it can say where the robots
+/// are at any instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimedPlan {
+    world: World,
+    waypoints: Vec<Vec<f64>>,
+    times: Vec<f64>,
 }
 
-/// Where a timed plan is at time `t`, and how fast each robot moves along its path then:
-/// the straight move between the waypoints around `t`, reached at `times` (as [`timed`]
-/// returns them). Before the start it is at the start, after the end at the goal, standing.
-pub fn state_at(waypoints: &[Vec<f64>], times: &[f64], t: f64) -> (Vec<f64>, Vec<f64>) {
-    let n = waypoints[0].len();
-    if waypoints.len() < 2 || t >= times[times.len() - 1] {
-        return (waypoints[waypoints.len() - 1].clone(), vec![0.0; n]);
+impl TimedPlan {
+    /// Times `waypoints`, a plan for `world` (checked as [`check_shape`] does), at the robots'
+    /// top `speeds`, m/s.
+    ///
+    /// # Panics
+    /// Unless there is one positive speed per robot.
+    pub fn new(world: World, waypoints: Vec<Vec<f64>>, speeds: &[f64]) -> Result<Self, PlanError> {
+        check_shape(&world, &waypoints)?;
+        assert!(
+            speeds.len() == world.paths().len() && speeds.iter().all(|&v| v > 0.0),
+            "one positive speed per robot"
+        );
+        let mut times = vec![0.0];
+        for w in waypoints.windows(2) {
+            let duration = w[0]
+                .iter()
+                .zip(&w[1])
+                .zip(speeds)
+                .map(|((a, b), v)| (b - a).abs() / v)
+                .fold(0.0, f64::max);
+            times.push(times[times.len() - 1] + duration);
+        }
+        Ok(TimedPlan {
+            world,
+            waypoints,
+            times,
+        })
     }
-    if t < times[0] {
-        return (waypoints[0].clone(), vec![0.0; n]);
+
+    /// The world.
+    pub fn world(&self) -> &World {
+        &self.world
     }
-    let k = times
-        .partition_point(|&w| w <= t)
-        .clamp(1, waypoints.len() - 1);
-    let (t0, t1) = (times[k - 1], times[k]);
-    let g = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
-    let (a, b) = (&waypoints[k - 1], &waypoints[k]);
-    (
-        a.iter().zip(b).map(|(a, b)| a + g * (b - a)).collect(),
-        a.iter().zip(b).map(|(a, b)| (b - a) / (t1 - t0)).collect(),
-    )
+
+    /// The configurations.
+    pub fn waypoints(&self) -> &[Vec<f64>] {
+        &self.waypoints
+    }
+
+    /// When each waypoint is reached, s.
+    pub fn times(&self) -> &[f64] {
+        &self.times
+    }
+
+    /// How long the plan takes, s.
+    pub fn duration(&self) -> f64 {
+        self.times[self.times.len() - 1]
+    }
+
+    /// Where each robot is along its path at time `t`, m, and how fast it moves then, m/s: on
+    /// the straight move between the waypoints around `t`. Before the start it is at the
+    /// start, after the end at the goal, standing.
+    pub fn at(&self, t: f64) -> (Vec<f64>, Vec<f64>) {
+        let (waypoints, times) = (&self.waypoints, &self.times);
+        let n = waypoints[0].len();
+        if waypoints.len() < 2 || t >= self.duration() {
+            return (waypoints[waypoints.len() - 1].clone(), vec![0.0; n]);
+        }
+        if t < times[0] {
+            return (waypoints[0].clone(), vec![0.0; n]);
+        }
+        let k = times
+            .partition_point(|&w| w <= t)
+            .clamp(1, waypoints.len() - 1);
+        let (t0, t1) = (times[k - 1], times[k]);
+        let g = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
+        let (a, b) = (&waypoints[k - 1], &waypoints[k]);
+        (
+            a.iter().zip(b).map(|(a, b)| a + g * (b - a)).collect(),
+            a.iter().zip(b).map(|(a, b)| (b - a) / (t1 - t0)).collect(),
+        )
+    }
+
+    /// Each robot's trajectory: a sample at every waypoint and wherever it passes a vertex of
+    /// its path.
+    pub fn trajectories(&self) -> Vec<Trajectory> {
+        let (waypoints, times) = (&self.waypoints, &self.times);
+        let mut breaks = Vec::new();
+        self.world
+            .paths()
+            .iter()
+            .enumerate()
+            .map(|(r, path)| {
+                let sample = |t: f64, s: f64, speed: f64| {
+                    let p: Point = path.at(s);
+                    Sample {
+                        time_s: t,
+                        arc_length_m: s,
+                        x_m: p[0],
+                        y_m: p[1],
+                        speed_m_per_s: speed,
+                    }
+                };
+                let mut samples = Vec::new();
+                for (k, w) in waypoints.windows(2).enumerate() {
+                    let (s, d, t0, dt) = (
+                        w[0][r],
+                        w[1][r] - w[0][r],
+                        times[k],
+                        times[k + 1] - times[k],
+                    );
+                    let speed = if dt > 0.0 { d.abs() / dt } else { 0.0 };
+                    samples.push(sample(t0, s, speed));
+                    path.breaks(s, d, &mut breaks);
+                    samples.extend(
+                        breaks
+                            .iter()
+                            .map(|&g| sample(t0 + g * dt, s + g * d, speed)),
+                    );
+                }
+                let last = waypoints.len() - 1;
+                samples.push(sample(self.duration(), waypoints[last][r], 0.0));
+                Trajectory { samples }
+            })
+            .collect()
+    }
 }
 
 #[cfg(test)]
@@ -242,9 +293,10 @@ mod tests {
         let straight = Polyline::new(vec![[0.0, 5.0], [10.0, 5.0]]).unwrap();
         let world = World::new(vec![l, straight], vec![]).unwrap();
         let plan = vec![vec![0.0, 0.0], vec![7.0, 2.0], vec![7.0, 10.0]];
-        let (times, robots) = timed(&world, &plan, &[1.0, 2.0]);
-        assert_eq!(times, vec![0.0, 7.0, 11.0]);
+        let timed = TimedPlan::new(world, plan, &[1.0, 2.0]).unwrap();
+        assert_eq!(timed.times(), [0.0, 7.0, 11.0]);
         // Robot 0 passes its corner at 3 m, 3 s in; robot 1 moves at 2/7 m/s, then 2 m/s.
+        let robots = timed.trajectories();
         let corner = robots[0].samples[1];
         assert_eq!((corner.time_s, corner.x_m, corner.y_m), (3.0, 3.0, 0.0));
         assert!((robots[1].samples[0].speed_m_per_s - 2.0 / 7.0).abs() < 1e-15);
@@ -252,37 +304,42 @@ mod tests {
         assert_eq!(robots[1].samples.last().unwrap().x_m, 10.0);
     }
 
+    fn lines(lengths: &[f64]) -> World {
+        let paths = lengths
+            .iter()
+            .enumerate()
+            .map(|(r, &l)| Polyline::new(vec![[0.0, r as f64], [l, r as f64]]).unwrap())
+            .collect();
+        World::new(paths, vec![]).unwrap()
+    }
+
     #[test]
     fn timed_plans_give_positions_and_speeds_between_waypoints() {
         let plan = vec![vec![0.0, 0.0], vec![2.0, 1.0], vec![2.0, 3.0]];
-        let times = [0.0, 2.0, 4.0];
-        assert_eq!(
-            state_at(&plan, &times, 1.0),
-            (vec![1.0, 0.5], vec![1.0, 0.5])
-        );
-        assert_eq!(
-            state_at(&plan, &times, 3.0),
-            (vec![2.0, 2.0], vec![0.0, 1.0])
-        );
-        assert_eq!(
-            state_at(&plan, &times, 9.0),
-            (vec![2.0, 3.0], vec![0.0, 0.0])
-        );
-        assert_eq!(
-            state_at(&plan, &times, -1.0),
-            (vec![0.0, 0.0], vec![0.0, 0.0])
-        );
+        let timed = TimedPlan::new(lines(&[2.0, 3.0]), plan, &[1.0, 1.0]).unwrap();
+        assert_eq!(timed.times(), [0.0, 2.0, 4.0]);
+        assert_eq!(timed.at(1.0), (vec![1.0, 0.5], vec![1.0, 0.5]));
+        assert_eq!(timed.at(3.0), (vec![2.0, 2.0], vec![0.0, 1.0]));
+        assert_eq!(timed.at(9.0), (vec![2.0, 3.0], vec![0.0, 0.0]));
+        assert_eq!(timed.at(-1.0), (vec![0.0, 0.0], vec![0.0, 0.0]));
         // At the start the robots already move.
-        assert_eq!(
-            state_at(&plan, &times, 0.0),
-            (vec![0.0, 0.0], vec![1.0, 0.5])
-        );
+        assert_eq!(timed.at(0.0), (vec![0.0, 0.0], vec![1.0, 0.5]));
         // A waypoint reached twice at once (a zero-length move) is passed over.
         let stutter = vec![vec![0.0], vec![1.0], vec![1.0], vec![3.0]];
-        assert_eq!(
-            state_at(&stutter, &[0.0, 1.0, 1.0, 2.0], 1.5),
-            (vec![2.0], vec![2.0])
-        );
+        let timed = TimedPlan::new(lines(&[3.0]), stutter, &[2.0]).unwrap();
+        assert_eq!(timed.times(), [0.0, 0.5, 0.5, 1.5]);
+        assert_eq!(timed.at(0.5), (vec![1.0], vec![2.0]));
+        assert_eq!(timed.at(1.0), (vec![2.0], vec![2.0]));
+    }
+
+    #[test]
+    fn only_a_plan_for_the_world_is_timed() {
+        let world = lines(&[2.0, 3.0]);
+        let short = vec![vec![0.0, 0.0], vec![2.0, 2.0]];
+        assert!(matches!(
+            TimedPlan::new(world, short, &[1.0, 1.0]),
+            Err(PlanError::Endpoint { which: "last", .. })
+        ));
     }
 
     #[test]

@@ -24,7 +24,7 @@ use crate::world::World;
 
 /// What a passing verification looked at.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Verified {
+pub struct Report {
     /// Straight pieces of the plan.
     pub segments: usize,
     /// Configurations at which the graph was tested.
@@ -135,8 +135,37 @@ pub fn verify(
     world: &World,
     waypoints: &[Vec<f64>],
     notion: Connectivity,
-) -> Result<Verified, PlanError> {
+) -> Result<Report, PlanError> {
     Verifier::new(world, notion).plan(waypoints)
+}
+
+/// A plan (anything that holds waypoints) that the verifier passed: only
+/// [`Verifier::certify`] makes one, so holding one is the proof that every point of its
+/// waypoints keeps the group connected.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Verified<T> {
+    value: T,
+    report: Report,
+}
+
+impl<T> Verified<T> {
+    /// What the verifier looked at.
+    pub fn report(&self) -> Report {
+        self.report
+    }
+
+    /// The plan, no longer vouched for.
+    pub fn into_inner(self) -> T {
+        self.value
+    }
+}
+
+impl<T> std::ops::Deref for Verified<T> {
+    type Target = T;
+
+    fn deref(&self) -> &T {
+        &self.value
+    }
 }
 
 /// The checks of this module over one world.
@@ -157,18 +186,32 @@ impl<'w> Verifier<'w> {
     }
 
     /// Checks a whole plan, as [`verify`] does.
-    pub fn plan(&self, waypoints: &[Vec<f64>]) -> Result<Verified, PlanError> {
+    pub fn plan(&self, waypoints: &[Vec<f64>]) -> Result<Report, PlanError> {
         self.plan_until(waypoints, None)
             .map(|v| v.expect("without a deadline the check runs to the end"))
     }
 
-    /// Checks a whole plan unless `deadline` passes first (then `Ok(None)`): a planner's time
-    /// budget can include the check of its plan.
-    pub fn plan_until(
+    /// Checks `plan`'s waypoints unless `deadline` passes first (then `Ok(None)`, so that a
+    /// planner's time budget can include the check of its plan), and vouches for it if they
+    /// pass.
+    pub fn certify<T: AsRef<[Vec<f64>]>>(
+        &self,
+        plan: T,
+        deadline: Option<Instant>,
+    ) -> Result<Option<Verified<T>>, PlanError> {
+        Ok(self
+            .plan_until(plan.as_ref(), deadline)?
+            .map(|report| Verified {
+                value: plan,
+                report,
+            }))
+    }
+
+    fn plan_until(
         &self,
         waypoints: &[Vec<f64>],
         deadline: Option<Instant>,
-    ) -> Result<Option<Verified>, PlanError> {
+    ) -> Result<Option<Report>, PlanError> {
         check_shape(self.world, waypoints)?;
         let mut tests = 0;
         // A plan of one configuration is the move that stays there.
@@ -189,7 +232,7 @@ impl<'w> Verifier<'w> {
                 None => return Ok(None),
             }
         }
-        Ok(Some(Verified {
+        Ok(Some(Report {
             segments: waypoints.len().saturating_sub(1),
             tests,
         }))

@@ -1,7 +1,7 @@
 //! The exact planner on worlds whose answer is known by construction: plans pass the verifier
 //! under local connectivity, and instances without a solution are proved infeasible.
 
-use camp_coord::cells::{self, Settings, Status};
+use camp_coord::cells::{self, Block, Infeasibility, Settings, Status};
 use camp_coord::connectivity::Connectivity;
 use camp_coord::geometry::{Polygon, Polyline};
 use camp_coord::verify::verify;
@@ -34,11 +34,24 @@ fn two_robots_with_a_block_between_them_are_infeasible() {
         .expect("paths miss the block");
     let out = solve(&world);
     assert_eq!(out.status, Status::Infeasible);
-    let reason = out.reason.expect("a reason");
+    let proof = out.proof.expect("a proof");
+    let blocked = Block {
+        robots: [0, 1],
+        obstacle: 0,
+        relays: vec![],
+    };
+    assert_eq!(
+        proof,
+        Infeasibility::Impassable {
+            blocks: vec![blocked]
+        }
+    );
     assert!(
-        reason.contains("robots 0 and 1 can never get past obstacle 0")
-            && reason.contains("no third robot"),
-        "{reason}"
+        proof
+            .to_string()
+            .starts_with("robots 0 and 1 can never get past obstacle 0")
+            && proof.to_string().contains("no third robot"),
+        "{proof}"
     );
 }
 
@@ -76,7 +89,16 @@ fn a_robot_hugged_by_a_wide_block_is_infeasible() {
     .expect("paths miss the block");
     let out = solve(&world);
     assert_eq!(out.status, Status::Infeasible, "{:?}", out.waypoints);
-    assert!(out.reason.expect("a reason").contains("obstacle 0"));
+    // Robot 0 can keep neither link past the block: to robot 1, with robot 2 the only relay.
+    let Some(Infeasibility::Impassable { blocks }) = out.proof else {
+        panic!("{:?}", out.proof);
+    };
+    assert!(
+        blocks
+            .iter()
+            .any(|b| b.robots == [0, 1] && b.obstacle == 0 && b.relays == [2]),
+        "{blocks:?}"
+    );
 }
 
 #[test]

@@ -65,7 +65,7 @@ fn exact_and_rrt_never_contradict_each_other() {
                 assert!(
                     !by_rrt,
                     "trial {trial}: exact says infeasible ({:?}) but the RRT solved it",
-                    exact.reason
+                    exact.proof
                 );
             }
             Status::GaveUp(b) => panic!("trial {trial}: no budget was set, yet {b:?}"),

@@ -5,16 +5,15 @@
 //!
 //! - [`MissionPlanner`]: which places each robot visits, in order.
 //! - [`Coordinator`]: paths through those places and a timed plan for all robots together (a
-//!   [`Reference`]) that keeps the group connected.
+//!   [`TimedPlan`], the robots' references) that keeps the group connected.
 //! - The motion controller, one robot's speed along its path at each sample from what it
 //!   senses, is the motion-control layer's own ([`camp_motion::control::MotionController`]).
 
 use camp_coord::connectivity::Connectivity;
 use camp_coord::geometry::{Point, Polyline};
-use camp_coord::outage::ExactDetector;
-use camp_coord::plan::{state_at, timed};
-use camp_coord::rrt::{self, Settings, Status};
-use camp_coord::verify::{PlanError, Verifier};
+use camp_coord::plan::TimedPlan;
+use camp_coord::planner::{self, Request, Stats, Status, solve};
+use camp_coord::rrt::Settings;
 use camp_coord::world::{World, WorldError};
 
 use crate::office::Office;
@@ -44,9 +43,10 @@ pub enum LayerError {
         /// How long it searched.
         seconds: f64,
     },
-    /// A plan failed the independent verifier: a bug, not a user error.
-    #[error("the coordinator's plan failed verification (a bug in camp): {0}")]
-    Unverified(#[from] PlanError),
+    /// The planner could not start (the team is disconnected at the start or the goal), or
+    /// its plan failed the independent verifier (a bug, not a user error).
+    #[error("the coordinator: {0}")]
+    Planner(#[from] planner::Error),
 }
 
 /// The mission layer: the places each robot must visit, in order, m.
@@ -70,48 +70,15 @@ impl MissionPlanner for FileRoutes {
     }
 }
 
-/// The coordination layer's output: every robot's path and one timed plan for all of them.
-#[derive(Debug, Clone)]
-pub struct Reference {
-    /// The paths and the walls.
-    pub world: World,
-    /// The plan: configurations (each robot's distance along its path, m), connected
-    /// throughout.
-    pub waypoints: Vec<Vec<f64>>,
-    /// When each waypoint is reached, s, with every robot within its top speed.
-    pub times: Vec<f64>,
-}
-
-impl Reference {
-    /// Times `waypoints` in `world` at the robots' top `speeds`.
-    pub fn timed(world: World, waypoints: Vec<Vec<f64>>, speeds: &[f64]) -> Self {
-        let (times, _) = timed(&world, &waypoints, speeds);
-        Reference {
-            world,
-            waypoints,
-            times,
-        }
-    }
-
-    /// How long the plan takes, s.
-    pub fn duration(&self) -> f64 {
-        self.times[self.times.len() - 1]
-    }
-
-    /// Where each robot should be along its path at `t`, m, and how fast it moves then, m/s.
-    pub fn at(&self, t: f64) -> (Vec<f64>, Vec<f64>) {
-        state_at(&self.waypoints, &self.times, t)
-    }
-}
-
-/// The coordination layer: from waypoints to a [`Reference`] that keeps the group connected.
+/// The coordination layer: from waypoints to a timed plan that keeps the group connected.
 pub trait Coordinator {
-    /// Paths through each robot's waypoints among `office`'s walls, and the timed plan.
+    /// Paths through each robot's waypoints among `office`'s walls (the plan's world), and
+    /// the plan timed at the robots' top speeds.
     fn coordinate(
         &self,
         office: &Office,
         waypoints: &[Vec<Point>],
-    ) -> Result<Reference, LayerError>;
+    ) -> Result<TimedPlan, LayerError>;
 }
 
 /// Straight paths between the waypoints, and the RRT of chapter 6 (Algorithm 6.1 with the
@@ -140,7 +107,7 @@ impl Coordinator for RrtCoordinator {
         &self,
         office: &Office,
         waypoints: &[Vec<Point>],
-    ) -> Result<Reference, LayerError> {
+    ) -> Result<TimedPlan, LayerError> {
         let paths = waypoints
             .iter()
             .enumerate()
@@ -152,16 +119,23 @@ impl Coordinator for RrtCoordinator {
             })
             .collect::<Result<Vec<_>, _>>()?;
         let world = World::new(paths, office.world.obstacles().to_vec())?;
-        let mut detector = ExactDetector::new(&world, Connectivity::General);
-        let outcome = rrt::plan(&mut detector, &world.goal(), &self.settings, |_| {});
-        if outcome.status != Status::Solved {
+        let request = Request::Rrt {
+            settings: self.settings.clone(),
+            connectivity: Connectivity::General,
+        };
+        let answer = solve(&world, &request, |_| {})?;
+        let Stats::Rrt(stats) = answer.stats else {
+            unreachable!("an RRT request has the RRT's stats")
+        };
+        let Status::Solved(plan) = answer.status else {
             return Err(LayerError::Unsolved {
-                nodes: outcome.stats.nodes,
-                seconds: outcome.stats.seconds,
+                nodes: stats.nodes,
+                seconds: stats.seconds,
             });
-        }
-        Verifier::new(&world, Connectivity::General).plan(&outcome.waypoints)?;
-        Ok(Reference::timed(world, outcome.waypoints, &office.speeds))
+        };
+        let waypoints = plan.into_inner().waypoints;
+        Ok(TimedPlan::new(world, waypoints, &office.speeds)
+            .expect("a verified plan is a plan for its world"))
     }
 }
 
@@ -169,6 +143,7 @@ impl Coordinator for RrtCoordinator {
 mod tests {
     use super::*;
     use crate::office::MissionFile;
+    use camp_coord::verify::Verifier;
 
     fn office() -> Office {
         MissionFile::parse(include_str!("../../../scenarios/office.toml"))
@@ -184,12 +159,15 @@ mod tests {
         let reference = RrtCoordinator::default()
             .coordinate(&office, &waypoints)
             .expect("the office can be patrolled");
-        Verifier::new(&reference.world, Connectivity::General)
-            .plan(&reference.waypoints)
+        Verifier::new(reference.world(), Connectivity::General)
+            .plan(reference.waypoints())
             .expect("connected throughout");
         let (start, _) = reference.at(0.0);
         assert!(start.iter().all(|&s| s == 0.0));
-        assert_eq!(reference.at(reference.duration()).0, reference.world.goal());
+        assert_eq!(
+            reference.at(reference.duration()).0,
+            reference.world().goal()
+        );
         // No robot's reference outruns it.
         let steps = 2000;
         for k in 0..steps {

@@ -5,6 +5,7 @@
 use std::sync::OnceLock;
 
 use camp_coord::geometry::Point;
+use camp_coord::plan::TimedPlan;
 use camp_motion::MotionError;
 use camp_motion::hybrid::{
     self, BufferRobot, Health, Problem, Pruning, Relaxation, RelaxedDp, Rule,
@@ -17,7 +18,7 @@ use camp_radio::utility::Utility;
 use camp_motion::control::fading::{ChannelTriggered, StateTriggered, TimeTriggered};
 use camp_motion::control::{Follow, MotionController};
 
-use crate::layers::{Coordinator, LayerError, MissionPlanner, Reference};
+use crate::layers::{Coordinator, LayerError, MissionPlanner};
 use crate::office::{MissionError, Office, RadioMap};
 use crate::sim::{self, Run, Stepping};
 
@@ -158,7 +159,7 @@ pub struct Mission {
     /// The office.
     pub office: Office,
     /// The coordination layer's plan.
-    pub reference: Reference,
+    pub reference: TimedPlan,
     /// The radio map of the base-station link.
     pub map: RadioMap,
     /// How runs are stepped.
@@ -328,7 +329,7 @@ impl Mission {
     /// `value` (of a point of the plane) at the base robot averaged over the run's time,
     /// moves sampled every eighth of a wavelength ([`Run::time_average`]).
     pub fn base_average(&self, run: &Run, value: impl Fn(Point) -> f64) -> f64 {
-        let path = &self.reference.world.paths()[self.office.base_robot];
+        let path = &self.reference.world().paths()[self.office.base_robot];
         run.time_average(
             self.office.base_robot,
             |s| value(path.at(s)),
@@ -339,7 +340,7 @@ impl Mission {
     /// `value` at the base robot over each step of the run, as [`Mission::base_average`]
     /// takes it.
     pub fn base_step_means(&self, run: &Run, value: impl Fn(Point) -> f64) -> Vec<f64> {
-        let path = &self.reference.world.paths()[self.office.base_robot];
+        let path = &self.reference.world().paths()[self.office.base_robot];
         run.step_means(
             self.office.base_robot,
             |s| value(path.at(s)),
@@ -364,7 +365,7 @@ impl Mission {
     /// The mean SNR of the base link along the base robot's path, dB: where on the thesis'
     /// curves the mission sits.
     pub fn mean_snr_db(&self) -> f64 {
-        let path = &self.reference.world.paths()[self.office.base_robot];
+        let path = &self.reference.world().paths()[self.office.base_robot];
         let n = 1000;
         (0..=n)
             .map(|k| {

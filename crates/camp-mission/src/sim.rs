@@ -23,12 +23,12 @@
 
 use camp_coord::connectivity::Connectivity;
 use camp_coord::geometry::Point;
+use camp_coord::plan::TimedPlan;
 use camp_coord::verify::Verifier;
 use camp_radio::field::Field;
 
 use camp_motion::control::{Follow, MotionController, Sense};
 
-use crate::layers::Reference;
 use crate::office::{Office, RadioMap};
 use crate::robot::{Chassis, DifferentialDrive, Tracker};
 
@@ -171,7 +171,7 @@ const AT_WAYPOINT_S: f64 = 1e-9;
 
 /// What the guard knows of the team: the reference, the verifier, the speeds and the bounds.
 struct Guard<'a> {
-    reference: &'a Reference,
+    reference: &'a TimedPlan,
     verifier: Verifier<'a>,
     goal: Vec<f64>,
     nominal: &'a [f64],
@@ -185,7 +185,7 @@ impl Guard<'_> {
     /// When the step from `t` ends: after `dt`, or exactly at the next waypoint time if that
     /// comes first (or within [`AT_WAYPOINT_S`] after).
     fn step_end(&self, t: f64) -> f64 {
-        let times = &self.reference.times;
+        let times = self.reference.times();
         let end = t + self.dt;
         match times.get(times.partition_point(|&w| w <= t)) {
             Some(&next) if end >= next - AT_WAYPOINT_S => next,
@@ -276,12 +276,12 @@ impl Guard<'_> {
 /// per robot), under the connectivity guard, until every robot is at its goal.
 pub fn run(
     office: &Office,
-    reference: &Reference,
+    reference: &TimedPlan,
     controllers: &mut [Box<dyn MotionController>],
     map: &RadioMap,
     stepping: &Stepping,
 ) -> Run {
-    let world = &reference.world;
+    let world = reference.world();
     let paths = world.paths();
     let n = paths.len();
     assert_eq!(controllers.len(), n, "one motion controller per robot");
@@ -406,7 +406,7 @@ mod tests {
     use crate::office::MissionFile;
 
     /// The office patrolled with `base` as the base robot's controller, the others following.
-    fn patrol(base: Box<dyn MotionController>) -> (Office, Reference, Run) {
+    fn patrol(base: Box<dyn MotionController>) -> (Office, TimedPlan, Run) {
         let office = MissionFile::parse(include_str!("../../../scenarios/office.toml"))
             .expect("TOML")
             .office()
@@ -420,7 +420,7 @@ mod tests {
 
     /// A run of `office` along `reference`, `base` driving the base robot and the others
     /// following.
-    fn drive(office: &Office, reference: &Reference, base: Box<dyn MotionController>) -> Run {
+    fn drive(office: &Office, reference: &TimedPlan, base: Box<dyn MotionController>) -> Run {
         let mut controllers: Vec<Box<dyn MotionController>> = (0..office.speeds.len())
             .map(|_| Box::new(Follow) as _)
             .collect();
@@ -444,12 +444,16 @@ mod tests {
         }
     }
 
-    fn check(run: &Run, reference: &Reference, bound: f64, base: usize) {
+    fn check(run: &Run, reference: &TimedPlan, bound: f64, base: usize) {
         let last = run.frames.last().expect("frames");
-        assert_eq!(last.positions_m, reference.world.goal(), "the team arrives");
+        assert_eq!(
+            last.positions_m,
+            reference.world().goal(),
+            "the team arrives"
+        );
         assert_eq!(run.connected_fraction(), 1.0);
         // Every step again, independently: the straight piece between two frames.
-        let verifier = Verifier::new(&reference.world, Connectivity::General);
+        let verifier = Verifier::new(reference.world(), Connectivity::General);
         for pair in run.frames.windows(2) {
             verifier
                 .segment(&pair[0].positions_m, &pair[1].positions_m)
@@ -490,26 +494,24 @@ mod tests {
         .expect("TOML")
         .office()
         .expect("a valid mission");
-        let reference = Reference {
-            world: office.world.clone(),
-            waypoints: vec![
-                vec![0.0, 0.0],
-                vec![0.24, 0.4],
-                vec![0.24, 0.5],
-                vec![0.54, 1.0],
-                vec![2.0, 2.0],
-            ],
-            times: vec![0.0, 0.8, 1.0, 2.0, 7.0],
-        };
+        let waypoints = vec![
+            vec![0.0, 0.0],
+            vec![0.24, 0.4],
+            vec![0.24, 0.5],
+            vec![0.54, 1.0],
+            vec![2.0, 2.0],
+        ];
+        let reference = TimedPlan::new(office.world.clone(), waypoints, &office.speeds)
+            .expect("a plan for the office");
         let run = drive(&office, &reference, Box::new(Follow));
-        for w in &reference.times {
+        for w in reference.times() {
             assert!(
                 run.frames.iter().any(|f| f.time_s == *w),
                 "no step ends at {w} s"
             );
         }
         assert!(run.max_tracking_error_m.iter().all(|&e| e == 0.0));
-        assert_eq!(run.duration_s(), 7.0);
+        assert_eq!(run.duration_s(), reference.duration());
     }
 
     #[test]

@@ -47,7 +47,7 @@ fn mission(text: &str) -> Mission {
 
 /// The run's steps that break the group's connectivity, re-checked by a fresh verifier.
 fn disconnected_steps(mission: &Mission, outcome: &Outcome) -> usize {
-    let verifier = Verifier::new(&mission.reference.world, Connectivity::General);
+    let verifier = Verifier::new(mission.reference.world(), Connectivity::General);
     outcome
         .run
         .frames
@@ -66,7 +66,7 @@ fn every_controller_keeps_the_group_connected_at_every_step_and_within_its_bound
     let base = mission.office.base_robot;
     let bound = mission.office.tracking_bound_m;
     let margin = mission.office.top_speeds[base] - mission.office.speeds[base];
-    let goal = mission.reference.world.goal();
+    let goal = mission.reference.world().goal();
     for kind in BaseController::ALL {
         let outcome = mission.run(kind).expect("runs");
         assert_eq!(disconnected_steps(&mission, &outcome), 0, "{kind}");
@@ -115,7 +115,7 @@ fn in_the_office_the_tracking_bound_alone_does_not_keep_the_team_connected() {
 fn without_a_guard_every_run_still_arrives() {
     let mut mission = mission(SMALL);
     mission.stepping.guard = Guarding::Off;
-    let goal = mission.reference.world.goal();
+    let goal = mission.reference.world().goal();
     for kind in BaseController::ALL {
         let outcome = mission.run(kind).expect("runs");
         let last = outcome.run.frames.last().expect("frames");

@@ -5,14 +5,14 @@
 //! obstacles.
 
 use std::path::PathBuf;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use camp_coord::cells;
 use camp_coord::connectivity::Connectivity;
 use camp_coord::outage::{Counts, ExactDetector, OutageDetector, Reach};
-use camp_coord::rrt::{self, Budget, Status};
-use camp_coord::verify::Verifier;
+use camp_coord::planner::{self, Budget, Request, Stats, Status};
+use camp_coord::rrt;
 use camp_coord::world::World;
 use clap::{Args, Subcommand, ValueEnum};
 use rand::SeedableRng;
@@ -22,7 +22,7 @@ use serde::Serialize;
 
 use crate::coord::{
     CorridorArgs, DEFAULT_TIME_LIMIT_S, FieldArgs, MAX_TIME_LIMIT_S, RrtArgs, VariantArg,
-    corridor_error, deadline, field_error, gave_up, left, solve,
+    corridor_error, field_error, planner_error,
 };
 use crate::plot::{PALETTE, Panel, Series, Style, figure_file, histogram, loglog};
 use crate::{BadInput, check_outputs, csv_of, emit, flags, print_json, write_output};
@@ -315,23 +315,25 @@ fn trial(world: &World, rrt: &RrtArgs, mut row: Trial) -> Result<(Trial, Vec<f32
         inner: ExactDetector::new(world, rrt.notion()),
         micros: Vec::new(),
     };
-    match solve(world, rrt, &mut detector, false) {
-        Ok(outcome) => {
-            let s = outcome.stats;
-            row.solved = outcome.status == Status::Solved;
-            row.exhausted = match outcome.exhausted {
-                None => "",
-                Some(Budget::Nodes) => "nodes",
-                Some(Budget::Time) => "time",
+    let answer = planner::solve_with(world, &rrt.request(), &mut detector, |_| {})
+        .map_err(|e| planner_error(e, &"a generated scenario"))?;
+    let Stats::Rrt(s) = answer.stats else {
+        unreachable!("an RRT request has the RRT's stats")
+    };
+    (row.seconds, row.nodes, row.iterations) = (s.seconds, s.nodes, s.iterations);
+    match &answer.status {
+        Status::Solved(plan) => (row.solved, row.waypoints) = (true, plan.waypoints.len()),
+        Status::GaveUp { budget, unverified } => {
+            row.exhausted = match budget {
+                Budget::Time => "time",
+                Budget::Nodes | Budget::Cells => "nodes",
             };
-            (row.seconds, row.nodes, row.iterations) = (s.seconds, s.nodes, s.iterations);
-            row.waypoints = outcome.waypoints.len();
+            // The time ran out while verifying a plan: the trial used its whole budget.
+            if unverified.is_some() {
+                row.seconds = rrt.time_limit;
+            }
         }
-        // The time ran out while verifying a plan: not solved within the budget.
-        Err(e) if gave_up(&e).is_some() => {
-            (row.exhausted, row.seconds) = ("time", rrt.time_limit);
-        }
-        Err(e) => return Err(e),
+        Status::Infeasible(_) => unreachable!("the RRT proves nothing infeasible"),
     }
     let counts = detector.counts();
     (row.outage_queries, row.outage_links) = (counts.queries, counts.links);
@@ -654,47 +656,43 @@ fn exact(args: &ExactBenchArgs) -> Result<()> {
                 continue;
             }
             // The time limit counts the search and the check of its plan.
-            let deadline = deadline(args.time_limit);
-            let settings = cells::Settings {
-                time_limit: Some(left(deadline)),
+            let request = Request::Exact(cells::Settings {
+                time_limit: Some(Duration::from_secs_f64(args.time_limit)),
                 max_cells: None,
-            };
-            let mut out = cells::plan(&world, &settings, |_| {})?;
-            if out.status == cells::Status::Solved
-                && Verifier::new(&world, Connectivity::Local)
-                    .plan_until(&out.waypoints, Some(deadline))
-                    .context("an exact plan failed the verifier (a bug in camp)")?
-                    .is_none()
-            {
-                out.status = cells::Status::GaveUp(cells::Budget::Time);
-            }
+            });
+            let answer = planner::solve(&world, &request, |_| {})
+                .map_err(|e| planner_error(e, &format!("corridor trial {trial}")))?;
             let rrt = match args.crosscheck {
                 None => "",
                 Some(max_nodes) => {
-                    let mut detector = ExactDetector::new(&world, Connectivity::Local);
-                    let settings = rrt::Settings {
-                        variant: rrt::Variant::Bidirectional,
-                        max_nodes,
-                        seed: trial,
-                        ..rrt::Settings::default()
+                    let request = Request::Rrt {
+                        settings: rrt::Settings {
+                            variant: rrt::Variant::Bidirectional,
+                            max_nodes,
+                            seed: trial,
+                            ..rrt::Settings::default()
+                        },
+                        connectivity: Connectivity::Local,
                     };
-                    let o = rrt::plan(&mut detector, &world.goal(), &settings, |_| {});
-                    if o.status == Status::Solved {
-                        "solved"
-                    } else {
-                        "gave_up"
+                    let crosscheck = planner::solve(&world, &request, |_| {})
+                        .map_err(|e| planner_error(e, &format!("corridor trial {trial}")))?;
+                    match crosscheck.status {
+                        Status::Solved(_) => "solved",
+                        _ => "gave_up",
                     }
                 }
             };
-            let s = out.stats;
+            let Stats::Exact(s) = answer.stats else {
+                unreachable!("an exact request has the exact planner's stats")
+            };
             rows.push(ExactTrial {
                 paths,
                 obstacles,
                 trial,
-                status: match out.status {
-                    cells::Status::Solved => "solved",
-                    cells::Status::Infeasible => "infeasible",
-                    cells::Status::GaveUp(_) => "gave_up",
+                status: match answer.status {
+                    Status::Solved(_) => "solved",
+                    Status::Infeasible(_) => "infeasible",
+                    Status::GaveUp { .. } => "gave_up",
                 },
                 seconds: s.seconds,
                 cells_explored: s.cells_explored,

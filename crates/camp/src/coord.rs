@@ -2,15 +2,15 @@
 //! given paths connected by line of sight (thesis chapter 6).
 
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use anyhow::Result;
 use camp_coord::cells;
 use camp_coord::connectivity::{Connectivity, MAX_ROBOTS};
 use camp_coord::geometry::MAX_COORDINATE;
-use camp_coord::outage::{ExactDetector, OutageDetector};
-use camp_coord::plan::{Method, Plan, PlanStats, PlanStatus, state_at, timed};
-use camp_coord::rrt::{self, Outcome, Settings, Status, Variant};
+use camp_coord::plan::{Method, Plan, PlanStatus, TimedPlan};
+use camp_coord::planner::{self, Answer, Progress, Request, Stats, Status};
+use camp_coord::rrt::{Settings, Variant};
 use camp_coord::scenario::{
     CorridorError, Corridors, Field, FieldError, Format, MAX_DENSITY, MAX_TRIANGLES, MIN_LENGTH,
     MIN_SIZE, MIN_SPACING, OutOfRange, Scenario,
@@ -184,16 +184,6 @@ pub const MAX_TIME_LIMIT_S: f64 = 1e6;
 /// The `--time-limit` unless given, s: a search that would run for hours ends with exit 4.
 pub const DEFAULT_TIME_LIMIT_S: f64 = 300.0;
 
-/// The moment a `--time-limit` of `seconds` from now runs out.
-pub fn deadline(seconds: f64) -> Instant {
-    Instant::now() + Duration::from_secs_f64(seconds)
-}
-
-/// What is left of the time until `deadline`.
-pub fn left(deadline: Instant) -> Duration {
-    deadline.saturating_duration_since(Instant::now())
-}
-
 impl RrtArgs {
     /// The connectivity notion (general unless asked).
     pub fn notion(&self) -> Connectivity {
@@ -201,12 +191,12 @@ impl RrtArgs {
             .map_or(Connectivity::General, Connectivity::from)
     }
 
-    /// The search settings, with the time left until `deadline`.
-    pub fn settings(&self, deadline: Instant) -> Settings {
+    /// The search settings.
+    pub fn settings(&self) -> Settings {
         Settings {
             variant: self.variant.into(),
             max_nodes: self.max_nodes,
-            time_limit: Some(left(deadline)),
+            time_limit: Some(Duration::from_secs_f64(self.time_limit)),
             seed: self.seed,
             shortcut: self.shortcut
                 || (!self.no_shortcut && self.variant == VariantArg::Bidirectional),
@@ -215,6 +205,14 @@ impl RrtArgs {
                 VariantArg::Bidirectional => Settings::default().partial,
             }),
             ..Settings::default()
+        }
+    }
+
+    /// The RRT with these settings, as the library's planner takes it.
+    pub fn request(&self) -> Request {
+        Request::Rrt {
+            settings: self.settings(),
+            connectivity: self.notion(),
         }
     }
 }
@@ -263,83 +261,44 @@ pub struct PlanArgs {
     pub no_timing: bool,
 }
 
-/// Runs the RRT on `world`, with a progress bar if `progress`, and checks any plan it returns
-/// with the independent verifier within the same time limit (a failure there is a bug, not bad
-/// input; running out of time there gives up).
-pub fn solve(
-    world: &World,
-    args: &RrtArgs,
-    detector: &mut impl OutageDetector,
-    progress: bool,
-) -> Result<Outcome> {
-    let deadline = deadline(args.time_limit);
-    let settings = args.settings(deadline);
-    let notion = args.notion();
-    let verifier = checked_ends(world, notion)?;
-    let template = "{bar:30} {pos}/{len} nodes, {msg} [{elapsed}]";
-    let bar = if progress {
-        crate::progress::bar(Some(settings.max_nodes as u64), template)
-    } else {
-        indicatif::ProgressBar::hidden()
+/// Plans as `request` asks (the library plans, then verifies), with a progress bar.
+fn solve(world: &World, request: &Request, scenario: &Path) -> Result<Answer> {
+    let bar = match request {
+        Request::Rrt { settings, .. } => crate::progress::bar(
+            Some(settings.max_nodes as u64),
+            "{bar:30} {pos}/{len} nodes, {msg} [{elapsed}]",
+        ),
+        Request::Exact(_) => crate::progress::bar(None, "{spinner} {msg} [{elapsed}]"),
     };
-    let outcome = rrt::plan(detector, &world.goal(), &settings, |p| {
-        bar.set_position(p.nodes as u64);
-        bar.set_message(format!("{} samples", p.iterations));
+    let answer = planner::solve(world, request, |p| match p {
+        Progress::Rrt(p) => {
+            bar.set_position(p.nodes as u64);
+            bar.set_message(format!("{} samples", p.iterations));
+        }
+        Progress::Exact(p) => {
+            bar.set_message(format!(
+                "{} cells explored, {} found, {} adjacency tests",
+                p.cells_explored, p.cells_found, p.adjacency_tests
+            ));
+            bar.tick();
+        }
     });
     bar.finish_and_clear();
-    if outcome.status == Status::Solved {
-        verified(&verifier, &outcome.waypoints, deadline, "the RRT")?;
-    }
-    Ok(outcome)
+    answer.map_err(|e| planner_error(e, &scenario.display()))
 }
 
-/// Checks a planner's plan with the independent verifier before `deadline`: a failure is a bug
-/// in camp (exit 1), the deadline passing is a budget run out (exit 4).
-fn verified(
-    verifier: &Verifier,
-    waypoints: &[Vec<f64>],
-    deadline: Instant,
-    planner: &str,
-) -> Result<()> {
-    match verifier.plan_until(waypoints, Some(deadline)) {
-        Ok(Some(_)) => Ok(()),
-        Ok(None) => Err(Unsolved::GaveUp(format!(
-            "gave up: the time limit ran out while verifying {planner}'s plan of {} waypoints \
-             (the limit counts planning and verifying; raise --time-limit)",
-            waypoints.len()
+/// A planner's complaint for the user, about the scenario `source` names: a start or goal
+/// that breaks the connectivity asked for, or a world the exact method cannot take, is bad
+/// input (exit 2); a plan failing the verifier, or the solver failing, is a bug (exit 1).
+pub fn planner_error(error: planner::Error, source: &dyn std::fmt::Display) -> anyhow::Error {
+    match error {
+        planner::Error::End { .. } => BadInput(format!("{source}: {error}")).into(),
+        planner::Error::Exact(cells::Error::NotRestricted(e)) => BadInput(format!(
+            "{source}: not an instance of the exact method's problem: {e}"
         ))
-        .into()),
-        Err(e) => Err(anyhow::Error::from(e).context(format!(
-            "{planner}'s plan failed the independent verification (a bug in camp)"
-        ))),
+        .into(),
+        e => e.into(),
     }
-}
-
-/// The message of `error` if it is a budget that ran out.
-pub fn gave_up(error: &anyhow::Error) -> Option<String> {
-    match error.downcast_ref::<Unsolved>() {
-        Some(Unsolved::GaveUp(message)) => Some(message.clone()),
-        _ => None,
-    }
-}
-
-/// The verifier of `notion`, once the start and goal configurations pass it.
-fn checked_ends(world: &World, notion: Connectivity) -> Result<Verifier<'_>> {
-    let verifier = Verifier::new(world, notion);
-    for (which, x) in [
-        ("start", vec![0.0; world.paths().len()]),
-        ("goal", world.goal()),
-    ] {
-        if !verifier.free(&x) {
-            let how = if notion == Connectivity::Local {
-                "locally connected (Definition 6.4.1)"
-            } else {
-                "connected"
-            };
-            return Err(BadInput(format!("the {which} configuration is not {how}")).into());
-        }
-    }
-    Ok(verifier)
 }
 
 /// `camp plan`.
@@ -356,17 +315,21 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
     check_outputs(&[("the scenario", &args.scenario)], &outputs)?;
     let world = load_scenario(&args.scenario)?;
     let cspace = check_figures(&world, args)?;
-    let (mut plan, verdict) = match args.method {
-        MethodArg::Rrt => {
-            if args.explain.is_some() || args.max_cells.is_some() {
-                return Err(
-                    BadInput("--explain and --max-cells belong to --method exact".into()).into(),
-                );
-            }
-            plan_rrt(&world, &args.rrt)?
-        }
-        MethodArg::Exact => plan_exact(&world, args)?,
-    };
+    let request = args.request()?;
+    let answer = solve(&world, &request, &args.scenario)?;
+    if let (Some(path), Some(explanation)) = (&args.explain, answer.explanation()) {
+        let dot = matches!(
+            path.extension().and_then(|e| e.to_str()),
+            Some("dot" | "gv")
+        );
+        let text = if dot {
+            explanation.dot()
+        } else {
+            serde_json::to_string_pretty(&explanation)? + "\n"
+        };
+        write_output(Some(path), text.as_bytes())?;
+    }
+    let mut plan = answer.plan();
     if args.no_timing {
         plan.stats.seconds = None;
     }
@@ -381,7 +344,7 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
     if plan.status == PlanStatus::Solved {
         draw_plan(&world, &plan, args, cspace)?;
     }
-    match verdict {
+    match summary(&answer) {
         Ok(summary) if json_out => {
             eprint!("{summary}");
             Ok(())
@@ -492,8 +455,9 @@ pub fn looks(world: &World, x: &[f64]) -> Vec<([usize; 2], Look)> {
 /// `count` evenly spaced instants of a plan timed at 1 m/s (the middle one alone for 1).
 fn timed_snapshots(world: &World, waypoints: &[Vec<f64>], count: usize) -> Vec<Snapshot> {
     let speeds = vec![1.0; world.paths().len()];
-    let (times, waypoint_times) = camp_coord::movie::frames(world, waypoints, &speeds);
-    let end = times.last().copied().unwrap_or(0.0);
+    let plan = TimedPlan::new(world.clone(), waypoints.to_vec(), &speeds)
+        .expect("a solved plan is a plan for its world");
+    let end = plan.duration();
     (0..count)
         .map(|k| {
             let t = if count == 1 {
@@ -501,7 +465,7 @@ fn timed_snapshots(world: &World, waypoints: &[Vec<f64>], count: usize) -> Vec<S
             } else {
                 end * k as f64 / (count - 1) as f64
             };
-            let x = state_at(waypoints, &waypoint_times, t).0;
+            let x = plan.at(t).0;
             Snapshot {
                 caption: format!("t = {t:.1} s"),
                 robots: world.positions(&x),
@@ -549,162 +513,57 @@ fn switch_snapshots(world: &World, plan: &Plan) -> Vec<Snapshot> {
     shots
 }
 
-/// A plan, and either the summary to print or why there is no plan.
-type Answer = (Plan, std::result::Result<String, Unsolved>);
-
-/// The answer when the time ran out while verifying `method`'s plan: gave up, no waypoints.
-fn unverified(method: Method, seconds: f64, message: String) -> Answer {
-    let plan = Plan {
-        status: PlanStatus::GaveUp,
-        method,
-        waypoints: Vec::new(),
-        stats: PlanStats {
-            seconds: Some(seconds),
-            ..PlanStats::default()
-        },
-        switches: Vec::new(),
-        reason: None,
-    };
-    (plan, Err(Unsolved::GaveUp(message)))
+impl PlanArgs {
+    /// The planner and its budgets, checked against the flags given.
+    fn request(&self) -> Result<Request> {
+        let time_limit = Some(Duration::from_secs_f64(self.rrt.time_limit));
+        match self.method {
+            MethodArg::Rrt if self.explain.is_some() || self.max_cells.is_some() => {
+                Err(BadInput("--explain and --max-cells belong to --method exact".into()).into())
+            }
+            MethodArg::Rrt => Ok(self.rrt.request()),
+            MethodArg::Exact if self.rrt.connectivity == Some(ConnectivityArg::General) => {
+                Err(BadInput(
+                    "the exact method plans under local connectivity (Definition 6.4.1); drop \
+                     --connectivity general or use --method rrt"
+                        .into(),
+                )
+                .into())
+            }
+            MethodArg::Exact => Ok(Request::Exact(cells::Settings {
+                time_limit,
+                max_cells: self.max_cells,
+            })),
+        }
+    }
 }
 
-fn plan_rrt(world: &World, args: &RrtArgs) -> Result<Answer> {
-    let mut detector = ExactDetector::new(world, args.notion());
-    let outcome = match solve(world, args, &mut detector, true) {
-        Ok(outcome) => outcome,
-        Err(e) => {
-            return match gave_up(&e) {
-                Some(message) => Ok(unverified(Method::Rrt, args.time_limit, message)),
-                None => Err(e),
-            };
-        }
-    };
-    let s = &outcome.stats;
-    let plan = Plan {
-        status: match outcome.status {
-            Status::Solved => PlanStatus::Solved,
-            Status::GaveUp => PlanStatus::GaveUp,
-        },
-        method: Method::Rrt,
-        waypoints: outcome.waypoints.clone(),
-        stats: PlanStats {
-            seconds: Some(s.seconds),
-            nodes: Some(s.nodes),
-            iterations: Some(s.iterations),
-            outage_queries: Some(s.outage_queries),
-            outage_links: Some(s.outage_links),
-            tree_waypoints: Some(s.tree_waypoints),
-            ..PlanStats::default()
-        },
-        switches: Vec::new(),
-        reason: None,
-    };
-    let verdict = match outcome.status {
-        Status::Solved => Ok(format!(
-            "solved in {:.3} s: {} nodes, {} samples, {} outage queries; {} waypoints \
-             (verified)\n",
-            s.seconds,
-            s.nodes,
-            s.iterations,
-            s.outage_queries,
+/// What the search did, in words.
+fn searched(stats: &Stats) -> String {
+    match stats {
+        Stats::Rrt(s) => format!(
+            "{} nodes, {} samples, {} outage queries",
+            s.nodes, s.iterations, s.outage_queries
+        ),
+        Stats::Exact(s) => format!(
+            "{} cells explored ({} n-cells in the graph), {} adjacency tests",
+            s.cells_explored, s.nearest_cells, s.adjacency_tests
+        ),
+    }
+}
+
+/// The summary `camp plan` prints of a plan, or why there is none.
+fn summary(answer: &Answer) -> std::result::Result<String, Unsolved> {
+    let (stats, searched) = (&answer.stats, searched(&answer.stats));
+    let seconds = stats.seconds();
+    match (&answer.status, stats) {
+        (Status::Solved(plan), Stats::Rrt(_)) => Ok(format!(
+            "solved in {seconds:.3} s: {searched}; {} waypoints (verified)\n",
             plan.waypoints.len()
         )),
-        Status::GaveUp => Err(Unsolved::GaveUp(format!(
-            "gave up after {} nodes and {:.1} s ({} budget) without reaching the goal; the RRT \
-             cannot tell a hard problem from an unsolvable one (for parallel paths, try \
-             --method exact)",
-            s.nodes,
-            s.seconds,
-            match outcome.exhausted {
-                Some(rrt::Budget::Time) => "time",
-                _ => "node",
-            }
-        ))),
-    };
-    Ok((plan, verdict))
-}
-
-fn plan_exact(world: &World, args: &PlanArgs) -> Result<Answer> {
-    if args.rrt.connectivity == Some(ConnectivityArg::General) {
-        return Err(BadInput(
-            "the exact method plans under local connectivity (Definition 6.4.1); drop \
-             --connectivity general or use --method rrt"
-                .into(),
-        )
-        .into());
-    }
-    let deadline = deadline(args.rrt.time_limit);
-    let verifier = checked_ends(world, Connectivity::Local)?;
-    let settings = cells::Settings {
-        time_limit: Some(left(deadline)),
-        max_cells: args.max_cells,
-    };
-    let bar = crate::progress::bar(None, "{spinner} {msg} [{elapsed}]");
-    let outcome = cells::plan(world, &settings, |p| {
-        bar.set_message(format!(
-            "{} cells explored, {} found, {} adjacency tests",
-            p.cells_explored, p.cells_found, p.adjacency_tests
-        ));
-        bar.tick();
-    })
-    .map_err(|e| match e {
-        cells::Error::NotRestricted(e) => anyhow::Error::from(BadInput(format!(
-            "{}: not an instance of the exact method's problem: {e}",
-            args.scenario.display()
-        ))),
-        e => anyhow::Error::from(e),
-    })?;
-    bar.finish_and_clear();
-    if outcome.status == cells::Status::Solved
-        && let Err(e) = verified(&verifier, &outcome.waypoints, deadline, "the exact planner")
-    {
-        return match gave_up(&e) {
-            Some(message) => Ok(unverified(Method::Exact, args.rrt.time_limit, message)),
-            None => Err(e),
-        };
-    }
-    if let Some(path) = &args.explain {
-        let explanation = cells::Explanation::of(&outcome);
-        let dot = matches!(
-            path.extension().and_then(|e| e.to_str()),
-            Some("dot" | "gv")
-        );
-        let text = if dot {
-            explanation.dot()
-        } else {
-            serde_json::to_string_pretty(&explanation)? + "\n"
-        };
-        write_output(Some(path), text.as_bytes())?;
-    }
-    let s = outcome.stats;
-    let plan = Plan {
-        status: match outcome.status {
-            cells::Status::Solved => PlanStatus::Solved,
-            cells::Status::Infeasible => PlanStatus::Infeasible,
-            cells::Status::GaveUp(_) => PlanStatus::GaveUp,
-        },
-        method: Method::Exact,
-        waypoints: outcome.waypoints.clone(),
-        stats: PlanStats {
-            seconds: Some(s.seconds),
-            cells_explored: Some(s.cells_explored),
-            cells_on_path: Some(s.cells_on_path),
-            nearest_cells: Some(s.nearest_cells),
-            adjacency_tests: Some(s.adjacency_tests),
-            ..PlanStats::default()
-        },
-        switches: outcome.switches.clone(),
-        reason: outcome.reason.clone(),
-    };
-    let searched = format!(
-        "{} cells explored ({} n-cells in the graph), {} adjacency tests",
-        s.cells_explored, s.nearest_cells, s.adjacency_tests
-    );
-    let verdict = match outcome.status {
-        cells::Status::Solved => {
+        (Status::Solved(plan), Stats::Exact(s)) => {
             let mut text = format!(
-                "solved in {:.3} s: {searched}; {} cells, {} waypoints (verified)\n",
-                s.seconds,
+                "solved in {seconds:.3} s: {searched}; {} cells, {} waypoints (verified)\n",
                 s.cells_on_path,
                 plan.waypoints.len()
             );
@@ -733,24 +592,35 @@ fn plan_exact(world: &World, args: &PlanArgs) -> Result<Answer> {
             }
             Ok(text)
         }
-        cells::Status::Infeasible => Err(Unsolved::Infeasible(format!(
-            "infeasible, proved in {:.3} s ({searched}): {}",
-            s.seconds,
-            outcome
-                .reason
-                .as_deref()
-                .unwrap_or("no cell reachable from the start holds the goal")
+        (Status::Infeasible(proof), _) => Err(Unsolved::Infeasible(format!(
+            "infeasible, proved in {seconds:.3} s ({searched}): {proof}"
         ))),
-        cells::Status::GaveUp(budget) => Err(Unsolved::GaveUp(format!(
-            "gave up after {:.1} s ({} budget): {searched}, no answer yet",
-            s.seconds,
-            match budget {
-                cells::Budget::Time => "time",
-                cells::Budget::Cells => "cell",
+        (
+            Status::GaveUp {
+                unverified: Some(waypoints),
+                ..
+            },
+            _,
+        ) => Err(Unsolved::GaveUp(format!(
+            "gave up: the time limit ran out while verifying {}'s plan of {waypoints} waypoints \
+             (the limit counts planning and verifying; raise --time-limit)",
+            match stats {
+                Stats::Rrt(_) => "the RRT",
+                Stats::Exact(_) => "the exact planner",
             }
         ))),
-    };
-    Ok((plan, verdict))
+        (Status::GaveUp { budget, .. }, Stats::Rrt(s)) => Err(Unsolved::GaveUp(format!(
+            "gave up after {} nodes and {seconds:.1} s ({} budget) without reaching the goal; \
+             the RRT cannot tell a hard problem from an unsolvable one (for parallel paths, try \
+             --method exact)",
+            s.nodes,
+            budget.name()
+        ))),
+        (Status::GaveUp { budget, .. }, Stats::Exact(_)) => Err(Unsolved::GaveUp(format!(
+            "gave up after {seconds:.1} s ({} budget): {searched}, no answer yet",
+            budget.name()
+        ))),
+    }
 }
 
 /// Check, independently of the planner, that every point of a plan is connected.
@@ -866,8 +736,9 @@ pub fn trajectory(args: &TrajectoryArgs) -> Result<()> {
     {
         return Err(BadInput(format!("{}: {e}", args.plan.display())).into());
     }
-    // The plan has the world's shape: it can be timed.
-    let (times, robots) = timed(&world, &plan.waypoints, &speeds);
+    let timed = TimedPlan::new(world, plan.waypoints, &speeds)
+        .expect("the verifier checked the plan's shape");
+    let times = timed.times();
     if let Err(
         e @ PlanError::Outage {
             segment, fraction, ..
@@ -886,20 +757,20 @@ pub fn trajectory(args: &TrajectoryArgs) -> Result<()> {
     if let Some(dir) = &args.output {
         std::fs::create_dir_all(dir)
             .map_err(|e| BadInput(format!("{}: cannot create: {e}", dir.display())))?;
-        for (file, t) in files.iter().zip(&robots) {
+        for (file, t) in files.iter().zip(&timed.trajectories()) {
             write_output(Some(file), &csv_of(&t.samples)?)?;
         }
     }
-    let duration_s = times.last().copied().unwrap_or(0.0);
+    let duration_s = timed.duration();
     if args.json {
         print_json(&Timing {
             duration_s,
-            waypoint_times_s: times,
+            waypoint_times_s: times.to_vec(),
         })
     } else {
         emit(&format!(
             "{} waypoints in {duration_s:.2} s{}\n",
-            plan.waypoints.len(),
+            timed.waypoints().len(),
             args.output
                 .as_ref()
                 .map(|d| format!("; trajectories in {}", d.display()))

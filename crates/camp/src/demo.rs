@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use anyhow::Result;
+use camp_coord::planner;
 use camp_coord::rrt::Settings;
 use camp_mission::layers::LayerError;
 use camp_mission::layers::{FileRoutes, RrtCoordinator};
@@ -24,7 +25,6 @@ use crate::plot::scene::{self, Snapshot};
 use crate::plot::{PALETTE, Panel, Series, Style, stacked};
 use camp_coord::movie::{Movie, Readout, Station};
 
-use crate::view::page;
 use crate::{BadInput, Unsolved, check_outputs, csv_of, emit, print_json, write_output};
 
 /// The office of Fig 1.5, built into the binary so that `camp demo` runs anywhere.
@@ -191,7 +191,9 @@ fn mission_error(name: &str, error: MissionRunError) -> anyhow::Error {
         MissionRunError::Layer(LayerError::Unsolved { .. }) => {
             Unsolved::GaveUp(format!("{name}: {error}")).into()
         }
-        MissionRunError::Layer(LayerError::Unverified(_)) => error.into(),
+        MissionRunError::Layer(LayerError::Planner(
+            planner::Error::Unverified { .. } | planner::Error::Exact(_),
+        )) => error.into(),
         _ => BadInput(format!("{name}: {error}")).into(),
     }
 }
@@ -500,7 +502,7 @@ fn write_outputs(files: &Files, mission: &Mission, outcomes: &[&Outcome]) -> Res
             &panels,
         )?;
     }
-    let world = &mission.reference.world;
+    let world = mission.reference.world();
     let last = outcomes.last().expect("the nominal at least");
     let frames = &last.run.frames;
     let shots: Vec<Snapshot> = (0..6)
@@ -562,7 +564,7 @@ fn write_outputs(files: &Files, mission: &Mission, outcomes: &[&Outcome]) -> Res
                 values: o.run.frames.iter().map(|f| utility.value(f.snr)).collect(),
             },
         ];
-        write_output(Some(page_file), page(&movie)?.as_bytes())?;
+        write_output(Some(page_file), movie.page().as_bytes())?;
     }
     Ok(())
 }

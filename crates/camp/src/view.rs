@@ -12,16 +12,11 @@ use std::path::PathBuf;
 use anyhow::Result;
 use camp_coord::connectivity::Connectivity;
 use camp_coord::movie::{Movie, plan_movie};
-use camp_coord::plan::Method;
-use camp_coord::verify::check_shape;
+use camp_coord::plan::{Method, TimedPlan};
 use clap::Args;
 
 use crate::coord::{ConnectivityArg, SpeedArgs, load_plan, read_scenario};
 use crate::{BadInput, check_outputs, emit, write_output};
-
-/// The page, with `__CAMP_MOVIE__` where the data goes.
-const TEMPLATE: &str = include_str!("../assets/view.html");
-const SLOT: &str = "__CAMP_MOVIE__";
 
 /// Write an animated viewer of a scenario and a plan: one HTML file, no network needed.
 #[derive(Debug, Args)]
@@ -46,17 +41,6 @@ pub struct ViewArgs {
     pub grid: Option<usize>,
 }
 
-/// The page: the template with `movie` inlined as JSON.
-pub fn page(movie: &Movie) -> Result<String> {
-    // No `<` may reach the script element (`</script>`, `<!--` change how it parses):
-    // JSON strings may spell it, and `>` and `&`, as \u escapes.
-    let json = serde_json::to_string(movie)?
-        .replace('<', "\\u003c")
-        .replace('>', "\\u003e")
-        .replace('&', "\\u0026");
-    Ok(TEMPLATE.replacen(SLOT, &json, 1))
-}
-
 /// `camp view`.
 pub fn run(args: &ViewArgs) -> Result<()> {
     let mut inputs = vec![("the scenario", args.scenario.as_path())];
@@ -66,24 +50,22 @@ pub fn run(args: &ViewArgs) -> Result<()> {
     let world = crate::coord::world_of(&scenario, &args.scenario)?;
     let n = world.paths().len();
     let speeds = args.speeds.resolve(n)?;
-    let (waypoints, what, notion) = match args.plan.as_deref() {
+    let (timed, what, notion) = match args.plan.as_deref() {
         Some(file) => {
             let plan = load_plan(file)?;
-            check_shape(&world, &plan.waypoints)
-                .map_err(|e| BadInput(format!("{}: {e}", file.display())))?;
             let (method, notion) = match &plan.method {
                 Method::Exact => ("the exact planner".to_string(), Connectivity::Local),
                 Method::Rrt => ("the RRT".to_string(), Connectivity::General),
                 Method::Other(name) => (name.clone(), Connectivity::General),
             };
-            (
-                plan.waypoints.clone(),
-                format!("{method}'s plan, {} waypoints", plan.waypoints.len()),
-                notion,
-            )
+            let what = format!("{method}'s plan, {} waypoints", plan.waypoints.len());
+            let timed = TimedPlan::new(world.clone(), plan.waypoints, &speeds)
+                .map_err(|e| BadInput(format!("{}: {e}", file.display())))?;
+            (timed, what, notion)
         }
         None => (
-            vec![vec![0.0; n], world.goal()],
+            TimedPlan::new(world.clone(), vec![vec![0.0; n], world.goal()], &speeds)
+                .expect("start to goal is a plan"),
             "no plan: every robot at constant speed, all arriving together".to_string(),
             Connectivity::General,
         ),
@@ -107,7 +89,7 @@ pub fn run(args: &ViewArgs) -> Result<()> {
         (g, 3) => Some(g.unwrap_or(40)),
         _ => None,
     };
-    let (frames, cspace) = plan_movie(&world, &waypoints, &speeds, grid.map(|g| (notion, g)));
+    let (frames, cspace) = plan_movie(&timed, grid.map(|g| (notion, g)));
     let duration = frames.0.last().copied().unwrap_or(0.0);
     let name = if scenario.name.is_empty() {
         args.scenario.display().to_string()
@@ -116,53 +98,9 @@ pub fn run(args: &ViewArgs) -> Result<()> {
     };
     let subtitle = format!("{what}; {duration:.1} s at the robots' top speeds");
     let movie = Movie::of(&world, name, subtitle, frames, cspace);
-    write_output(Some(&args.output), page(&movie)?.as_bytes())?;
+    write_output(Some(&args.output), movie.page().as_bytes())?;
     emit(&format!(
         "wrote {} ({n} robots, {duration:.1} s)\n",
         args.output.display()
     ))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use camp_coord::geometry::{Polygon, Polyline};
-    use camp_coord::world::World;
-
-    fn world() -> World {
-        let low = Polyline::new(vec![[0.0, 0.0], [4.0, 0.0]]).expect("two distinct vertices");
-        let high = Polyline::new(vec![[0.0, 2.0], [4.0, 2.0]]).expect("two distinct vertices");
-        let block =
-            Polygon::new(vec![[1.5, 0.5], [2.5, 0.5], [2.5, 1.5], [1.5, 1.5]]).expect("a square");
-        World::new(vec![low, high], vec![block]).expect("paths clear of the block")
-    }
-
-    #[test]
-    fn the_page_holds_the_movie_once_and_no_closing_script_tag_from_data() {
-        let w = world();
-        let (frames, cspace) = plan_movie(
-            &w,
-            &[vec![0.0, 0.0], w.goal()],
-            &[1.0, 1.0],
-            Some((Connectivity::General, 4)),
-        );
-        let title = "<!--<script></script><b>&amp;".to_string();
-        let movie = Movie::of(&w, title, String::new(), frames, cspace);
-        let html = page(&movie).expect("serialisable");
-        assert!(!html.contains(SLOT));
-        assert_eq!(TEMPLATE.matches(SLOT).count(), 1);
-        for tag in ["</script>", "<script", "<!--", "<b>"] {
-            assert_eq!(
-                html.matches(tag).count(),
-                TEMPLATE.matches(tag).count(),
-                "{tag}"
-            );
-        }
-        // The data still reads back as the movie's JSON.
-        let open = "type=\"application/json\">";
-        let start = html.find(open).expect("the data element") + open.len();
-        let end = start + html[start..].find("</script>").expect("its end");
-        let back: serde_json::Value = serde_json::from_str(&html[start..end]).expect("JSON");
-        assert_eq!(back["title"], "<!--<script></script><b>&amp;");
-    }
 }

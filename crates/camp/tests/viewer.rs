@@ -8,7 +8,7 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use browser::Browser;
-use camp_coord::plan::{Plan, timed};
+use camp_coord::plan::{Plan, TimedPlan};
 use camp_coord::scenario::{Format, Scenario};
 use camp_coord::world::World;
 use common::camp;
@@ -128,18 +128,19 @@ struct Seen {
 /// against the library.
 fn check_page(browser: &mut Browser, world: &World, waypoints: Vec<Vec<f64>>, page: &Path) -> Seen {
     let n = world.paths().len();
-    let (times, _) = timed(world, &waypoints, &vec![1.0; n]);
+    let timed = TimedPlan::new(world.clone(), waypoints.clone(), &vec![1.0; n]).expect("a plan");
+    let times = timed.times();
     browser.events.clear();
     browser.open(&format!("file://{}", page.display()));
     let max = browser.eval("Number(document.getElementById('time').max)");
-    let end = *times.last().expect("a duration");
+    let end = timed.duration();
     assert!(
         (max.as_f64().expect("a number") - end).abs() < 1e-9,
         "{max} vs {end}"
     );
 
     let expect = |shown: &Shown, t: f64| {
-        let x = configuration(&waypoints, &times, t);
+        let x = configuration(&waypoints, times, t);
         let positions = world.positions(&x);
         assert_eq!(shown.robots.len(), n);
         for (r, (p, q)) in shown.robots.iter().zip(&positions).enumerate() {
@@ -157,7 +158,7 @@ fn check_page(browser: &mut Browser, world: &World, waypoints: Vec<Vec<f64>>, pa
             "connectivity at t = {t}"
         );
     };
-    let (even, changes) = probes(world, &waypoints, &times);
+    let (even, changes) = probes(world, &waypoints, times);
     let shown: Vec<Shown> = even.iter().map(|&t| show(browser, t)).collect();
     for (s, &t) in shown.iter().zip(&even) {
         expect(s, t);
@@ -193,7 +194,7 @@ fn check_page(browser: &mut Browser, world: &World, waypoints: Vec<Vec<f64>>, pa
         );
         let t = change[2].as_f64().expect("a time");
         let (a, b) = ((t - 1e-6).max(0.0), (t + 1e-6).min(end));
-        let at = |t: f64| world.links(&configuration(&waypoints, &times, t)).has(i, j);
+        let at = |t: f64| world.links(&configuration(&waypoints, times, t)).has(i, j);
         assert_ne!(at(a), at(b), "link {i}-{j} does not change at {t}");
         let (before, after) = (show(browser, a), show(browser, b));
         expect(&before, a);

@@ -1,5 +1,5 @@
 //! What the exact planner found, for people: the explored cell graph as JSON or Graphviz DOT,
-//! and for an infeasible instance the reason in words.
+//! with the reason in words for an infeasible instance.
 
 use std::fmt::Write;
 
@@ -7,7 +7,6 @@ use serde::Serialize;
 
 use super::cell::Cell;
 use super::restricted::Restricted;
-use super::search::Graph;
 use super::{Outcome, Status};
 
 /// The explored cell adjacency graph, robots and obstacles numbered as in the world.
@@ -137,7 +136,7 @@ impl Explanation {
                 Status::Infeasible => "infeasible",
                 Status::GaveUp(_) => "gave_up",
             },
-            reason: outcome.reason.clone(),
+            reason: outcome.proof.as_ref().map(ToString::to_string),
             robots_from_below: r.order.clone(),
             cells,
             meetings,
@@ -195,76 +194,4 @@ impl Explanation {
         }
         out + "}\n"
     }
-}
-
-/// Why no cell reachable from the start holds the goal. A corridor's neighbour link changes
-/// sides of an obstacle only by being cut while it passes, so an obstacle whose goal side no
-/// reachable cell reaches is the one no topology can pass.
-pub fn reason(r: &Restricted, graph: &Graph, starts: &[Cell], goals: &[Cell]) -> String {
-    if starts.is_empty() {
-        return "the start configuration is not locally connected".into();
-    }
-    if goals.is_empty() {
-        return "the goal configuration is not locally connected".into();
-    }
-    if !graph.nodes.iter().any(|n| n.start) {
-        return "the start is locally connected only where a line of sight grazes an obstacle, \
-                and every move from it loses the connection"
-            .into();
-    }
-    let corridors = r.corridors();
-    let mut stuck = Vec::new();
-    for k in 0..corridors {
-        let Some(goal) = goals
-            .iter()
-            .find(|g| g.topology.dropped() != Some(k))
-            .map(|g| g.near[k])
-        else {
-            continue;
-        };
-        let link = r.near(k);
-        for (slot, &o) in link.obstacles.iter().enumerate() {
-            let want = goal >> slot & 1;
-            let reached = graph
-                .nodes
-                .iter()
-                .filter(|n| n.cell.topology.dropped() != Some(k))
-                .any(|n| n.cell.near[k] >> slot & 1 == want);
-            if !reached {
-                stuck.push((k, r.obstacles[o].index));
-            }
-        }
-    }
-    let explored = graph.nodes.len();
-    if stuck.is_empty() {
-        return format!(
-            "every obstacle can be passed on its own, but not all of them in any order: none of \
-             the {explored} cells reachable from the start holds the goal"
-        );
-    }
-    let n = r.robots();
-    let clauses: Vec<String> = stuck
-        .iter()
-        .map(|&(k, obstacle)| {
-            let (a, b) = (r.order[k], r.order[k + 1]);
-            let relays: Vec<String> = [k.checked_sub(1), (k + 2 < n).then_some(k + 2)]
-                .into_iter()
-                .flatten()
-                .map(|j| format!("robot {}", r.order[j]))
-                .collect();
-            let relay = if relays.is_empty() {
-                "there is no third robot to relay for them".to_string()
-            } else {
-                format!(
-                    "no reachable configuration lets {} relay for them meanwhile",
-                    relays.join(" or ")
-                )
-            };
-            format!(
-                "robots {a} and {b} can never get past obstacle {obstacle}: their line of sight \
-                 is cut while they pass it, and {relay}"
-            )
-        })
-        .collect();
-    clauses.join("; ")
 }

@@ -10,6 +10,7 @@
 
 mod cell;
 mod explain;
+mod proof;
 mod restricted;
 mod search;
 mod slack;
@@ -18,6 +19,7 @@ use std::time::{Duration, Instant};
 
 pub use cell::{Cell, Topology};
 pub use explain::Explanation;
+pub use proof::{Block, Infeasibility};
 pub use restricted::{MAX_PER_LINK, NotRestricted, Restricted, STRAIGHT};
 pub use search::{Edge, Graph, Node};
 pub use slack::{MIN_SLACK, SolverFailure, Witness};
@@ -97,8 +99,8 @@ pub struct Outcome {
     pub switches: Vec<Switch>,
     /// The cells of the solution, by index in the graph.
     pub path: Vec<usize>,
-    /// For an infeasible instance, why, in words.
-    pub reason: Option<String>,
+    /// For an infeasible instance, why.
+    pub proof: Option<Infeasibility>,
     /// The explored cell adjacency graph.
     pub graph: Graph,
     /// The instance in its rotated frame.
@@ -158,7 +160,7 @@ pub fn plan(
         waypoints: Vec::new(),
         switches: Vec::new(),
         path: Vec::new(),
-        reason: None,
+        proof: None,
         stats: Stats {
             cells_explored: graph.nodes.iter().filter(|n| n.expanded).count(),
             cells_found: graph.nodes.len(),
@@ -180,7 +182,7 @@ pub fn plan(
         }
         End::Stopped(budget) => outcome.status = Status::GaveUp(budget),
         End::Exhausted => {
-            outcome.reason = Some(explain::reason(
+            outcome.proof = Some(Infeasibility::of(
                 &outcome.restricted,
                 &outcome.graph,
                 &starts,

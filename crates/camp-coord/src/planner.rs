@@ -1,0 +1,515 @@
+//! One entry point for both planners. [`solve`] runs the planner a [`Request`] names, checks
+//! any plan it finds with the independent verifier ([`crate::verify`]) within the same time
+//! limit, and answers with one [`Status`]: solved, with the plan as a [`Verified`] value;
+//! infeasible, with the exact planner's proof; or gave up, with the budget that ran out.
+
+use std::time::{Duration, Instant};
+
+use crate::cells::{self, Explanation, Infeasibility};
+use crate::connectivity::Connectivity;
+use crate::outage::{ExactDetector, OutageDetector};
+use crate::plan::{Method, Plan, PlanStats, PlanStatus, Switch};
+use crate::rrt;
+use crate::verify::{PlanError, Verified, Verifier};
+use crate::world::World;
+
+/// What to plan with.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Request {
+    /// The RRT of Section 6.3 with the exact outage detector: any paths, either notion of
+    /// connectivity, no proof of infeasibility.
+    Rrt {
+        /// The search.
+        settings: rrt::Settings,
+        /// What the group must keep.
+        connectivity: Connectivity,
+    },
+    /// The cell decomposition of Section 6.4: parallel straight paths under local
+    /// connectivity; a plan or a proof that none exists.
+    Exact(cells::Settings),
+}
+
+impl Default for Request {
+    /// The best search for any paths: the bidirectional RRT under general connectivity.
+    fn default() -> Self {
+        Request::Rrt {
+            settings: rrt::Settings::default(),
+            connectivity: Connectivity::General,
+        }
+    }
+}
+
+impl Request {
+    /// The notion of connectivity the plan keeps (local for the exact planner).
+    pub fn connectivity(&self) -> Connectivity {
+        match self {
+            Request::Rrt { connectivity, .. } => *connectivity,
+            Request::Exact(_) => Connectivity::Local,
+        }
+    }
+
+    /// The planner, as plan files name it.
+    pub fn method(&self) -> Method {
+        match self {
+            Request::Rrt { .. } => Method::Rrt,
+            Request::Exact(_) => Method::Exact,
+        }
+    }
+
+    /// The time limit, which counts the search and the check of its plan.
+    fn time_limit(&self) -> Option<Duration> {
+        match self {
+            Request::Rrt { settings, .. } => settings.time_limit,
+            Request::Exact(settings) => settings.time_limit,
+        }
+    }
+}
+
+/// How far a search has got.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Progress {
+    /// The RRT's, reported every few hundred samples.
+    Rrt(rrt::Progress),
+    /// The exact planner's, reported after every cell it expands.
+    Exact(cells::Progress),
+}
+
+/// A plan: configurations from the start to the goal, and where its topology changes.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Solution {
+    /// Entry `i` of each is robot `i`'s distance along its path, m; the plan is the straight
+    /// moves between them.
+    pub waypoints: Vec<Vec<f64>>,
+    /// The exact planner's changes of topology (none for the RRT).
+    pub switches: Vec<Switch>,
+}
+
+impl AsRef<[Vec<f64>]> for Solution {
+    fn as_ref(&self) -> &[Vec<f64>] {
+        &self.waypoints
+    }
+}
+
+/// The budget that ran out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Budget {
+    /// The RRT's node budget.
+    Nodes,
+    /// The exact planner's cell budget.
+    Cells,
+    /// The time limit.
+    Time,
+}
+
+impl Budget {
+    /// `"node"`, `"cell"` or `"time"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Budget::Nodes => "node",
+            Budget::Cells => "cell",
+            Budget::Time => "time",
+        }
+    }
+}
+
+/// How planning ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Status {
+    /// A plan, which the verifier passed.
+    Solved(Verified<Solution>),
+    /// No plan exists (only the exact planner can say so), and why.
+    Infeasible(Infeasibility),
+    /// A budget ran out first.
+    GaveUp {
+        /// Which.
+        budget: Budget,
+        /// Set when the time ran out while the verifier checked a plan of this many
+        /// waypoints.
+        unverified: Option<usize>,
+    },
+}
+
+/// What the search did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Stats {
+    /// The RRT's counts.
+    Rrt(rrt::Stats),
+    /// The exact planner's counts.
+    Exact(cells::Stats),
+}
+
+impl Stats {
+    /// The search's wall time (without the check of its plan), s.
+    pub fn seconds(&self) -> f64 {
+        match self {
+            Stats::Rrt(s) => s.seconds,
+            Stats::Exact(s) => s.seconds,
+        }
+    }
+}
+
+/// A planner's answer.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Answer {
+    /// How it ended.
+    pub status: Status,
+    /// What the search did.
+    pub stats: Stats,
+    /// The exact planner's search, for [`Answer::explanation`].
+    cells: Option<Box<cells::Outcome>>,
+}
+
+impl Answer {
+    /// The plan, if solved.
+    pub fn solution(&self) -> Option<&Verified<Solution>> {
+        match &self.status {
+            Status::Solved(solution) => Some(solution),
+            _ => None,
+        }
+    }
+
+    /// The exact planner's explored cell graph (`None` for the RRT).
+    pub fn explanation(&self) -> Option<Explanation> {
+        self.cells.as_deref().map(Explanation::of)
+    }
+
+    /// The plan file of this answer.
+    pub fn plan(&self) -> Plan {
+        let (status, solution, reason) = match &self.status {
+            Status::Solved(s) => (PlanStatus::Solved, Some(&**s), None),
+            Status::Infeasible(proof) => (PlanStatus::Infeasible, None, Some(proof.to_string())),
+            Status::GaveUp { .. } => (PlanStatus::GaveUp, None, None),
+        };
+        let (method, stats) = match self.stats {
+            Stats::Rrt(s) => (
+                Method::Rrt,
+                PlanStats {
+                    seconds: Some(s.seconds),
+                    nodes: Some(s.nodes),
+                    iterations: Some(s.iterations),
+                    outage_queries: Some(s.outage_queries),
+                    outage_links: Some(s.outage_links),
+                    tree_waypoints: Some(s.tree_waypoints),
+                    ..PlanStats::default()
+                },
+            ),
+            Stats::Exact(s) => (
+                Method::Exact,
+                PlanStats {
+                    seconds: Some(s.seconds),
+                    cells_explored: Some(s.cells_explored),
+                    cells_on_path: Some(s.cells_on_path),
+                    nearest_cells: Some(s.nearest_cells),
+                    adjacency_tests: Some(s.adjacency_tests),
+                    ..PlanStats::default()
+                },
+            ),
+        };
+        let solution = solution.cloned().unwrap_or_default();
+        Plan {
+            status,
+            method,
+            waypoints: solution.waypoints,
+            stats,
+            switches: solution.switches,
+            reason,
+        }
+    }
+}
+
+/// Why there is no answer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// The start or the goal configuration breaks the connectivity asked for.
+    #[error("the {which} configuration is not {}", match connectivity {
+        Connectivity::General => "connected",
+        Connectivity::Local => "locally connected (Definition 6.4.1)",
+    })]
+    End {
+        /// `"start"` or `"goal"`.
+        which: &'static str,
+        /// The notion it breaks.
+        connectivity: Connectivity,
+    },
+    /// The exact planner cannot take the world, or its solver failed.
+    #[error(transparent)]
+    Exact(#[from] cells::Error),
+    /// A planner's plan failed the verifier: a bug in camp, not an answer.
+    #[error("{method}'s plan failed the independent verification (a bug in camp): {error}")]
+    Unverified {
+        /// The planner.
+        method: Method,
+        /// What the verifier found.
+        error: PlanError,
+    },
+}
+
+/// Plans for `world` as `request` asks, reporting progress to `observe`, and verifies the plan
+/// found, all within the request's time limit.
+pub fn solve(
+    world: &World,
+    request: &Request,
+    observe: impl FnMut(&Progress),
+) -> Result<Answer, Error> {
+    let mut detector = ExactDetector::new(world, request.connectivity());
+    solve_with(world, request, &mut detector, observe)
+}
+
+/// [`solve`], with `detector` answering the RRT's outage queries (the exact planner asks
+/// none): a wrapper around the exact detector can count or time them. It must keep the
+/// request's notion of connectivity.
+pub fn solve_with(
+    world: &World,
+    request: &Request,
+    detector: &mut impl OutageDetector,
+    mut observe: impl FnMut(&Progress),
+) -> Result<Answer, Error> {
+    let deadline = request.time_limit().map(|t| Instant::now() + t);
+    let left = || deadline.map(|d| d.saturating_duration_since(Instant::now()));
+    let verifier = Verifier::new(world, request.connectivity());
+    for (which, x) in [
+        ("start", vec![0.0; world.paths().len()]),
+        ("goal", world.goal()),
+    ] {
+        if !verifier.free(&x) {
+            let connectivity = request.connectivity();
+            return Err(Error::End {
+                which,
+                connectivity,
+            });
+        }
+    }
+    let (found, stats, cells, gave_up) = match request {
+        Request::Rrt { settings, .. } => {
+            let settings = rrt::Settings {
+                time_limit: left(),
+                ..settings.clone()
+            };
+            let outcome = rrt::plan(detector, &world.goal(), &settings, |p| {
+                observe(&Progress::Rrt(*p))
+            });
+            let budget = match outcome.exhausted {
+                Some(rrt::Budget::Time) => Budget::Time,
+                _ => Budget::Nodes,
+            };
+            let found = (outcome.status == rrt::Status::Solved).then(|| Solution {
+                waypoints: outcome.waypoints,
+                switches: Vec::new(),
+            });
+            (found, Stats::Rrt(outcome.stats), None, budget)
+        }
+        Request::Exact(settings) => {
+            let settings = cells::Settings {
+                time_limit: left(),
+                ..*settings
+            };
+            let mut outcome = cells::plan(world, &settings, |p| observe(&Progress::Exact(*p)))?;
+            let found = (outcome.status == cells::Status::Solved).then(|| Solution {
+                waypoints: std::mem::take(&mut outcome.waypoints),
+                switches: std::mem::take(&mut outcome.switches),
+            });
+            let budget = match outcome.status {
+                cells::Status::GaveUp(cells::Budget::Cells) => Budget::Cells,
+                _ => Budget::Time,
+            };
+            (
+                found,
+                Stats::Exact(outcome.stats),
+                Some(Box::new(outcome)),
+                budget,
+            )
+        }
+    };
+    let status = match found {
+        Some(solution) => {
+            let waypoints = solution.waypoints.len();
+            match verifier.certify(solution, deadline) {
+                Ok(Some(verified)) => Status::Solved(verified),
+                Ok(None) => Status::GaveUp {
+                    budget: Budget::Time,
+                    unverified: Some(waypoints),
+                },
+                Err(error) => {
+                    return Err(Error::Unverified {
+                        method: request.method(),
+                        error,
+                    });
+                }
+            }
+        }
+        None => match cells.as_ref().and_then(|c| c.proof.clone()) {
+            Some(proof) => Status::Infeasible(proof),
+            None => Status::GaveUp {
+                budget: gave_up,
+                unverified: None,
+            },
+        },
+    };
+    Ok(Answer {
+        status,
+        stats,
+        cells,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures::{block, line};
+    use crate::outage::{Counts, Reach};
+    use crate::verify::verify;
+
+    /// Three robots abreast, a block in the lower corridor: robot 2 can relay for 0 and 1.
+    fn relay() -> World {
+        World::new(
+            vec![line(0.0, 10.0), line(1.0, 10.0), line(2.0, 10.0)],
+            vec![block(4.0, 6.0, 0.3, 0.7)],
+        )
+        .expect("paths miss the block")
+    }
+
+    #[test]
+    fn both_planners_answer_with_plans_the_verifier_passes_again() {
+        let world = relay();
+        for request in [
+            Request::default(),
+            Request::Exact(cells::Settings::default()),
+        ] {
+            let answer = solve(&world, &request, |_| {}).expect("a restricted instance");
+            let solution = answer.solution().expect("solved");
+            verify(&world, &solution.waypoints, request.connectivity()).expect("connected");
+            // The plan file says the same.
+            let plan = answer.plan();
+            assert_eq!(
+                (plan.status, plan.method, &plan.waypoints, &plan.switches),
+                (
+                    PlanStatus::Solved,
+                    request.method(),
+                    &solution.waypoints,
+                    &solution.switches
+                )
+            );
+            assert_eq!(plan.stats.seconds, Some(answer.stats.seconds()));
+            // Only the exact planner has a cell graph to explain, and switches of topology.
+            assert_eq!(
+                answer.explanation().is_some(),
+                request.method() == Method::Exact
+            );
+            assert_eq!(
+                solution.switches.is_empty(),
+                request.method() == Method::Rrt
+            );
+        }
+    }
+
+    #[test]
+    fn infeasibility_comes_with_its_proof_and_giving_up_with_the_budget_that_ran_out() {
+        let two = World::new(
+            vec![line(0.0, 10.0), line(1.0, 10.0)],
+            vec![block(4.0, 6.0, 0.3, 0.7)],
+        )
+        .expect("paths miss the block");
+        let answer = solve(&two, &Request::Exact(cells::Settings::default()), |_| {})
+            .expect("a restricted instance");
+        let Status::Infeasible(proof) = &answer.status else {
+            panic!("{:?}", answer.status);
+        };
+        assert!(
+            matches!(proof, Infeasibility::Impassable { blocks } if blocks[0].robots == [0, 1])
+        );
+        assert_eq!(answer.plan().reason, Some(proof.to_string()));
+        assert!(answer.plan().waypoints.is_empty());
+        // The RRT cannot prove it: it runs out of nodes.
+        let rrt = Request::Rrt {
+            settings: rrt::Settings {
+                max_nodes: 200,
+                ..rrt::Settings::default()
+            },
+            connectivity: Connectivity::Local,
+        };
+        let answer = solve(&two, &rrt, |_| {}).expect("ends connected");
+        assert_eq!(
+            answer.status,
+            Status::GaveUp {
+                budget: Budget::Nodes,
+                unverified: None
+            }
+        );
+        let cells = Request::Exact(cells::Settings {
+            max_cells: Some(1),
+            time_limit: None,
+        });
+        let answer = solve(&relay(), &cells, |_| {}).expect("a restricted instance");
+        assert!(matches!(
+            answer.status,
+            Status::GaveUp {
+                budget: Budget::Cells,
+                ..
+            }
+        ));
+    }
+
+    #[test]
+    fn a_disconnected_end_is_refused_before_any_search() {
+        // The block stands between the robots at their goal.
+        let world = World::new(
+            vec![line(0.0, 10.0), line(1.0, 10.0)],
+            vec![block(9.5, 10.5, 0.3, 0.7)],
+        )
+        .expect("paths miss the block");
+        for request in [
+            Request::default(),
+            Request::Exact(cells::Settings::default()),
+        ] {
+            let error = solve(&world, &request, |_| panic!("no search")).unwrap_err();
+            assert_eq!(
+                error,
+                Error::End {
+                    which: "goal",
+                    connectivity: request.connectivity()
+                }
+            );
+        }
+    }
+
+    /// The exact detector, counting the queries it answers.
+    struct Counting<'w>(ExactDetector<'w>, u64);
+
+    impl OutageDetector for Counting<'_> {
+        fn robots(&self) -> usize {
+            self.0.robots()
+        }
+        fn reach(&mut self, x: &[f64], y: &[f64]) -> Reach {
+            self.1 += 1;
+            self.0.reach(x, y)
+        }
+        fn free(&mut self, x: &[f64]) -> bool {
+            self.0.free(x)
+        }
+        fn counts(&self) -> Counts {
+            self.0.counts()
+        }
+    }
+
+    #[test]
+    fn the_rrt_asks_the_detector_it_is_given() {
+        let world = relay();
+        let request = Request::default();
+        let mut detector = Counting(ExactDetector::new(&world, Connectivity::General), 0);
+        let answer = solve_with(&world, &request, &mut detector, |p| {
+            assert!(matches!(p, Progress::Rrt(_)));
+        })
+        .expect("ends connected");
+        let Stats::Rrt(stats) = answer.stats else {
+            panic!("{:?}", answer.stats);
+        };
+        assert!(answer.solution().is_some());
+        assert_eq!(stats.outage_queries, detector.1);
+        assert!(detector.1 > 0);
+        // Same seed, same search: the default detector gives the same plan.
+        assert_eq!(
+            solve(&world, &request, |_| {}).unwrap().status,
+            answer.status
+        );
+    }
+}
