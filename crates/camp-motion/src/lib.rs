@@ -9,6 +9,25 @@
 //!   sample ([`control::MotionController`]), with a reference follower and the three behind it.
 //!
 //! The channel is seen only through [`camp_radio`]: SNR distributions, fields and utilities.
+//!
+//! A robot that may lag its reference by half a metre, sampling a Rayleigh channel every half
+//! wavelength, stops where the SNR beats the threshold for the samples it has left (case 1A of
+//! chapter 3), and gains capacity over the robot that never stops (case 0):
+//!
+//! ```
+//! use camp_motion::stopping::{Case, Scenario};
+//! use camp_radio::{Nakagami, utility::Capacity};
+//!
+//! let scenario = Scenario::thesis(Nakagami::rayleigh(10.0)?, 0.125, 0.5);
+//! let capacity = Capacity::new(1.0)?;
+//! let thresholds = scenario.thresholds(Case::PartialSparse, &capacity)?.expect("case 1A");
+//! // The more samples are left, the pickier the robot.
+//! assert!(thresholds.as_slice().windows(2).all(|t| t[0] <= t[1]));
+//! let gain = scenario.analytic(Case::PartialSparse, &capacity)?
+//!     / scenario.analytic(Case::Uninformed, &capacity)?;
+//! assert!(gain > 1.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod control;
 mod error;

@@ -16,6 +16,22 @@
 //! - [`trace`]: reading measured RSS traces and fitting them as in Table 3.3.
 //!
 //! SNR is linear everywhere in this API; decibels appear only through [`units`].
+//!
+//! What Rayleigh fading costs a link on average, and what standing at a good spot gains:
+//!
+//! ```
+//! use camp_radio::utility::{Capacity, Utility};
+//! use camp_radio::{Nakagami, expectation, units};
+//!
+//! let fading = Nakagami::rayleigh(units::from_db(10.0))?; // mean SNR 10 dB
+//! let capacity = Capacity::new(1.0)?; // bit/s per Hz of bandwidth
+//! let average = expectation(&fading, |g| capacity.value(g)).value;
+//! assert!(average < capacity.value(units::from_db(10.0))); // Jensen: fading costs capacity
+//! // The best spot of every ten: the SNR a robot exceeds there one time in ten.
+//! let good = fading.quantile(0.9);
+//! assert!(capacity.value(good) > 1.5 * average);
+//! # Ok::<(), camp_radio::RadioError>(())
+//! ```
 
 pub mod correlation;
 pub mod distribution;
