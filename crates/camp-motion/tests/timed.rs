@@ -149,36 +149,53 @@ fn closed_loop(a: f64) -> camp_motion::timed::ClosedLoop {
     }
 }
 
-/// Table 4.1's trade-off: a faster loop (smaller a) tracks tighter and gains less.
+/// Table 4.1's trade-off: a faster loop (smaller a) tracks tighter and gains less; the table's
+/// open-loop row is (4.2)'s.
 #[test]
 fn table_4_1_trades_tracking_for_throughput() {
-    use camp_radio::field::IidField;
-    use rand::SeedableRng;
+    use camp_motion::timed::Table;
     let throughput = Throughput::new(64.0, 65, 4.0).unwrap();
-    let lambda = camp_radio::units::default_wavelength();
-    for omega_db in [0.0, 3.0] {
-        let mut last: Option<(f64, f64)> = None;
-        for a in [0.99, 0.95, 0.9, 0.8, 0.5] {
-            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-            let fading = Nakagami::rayleigh(from_db(omega_db)).unwrap();
-            let field = IidField::draw(fading, lambda / 2.0, &mut rng).unwrap();
-            let run = closed_loop(a)
-                .run(&field, &throughput, 5000.0, 0.0, false, &mut rng)
-                .unwrap();
-            let gain = run.average_utility / run.driving_utility - 1.0;
-            if let Some((rms, previous_gain)) = last {
-                assert!(
-                    run.rms_position_error_m < rms,
-                    "a = {a}: RMS {} after {rms}",
-                    run.rms_position_error_m
-                );
-                assert!(
-                    gain < previous_gain,
-                    "a = {a}, {omega_db} dB: gain {gain} after {previous_gain}"
-                );
-            }
-            last = Some((run.rms_position_error_m, gain));
+    let channels = [0.0, 3.0]
+        .map(|db| (db, Nakagami::rayleigh(from_db(db)).unwrap(), throughput))
+        .to_vec();
+    let table = Table {
+        budget: budget(),
+        loops: [0.99, 0.95, 0.9, 0.8, 0.5].map(closed_loop).to_vec(),
+        channels: channels.clone(),
+        distance_m: 5000.0,
+        seed: 1,
+    };
+    let samples = table.samples();
+    assert_eq!(
+        samples,
+        2.0 * table.loops.iter().map(|l| l.samples(5000.0)).sum::<f64>()
+    );
+    let result = table.run().unwrap();
+    for pair in result.rows.windows(2) {
+        let (slow, fast) = (&pair[0], &pair[1]);
+        assert!(
+            fast.rms_position_error_m < slow.rms_position_error_m,
+            "a = {}: RMS {} after {}",
+            fast.a,
+            fast.rms_position_error_m,
+            slow.rms_position_error_m
+        );
+        for column in ["0", "3"] {
+            let (gain, before) = (
+                fast.improvement_percent[column],
+                slow.improvement_percent[column],
+            );
+            assert!(
+                gain < before,
+                "a = {}, {column} dB: {gain} after {before}",
+                fast.a
+            );
         }
+    }
+    for (db, fading, utility) in &channels {
+        let p = ThresholdPolicy::new(&budget(), fading).performance(utility, fading);
+        let gain = (p.average / driving_utility(utility, fading) - 1.0) * 100.0;
+        assert_eq!(result.open_loop_improvement_percent[&format!("{db}")], gain);
     }
 }
 

@@ -25,6 +25,31 @@ impl<U: Utility + ?Sized> Utility for &U {
     }
 }
 
+/// Either of the thesis' utilities, chosen at run time (a command-line flag, a sweep's
+/// column).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LinkUtility {
+    /// Capacity.
+    Capacity(Capacity),
+    /// Packet throughput.
+    Throughput(Throughput),
+}
+
+impl Utility for LinkUtility {
+    fn value(&self, snr: f64) -> f64 {
+        match self {
+            LinkUtility::Capacity(u) => u.value(snr),
+            LinkUtility::Throughput(u) => u.value(snr),
+        }
+    }
+    fn inverse(&self, u: f64) -> f64 {
+        match self {
+            LinkUtility::Capacity(c) => c.inverse(u),
+            LinkUtility::Throughput(t) => t.inverse(u),
+        }
+    }
+}
+
 /// Shannon capacity of an AWGN channel, `U_C = B log2(1 + gamma)` bits/s.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Capacity {

@@ -3,7 +3,7 @@
 //! parameter names into the flags that set them.
 
 use anyhow::Result;
-use camp_radio::utility::{Capacity, Throughput, Utility};
+use camp_radio::utility::{Capacity, LinkUtility, Throughput};
 use camp_radio::{Nakagami, RadioError, units};
 use clap::{Args, ValueEnum};
 use serde::Serialize;
@@ -64,30 +64,6 @@ pub struct ChannelArgs {
     pub ber_scale: Option<f64>,
 }
 
-/// A utility chosen on the command line.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum ChannelUtility {
-    /// Capacity.
-    Capacity(Capacity),
-    /// Throughput.
-    Throughput(Throughput),
-}
-
-impl Utility for ChannelUtility {
-    fn value(&self, snr: f64) -> f64 {
-        match self {
-            ChannelUtility::Capacity(u) => u.value(snr),
-            ChannelUtility::Throughput(u) => u.value(snr),
-        }
-    }
-    fn inverse(&self, u: f64) -> f64 {
-        match self {
-            ChannelUtility::Capacity(c) => c.inverse(u),
-            ChannelUtility::Throughput(t) => t.inverse(u),
-        }
-    }
-}
-
 impl ChannelArgs {
     /// The mean SNR, dB.
     pub fn omega_db(&self) -> f64 {
@@ -131,12 +107,12 @@ impl ChannelArgs {
     }
 
     /// The utility, normalised against `fading` for capacity.
-    pub fn utility(&self, fading: &Nakagami) -> Result<ChannelUtility> {
+    pub fn utility(&self, fading: &Nakagami) -> Result<LinkUtility> {
         let (rate, bytes, kappa) = self.packet()?;
         Ok(match self.utility {
-            UtilityKind::Capacity => ChannelUtility::Capacity(Capacity::normalized(fading)),
+            UtilityKind::Capacity => LinkUtility::Capacity(Capacity::normalized(fading)),
             UtilityKind::Throughput => {
-                ChannelUtility::Throughput(Throughput::new(rate, bytes, kappa).map_err(|e| {
+                LinkUtility::Throughput(Throughput::new(rate, bytes, kappa).map_err(|e| {
                     in_flags(
                         e.into(),
                         &[

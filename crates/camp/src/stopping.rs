@@ -13,7 +13,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use crate::channel::{ChannelArgs, ChannelUtility, OmegaSweep, in_flags};
+use crate::channel::{ChannelArgs, OmegaSweep, in_flags};
 use crate::length::{CarrierArgs, Length};
 use crate::plot::{INK, PALETTE, Panel, Series, Style, stacked};
 use crate::{BadInput, flags};
@@ -609,7 +609,7 @@ struct StepRow {
 
 fn simulate(args: &SimulateArgs) -> Result<()> {
     let scenario = args.window.scenario(args.case, &args.channel, None)?;
-    let utility: ChannelUtility = args.channel.utility(&scenario.fading)?;
+    let utility = args.channel.utility(&scenario.fading)?;
     let window = scenario.window(args.case)?;
     let mut controller = scenario.controller(args.case, &utility)?;
     // The robot covers duration * v_ref of path; draw that many samples and its window more.

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use camp_motion::timed::{
-    AffinePolicy, ClosedLoop, MAX_ESTIMATOR_WINDOW, OptimalPolicy, StopBudget, ThresholdPolicy,
-    TrackingLoop, driving_utility,
+    AffinePolicy, ClosedLoop, MAX_ESTIMATOR_WINDOW, OptimalPolicy, StopBudget, Table,
+    ThresholdPolicy, TrackingLoop, driving_utility,
 };
 use camp_radio::field::IidField;
 use camp_radio::units;
@@ -186,25 +186,6 @@ pub struct TableArgs {
     pub json: bool,
 }
 
-#[derive(Debug, Serialize)]
-struct TableRow {
-    a: f64,
-    rms_position_error_m: f64,
-    improvement_percent: BTreeMap<String, f64>,
-    circle_criterion_holds: bool,
-}
-
-#[derive(Debug, Serialize)]
-struct TableOut {
-    open_loop_improvement_percent: BTreeMap<String, f64>,
-    omega_bar_db: f64,
-    rows: Vec<TableRow>,
-}
-
-fn key(omega_db: f64) -> String {
-    format!("{omega_db}")
-}
-
 fn table(args: &TableArgs) -> Result<()> {
     let omegas = omega_values(&args.omegas_db, &args.channel, &TABLE_OMEGAS_DB);
     // Every pole's loop first, so that a bad one is refused before any run.
@@ -213,67 +194,37 @@ fn table(args: &TableArgs) -> Result<()> {
         .iter()
         .map(|&a| args.run.closed_loop(args.tau_d, args.sigma2, a, "--poles"))
         .collect::<Result<Vec<_>>>()?;
-    let samples: f64 =
-        loops.iter().map(|l| l.samples(args.distance)).sum::<f64>() * omegas.len() as f64;
+    let budget = budget(args.tau_d, args.sigma2)?;
+    let channels = omegas
+        .iter()
+        .map(|&omega_db| {
+            let channel = args.channel.at(omega_db);
+            let fading = channel.fading()?;
+            Ok((omega_db, fading, channel.utility(&fading)?))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let experiment = Table {
+        budget,
+        loops,
+        channels,
+        distance_m: args.distance,
+        seed: args.run.seed,
+    };
+    let samples = experiment.samples();
     if samples > MAX_TABLE_SAMPLES {
         return Err(BadInput(format!(
             "--distance {} m for {} poles x {} Omegas draws {samples:.3e} field samples (one every \
              lambda/2 = {:.4} m driven), more than {MAX_TABLE_SAMPLES:e}",
             args.distance,
-            loops.len(),
+            experiment.loops.len(),
             omegas.len(),
             args.run.carrier.wavelength() / 2.0
         ))
         .into());
     }
-    let budget = budget(args.tau_d, args.sigma2)?;
-    let mut open_loop = BTreeMap::new();
-    let mut fields = Vec::new();
-    for &omega_db in &omegas {
-        let channel = args.channel.at(omega_db);
-        let fading = channel.fading()?;
-        let utility = channel.utility(&fading)?;
-        let p = ThresholdPolicy::new(&budget, &fading).performance(&utility, &fading);
-        open_loop.insert(
-            key(omega_db),
-            (p.average / driving_utility(&utility, &fading) - 1.0) * 100.0,
-        );
-        fields.push((omega_db, fading, utility));
-    }
-    let mut rows = Vec::new();
-    let mut omega_bar = f64::NAN;
-    for closed in &loops {
-        omega_bar = closed.tracking.omega_bar_db();
-        let mut improvement = BTreeMap::new();
-        let mut rms = 0.0;
-        for (omega_db, fading, utility) in &fields {
-            let mut rng = ChaCha8Rng::seed_from_u64(args.run.seed);
-            let field = IidField::draw(*fading, closed.estimator_spacing, &mut rng)?;
-            let run = args.run.run(
-                closed,
-                &field,
-                utility,
-                (args.distance, 0.0, false),
-                &mut rng,
-            )?;
-            improvement.insert(
-                key(*omega_db),
-                (run.average_utility / run.driving_utility - 1.0) * 100.0,
-            );
-            rms = run.rms_position_error_m;
-        }
-        rows.push(TableRow {
-            a: closed.tracking.pole,
-            rms_position_error_m: rms,
-            improvement_percent: improvement,
-            circle_criterion_holds: closed.tracking.circle_criterion(20_000).holds,
-        });
-    }
-    let out = TableOut {
-        open_loop_improvement_percent: open_loop,
-        omega_bar_db: omega_bar,
-        rows,
-    };
+    let out = experiment
+        .run()
+        .map_err(|e| in_flags(e.into(), &names("--a")))?;
     if args.json {
         return crate::print_json(&out);
     }
@@ -288,7 +239,7 @@ fn table(args: &TableArgs) -> Result<()> {
     let cells = |m: &BTreeMap<String, f64>| {
         omegas
             .iter()
-            .map(|o| percent(m[&key(*o)]))
+            .map(|o| percent(m[&format!("{o}")]))
             .collect::<String>()
     };
     text += &format!(

@@ -8,6 +8,7 @@
 
 mod closed_loop;
 mod policy;
+mod table;
 mod tracking;
 
 pub use closed_loop::{
@@ -18,4 +19,5 @@ pub use policy::{
     AffinePolicy, BIN_DB, BIN_RANGE_DB, FINE_BIN_DB, OptimalPolicy, PolicyPerformance, SnrBins,
     StopBudget, ThresholdPolicy, driving_utility,
 };
+pub use table::{Table, TableResult, TableRow};
 pub use tracking::{CircleCheck, TrackingLoop};
