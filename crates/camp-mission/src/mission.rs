@@ -7,9 +7,7 @@ use std::sync::OnceLock;
 use camp_coord::geometry::Point;
 use camp_coord::plan::TimedPlan;
 use camp_motion::MotionError;
-use camp_motion::hybrid::{
-    self, BufferRobot, Health, Problem, Pruning, Relaxation, RelaxedDp, Rule,
-};
+use camp_motion::hybrid::{self, BufferRobot, Problem, Pruning, Relaxation, RelaxedDp, Rule};
 use camp_motion::stopping::{Online, StopAndGo, TrackingWindow};
 use camp_motion::timed::{ClosedLoop, StopBudget, Stopper, TrackingLoop};
 use camp_radio::field::Field;
@@ -268,37 +266,28 @@ impl Mission {
         })
     }
 
-    /// Chapter 5's controller for a robot at `v_ref`: the latest healthy iteration of relaxed
-    /// DP with the thesis' model and weights (`k_v = 100`, `R_in = 2`, `U_hat = 3`,
-    /// `U_bar = 1`, `Q = diag(1, 0, 1, 5, 0)`, `R = 1`, `eta = 0.9`, L1483), sampled at the
+    /// Chapter 5's controller for a robot at `v_ref`: the table relaxed DP ships
+    /// ([`RelaxedDp::ship`]) with the thesis' model and weights (L1483), sampled at the
     /// simulator's step.
     fn state_triggered(&self, v_ref: f64) -> Result<hybrid::Controller, MissionRunError> {
         let fail = |source| MissionRunError::Controller {
             controller: BaseController::State,
             source,
         };
-        let robot = BufferRobot::new(100.0, v_ref, 2.0, 3.0, 1.0).map_err(fail)?;
+        let robot = BufferRobot::thesis(v_ref).map_err(fail)?;
         let relaxation = Relaxation::symmetric(2.0).map_err(fail)?;
         let problem = Problem::new(
             robot,
             self.stepping.dt_s,
-            [1.0, 0.0, 1.0, 5.0, 0.0],
-            1.0,
-            0.9,
+            Problem::THESIS_Q,
+            Problem::THESIS_R,
+            Problem::THESIS_ETA,
         )
         .map_err(fail)?;
         let dp = RelaxedDp::new(problem, relaxation, Pruning::default()).map_err(fail)?;
-        let mut tables = Vec::with_capacity(self.tuning.iterations);
-        dp.solve(self.tuning.iterations, |_, kept| tables.push(kept.to_vec()));
-        let healthy = Health::latest_healthy(
-            dp.problem(),
-            dp.relaxation(),
-            Rule::Lookahead,
-            &tables,
-            120.0,
-        )
-        .map_err(fail)?;
-        healthy
+        let (tables, _) = dp.tables(self.tuning.iterations, |_, _| {});
+        let shipped = dp.ship(Rule::Lookahead, &tables).map_err(fail)?;
+        shipped
             .map(|(controller, _)| controller)
             .ok_or(MissionRunError::Unhealthy)
     }

@@ -10,7 +10,7 @@ use camp_motion::hybrid::{
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn relaxed_dp() -> RelaxedDp {
-    let robot = BufferRobot::new(100.0, 1.0, 2.0, 3.0, 1.0).expect("valid");
+    let robot = BufferRobot::thesis(1.0).expect("valid");
     let relaxation = Relaxation::symmetric(2.0).expect("valid");
     RelaxedDp::new(Problem::thesis(robot), relaxation, Pruning::default()).expect("valid")
 }

@@ -2,15 +2,15 @@
 
 use camp_motion::MotionError;
 use camp_motion::hybrid::{
-    BufferRobot, Candidate, Controller, Decision, Health, Impulse, Law, Matrix, Mode, Plant,
-    Problem, Pruning, RecedingHorizon, Relaxation, RelaxedDp, Rule, Simulation, State,
+    BufferRobot, Candidate, Controller, Decision, HEALTH_RUN_S, Health, Impulse, Law, Matrix, Mode,
+    Plant, Problem, Pruning, RecedingHorizon, Relaxation, RelaxedDp, Rule, Simulation, State,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 /// The rates of Figs 5.4-5.5 (R_in - U_hat = -1, R_in - U_bar = 1) at v_ref = 1 m/s.
 fn robot() -> BufferRobot {
-    BufferRobot::new(100.0, 1.0, 2.0, 3.0, 1.0).expect("the thesis' robot")
+    BufferRobot::thesis(1.0).expect("the thesis' robot")
 }
 
 fn relaxed_dp() -> RelaxedDp {
@@ -106,17 +106,26 @@ fn the_number_of_matrices_stops_growing_far_below_two_to_the_k() {
 /// The controller that ships after 40 iterations.
 fn shipped() -> (Controller, Health) {
     let dp = relaxed_dp();
-    let mut tables = Vec::new();
-    dp.solve(40, |_, c| tables.push(c.to_vec()));
-    Health::latest_healthy(
-        dp.problem(),
-        dp.relaxation(),
-        Rule::Lookahead,
-        &tables,
-        120.0,
-    )
-    .expect("a simulation")
-    .expect("a healthy iteration")
+    let (tables, counts) = dp.tables(40, |_, _| {});
+    assert_eq!((tables.len(), counts.len()), (40, 40));
+    let (controller, health) = dp
+        .ship(Rule::Lookahead, &tables)
+        .expect("a simulation")
+        .expect("a healthy iteration");
+    // It is the latest healthy table: every later one fails the same check.
+    for (i, table) in tables.iter().enumerate().skip(controller.iterations()) {
+        let later = Controller::new(dp.problem().clone(), dp.relaxation(), i + 1, table.clone())
+            .expect("a table of the search")
+            .with_rule(Rule::Lookahead);
+        assert!(
+            !Health::assess(&later, HEALTH_RUN_S)
+                .expect("a simulation")
+                .healthy,
+            "iteration {}",
+            i + 1
+        );
+    }
+    (controller, health)
 }
 
 fn plant(noise: f64, impulses: Vec<Impulse>) -> Plant {

@@ -39,35 +39,42 @@ pub enum HybridCommand {
     Compare(CompareArgs),
 }
 
-/// The model and cost (L1483: k_v = 100, R = 1, Q = diag(1, 0, 1, 5, 0), tau = 0.1 s).
+/// The model and cost, by default the thesis' (L1483: k_v = 100, R_in = 2, U_hat = 3,
+/// U_bar = 1, R = 1, Q = diag(1, 0, 1, 5, 0), eta = 0.9, tau = 0.1 s).
 #[derive(Debug, Clone, Args)]
 pub struct ModelArgs {
     /// Braking rate k_v, 1/s.
-    #[arg(long, default_value_t = 100.0, value_parser = flags::above(0.0, BufferRobot::MAX_BRAKING))]
+    #[arg(long, default_value_t = BufferRobot::THESIS_BRAKING,
+          value_parser = flags::above(0.0, BufferRobot::MAX_BRAKING))]
     pub k_v: f64,
     /// Reference speed v_ref, m/s.
     #[arg(long, default_value_t = 1.0, value_parser = flags::above(0.0, BufferRobot::MAX_RATE))]
     pub v_ref: f64,
     /// Data inflow R_in, between --drive-throughput and --stand-throughput.
-    #[arg(long, default_value_t = 2.0, value_parser = flags::real(0.0, BufferRobot::MAX_RATE))]
+    #[arg(long, default_value_t = BufferRobot::THESIS_INFLOW,
+          value_parser = flags::real(0.0, BufferRobot::MAX_RATE))]
     pub inflow: f64,
     /// Throughput when standing at a good spot, U_hat.
-    #[arg(long, default_value_t = 3.0, value_parser = flags::real(0.0, BufferRobot::MAX_RATE))]
+    #[arg(long, default_value_t = BufferRobot::THESIS_STAND_THROUGHPUT,
+          value_parser = flags::real(0.0, BufferRobot::MAX_RATE))]
     pub stand_throughput: f64,
     /// Mean throughput while driving, U_bar.
-    #[arg(long, default_value_t = 1.0, value_parser = flags::real(0.0, BufferRobot::MAX_RATE))]
+    #[arg(long, default_value_t = BufferRobot::THESIS_DRIVE_THROUGHPUT,
+          value_parser = flags::real(0.0, BufferRobot::MAX_RATE))]
     pub drive_throughput: f64,
     /// Controller sample time tau, s.
-    #[arg(long, default_value_t = 0.1, value_parser = flags::above(0.0, Problem::MAX_TAU_S))]
+    #[arg(long, default_value_t = Problem::THESIS_TAU_S,
+          value_parser = flags::above(0.0, Problem::MAX_TAU_S))]
     pub tau: f64,
     /// Diagonal of Q over (Delta, v, Delta_I, z, 1), comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "1,0,1,5,0", value_parser = flags::real(0.0, 1e12))]
+    #[arg(long, value_delimiter = ',', default_value = "1,0,1,5,0",
+          value_parser = flags::real(0.0, 1e12))]
     pub q: Vec<f64>,
     /// Input weight R.
-    #[arg(long, default_value_t = 1.0, value_parser = flags::above(0.0, 1e12))]
+    #[arg(long, default_value_t = Problem::THESIS_R, value_parser = flags::above(0.0, 1e12))]
     pub r: f64,
     /// Discount eta per sample, in (0, 1).
-    #[arg(long, default_value_t = 0.9, value_parser = flags::open(0.0, 1.0))]
+    #[arg(long, default_value_t = Problem::THESIS_ETA, value_parser = flags::open(0.0, 1.0))]
     pub eta: f64,
 }
 
@@ -229,35 +236,28 @@ struct SolveOut {
     elapsed_s: f64,
 }
 
-/// A closed-loop check this long decides whether a table ships.
-const HEALTH_RUN_S: f64 = 120.0;
-
 /// Relaxed DP with a progress bar, keeping every iteration's table.
 fn iterate(dp: &RelaxedDp, iterations: usize) -> (Vec<Vec<Candidate>>, Vec<PruneCounts>) {
     let bar = crate::progress::bar(
         Some(iterations as u64),
         "{bar:30} {pos}/{len} {msg} [{elapsed}]",
     );
-    let mut tables = Vec::with_capacity(iterations);
-    let solution = dp.solve(iterations, |k, candidates| {
+    let tables = dp.tables(iterations, |k, candidates| {
         bar.set_position(k as u64);
         bar.set_message(format!("N_k = {}", candidates.len()));
-        tables.push(candidates.to_vec());
     });
     bar.finish_and_clear();
-    (tables, solution.counts)
+    tables
 }
 
-/// The latest iteration whose controller is healthy, searching back from the last.
+/// The table that ships, or why none does.
 fn ship(dp: &RelaxedDp, rule: Rule, tables: &[Vec<Candidate>]) -> Result<(Controller, Health)> {
-    Health::latest_healthy(dp.problem(), dp.relaxation(), rule, tables, HEALTH_RUN_S)?.ok_or_else(
-        || {
-            anyhow::anyhow!(
-                "no iteration gave a controller that settles into a regular stop-and-go cycle; \
-                 try another --tolerance, --rule or more --iterations"
-            )
-        },
-    )
+    dp.ship(rule, tables)?.ok_or_else(|| {
+        anyhow::anyhow!(
+            "no iteration gave a controller that settles into a regular stop-and-go cycle; try \
+             another --tolerance, --rule or more --iterations"
+        )
+    })
 }
 
 /// The first iteration at which N_k reaches 90 % of its largest value: where the growth stops.
@@ -965,7 +965,7 @@ fn spread(args: &SpreadArgs) -> Result<()> {
             for rule in Rule::ALL {
                 let c = Controller::new(problem.clone(), dp.relaxation(), i + 1, table.clone())?
                     .with_rule(rule);
-                let h = Health::assess(&c, HEALTH_RUN_S)?;
+                let h = Health::assess(&c, camp_motion::hybrid::HEALTH_RUN_S)?;
                 rows.push(SpreadRow {
                     tolerance,
                     iteration: i + 1,
@@ -1155,6 +1155,24 @@ pub fn run(command: &HybridCommand) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_model_flags_default_to_the_thesis_problem() {
+        use clap::Parser;
+        #[derive(Parser)]
+        struct Flags {
+            #[command(flatten)]
+            model: ModelArgs,
+        }
+        let problem = Flags::parse_from(["hybrid"])
+            .model
+            .problem()
+            .expect("valid");
+        assert_eq!(
+            problem,
+            Problem::thesis(BufferRobot::thesis(1.0).expect("valid"))
+        );
+    }
 
     #[test]
     fn impulses_parse_and_bad_ones_are_explained() {

@@ -176,7 +176,7 @@ mod tests {
     use crate::hybrid::BufferRobot;
 
     fn problem() -> Problem {
-        Problem::thesis(BufferRobot::new(100.0, 1.0, 2.0, 3.0, 1.0).unwrap())
+        Problem::thesis(BufferRobot::thesis(1.0).unwrap())
     }
 
     /// The cost of following `modes` from `x` with the inputs `inputs`, on the sampled plant

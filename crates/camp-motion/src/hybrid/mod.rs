@@ -36,6 +36,6 @@ pub use relaxed::{
 };
 pub use riccati::riccati_step;
 pub use simulate::{
-    Health, Impulse, LimitCycle, MIN_PERIOD_SAMPLES, Plant, STOP_FRACTION_SLACK, Sample,
-    Simulation, Trajectory,
+    HEALTH_RUN_S, Health, Impulse, LimitCycle, MIN_PERIOD_SAMPLES, Plant, STOP_FRACTION_SLACK,
+    Sample, Simulation, Trajectory,
 };

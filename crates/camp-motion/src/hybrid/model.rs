@@ -55,6 +55,26 @@ impl BufferRobot {
     /// The largest reference speed, rate or throughput taken: larger values are typing errors.
     pub const MAX_RATE: f64 = 1e6;
 
+    /// The thesis' braking rate `k_v`, 1/s (L1483).
+    pub const THESIS_BRAKING: f64 = 100.0;
+    /// The thesis' data inflow `R_in`.
+    pub const THESIS_INFLOW: f64 = 2.0;
+    /// The thesis' throughput standing at a good spot, `U_hat`.
+    pub const THESIS_STAND_THROUGHPUT: f64 = 3.0;
+    /// The thesis' mean throughput while driving, `U_bar`.
+    pub const THESIS_DRIVE_THROUGHPUT: f64 = 1.0;
+
+    /// The thesis' robot (L1483) at reference speed `v_ref`, m/s.
+    pub fn thesis(v_ref: f64) -> Result<Self, MotionError> {
+        BufferRobot::new(
+            Self::THESIS_BRAKING,
+            v_ref,
+            Self::THESIS_INFLOW,
+            Self::THESIS_STAND_THROUGHPUT,
+            Self::THESIS_DRIVE_THROUGHPUT,
+        )
+    }
+
     /// The system with the given parameters: `0 < k_v <=` [`Self::MAX_BRAKING`], a reference
     /// speed `v_ref > 0` (the robot drives forward along its path), and an inflow and
     /// throughputs `>= 0`, all at most [`Self::MAX_RATE`].
@@ -140,7 +160,7 @@ mod tests {
 
     /// The parameters of L1483-1490: k_v = 100, U_hat = 3, U_bar = 1, R_in = 2.
     fn robot() -> BufferRobot {
-        BufferRobot::new(100.0, 0.1, 2.0, 3.0, 1.0).unwrap()
+        BufferRobot::thesis(0.1).unwrap()
     }
 
     /// Fourth-order Runge-Kutta on x' = A x + B u with u held, in `steps` steps over `tau`.

@@ -51,10 +51,26 @@ impl Problem {
         })
     }
 
-    /// The weights of L1483: `tau = 0.1 s`, `Q = diag(1, 0, 1, 5, 0)`, `R = 1`, `eta = 0.9`.
+    /// The thesis' sample time `tau`, s (L1483).
+    pub const THESIS_TAU_S: f64 = 0.1;
+    /// The thesis' state weights, `Q = diag(1, 0, 1, 5, 0)` over `(Delta, v, Delta_I, z, 1)`.
+    pub const THESIS_Q: [f64; STATE] = [1.0, 0.0, 1.0, 5.0, 0.0];
+    /// The thesis' input weight `R`.
+    pub const THESIS_R: f64 = 1.0;
+    /// The thesis' discount `eta` per sample.
+    pub const THESIS_ETA: f64 = 0.9;
+
+    /// The problem of L1483 for `robot`: sampled every [`Self::THESIS_TAU_S`], weighted by
+    /// [`Self::THESIS_Q`] and [`Self::THESIS_R`], discounted by [`Self::THESIS_ETA`].
     pub fn thesis(robot: BufferRobot) -> Self {
-        Problem::new(robot, 0.1, [1.0, 0.0, 1.0, 5.0, 0.0], 1.0, 0.9)
-            .expect("the thesis' weights are valid")
+        Problem::new(
+            robot,
+            Self::THESIS_TAU_S,
+            Self::THESIS_Q,
+            Self::THESIS_R,
+            Self::THESIS_ETA,
+        )
+        .expect("the thesis' weights are valid")
     }
 
     /// The robot.
@@ -189,7 +205,7 @@ mod tests {
     use super::*;
 
     fn problem() -> Problem {
-        Problem::thesis(BufferRobot::new(100.0, 1.0, 2.0, 3.0, 1.0).unwrap())
+        Problem::thesis(BufferRobot::thesis(1.0).unwrap())
     }
 
     #[test]

@@ -8,7 +8,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::prune::{Pruning, Verdict};
-use super::{Gain, Matrix, Mode, Problem, State};
+use super::simulate::{HEALTH_RUN_S, Health};
+use super::{Controller, Gain, Matrix, Mode, Problem, Rule, State};
 use crate::MotionError;
 
 /// The relaxation factors of (5.5), `alpha_lo < 1 < alpha_hi`.
@@ -233,6 +234,42 @@ impl RelaxedDp {
             sizes,
             counts,
         }
+    }
+
+    /// Every iteration's table `Pi_1 ..= Pi_iterations`, calling `observe(k, Pi_k)` after
+    /// each, with each iteration's pruning counts.
+    pub fn tables(
+        &self,
+        iterations: usize,
+        mut observe: impl FnMut(usize, &[Candidate]),
+    ) -> (Vec<Vec<Candidate>>, Vec<PruneCounts>) {
+        let mut tables = Vec::with_capacity(iterations);
+        let solution = self.solve(iterations, |k, candidates| {
+            observe(k, candidates);
+            tables.push(candidates.to_vec());
+        });
+        (tables, solution.counts)
+    }
+
+    /// The table that ships: the controller of the latest of `tables` (iterations `1..`, as
+    /// [`RelaxedDp::tables`] makes them) that reads healthy under `rule` over a
+    /// [`HEALTH_RUN_S`] check, with its health; `None` if no table does. The last iteration
+    /// need not be the best: a table can lose the candidates that make the cycle regular.
+    pub fn ship(
+        &self,
+        rule: Rule,
+        tables: &[Vec<Candidate>],
+    ) -> Result<Option<(Controller, Health)>, MotionError> {
+        for (i, table) in tables.iter().enumerate().rev() {
+            let controller =
+                Controller::new(self.problem.clone(), self.relaxation, i + 1, table.clone())?
+                    .with_rule(rule);
+            let health = Health::assess(&controller, HEALTH_RUN_S)?;
+            if health.healthy {
+                return Ok(Some((controller, health)));
+            }
+        }
+        Ok(None)
     }
 
     /// Checks the relaxation inequality (5.5) at `states`:

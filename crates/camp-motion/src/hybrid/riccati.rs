@@ -38,7 +38,7 @@ mod tests {
 
     #[test]
     fn a_single_mode_converges_to_the_discounted_lqr_fixed_point() {
-        let robot = BufferRobot::new(100.0, 0.1, 2.0, 3.0, 1.0).unwrap();
+        let robot = BufferRobot::thesis(0.1).unwrap();
         let (phi, gamma) = robot.discretize(Mode::Drive, 0.1);
         let q = Matrix::from_diagonal(&State::from([1.0, 0.0, 1.0, 5.0, 0.0]));
         let (r, eta) = (1.0, 0.9);

@@ -3,7 +3,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use serde::Serialize;
 
-use super::{BufferRobot, Candidate, Controller, Law, Mode, Problem, Relaxation, Rule, State};
+use super::{BufferRobot, Controller, Law, Mode, Problem, State};
 use crate::MotionError;
 
 /// The simulated robot: its true parameters, which may differ from the controller's model,
@@ -336,32 +336,16 @@ pub struct Health {
     pub healthy: bool,
 }
 
+/// How long a closed-loop check runs to decide whether a table ships, s: long enough for the
+/// loop to settle into its cycle and show it over the second half.
+pub const HEALTH_RUN_S: f64 = 120.0;
+
 /// The shortest healthy cycle, in controller samples.
 pub const MIN_PERIOD_SAMPLES: f64 = 10.0;
 /// How far the stop fraction may stray from the balanced one in a healthy cycle.
 pub const STOP_FRACTION_SLACK: f64 = 0.05;
 
 impl Health {
-    /// The controller of the latest of `tables` (the tables of iterations `1..`) that is
-    /// healthy under `rule`, with its health: the table that ships.
-    pub fn latest_healthy(
-        problem: &Problem,
-        relaxation: Relaxation,
-        rule: Rule,
-        tables: &[Vec<Candidate>],
-        duration_s: f64,
-    ) -> Result<Option<(Controller, Health)>, MotionError> {
-        for (i, table) in tables.iter().enumerate().rev() {
-            let controller =
-                Controller::new(problem.clone(), relaxation, i + 1, table.clone())?.with_rule(rule);
-            let health = Health::assess(&controller, duration_s)?;
-            if health.healthy {
-                return Ok(Some((controller, health)));
-            }
-        }
-        Ok(None)
-    }
-
     /// Simulates `controller` on its own model for `duration_s` from rest with an empty buffer.
     pub fn assess(controller: &Controller, duration_s: f64) -> Result<Self, MotionError> {
         let robot = *controller.problem().robot();
