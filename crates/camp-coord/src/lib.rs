@@ -8,7 +8,8 @@
 //! Algorithm 6.1 with its variants ([`rrt`]), the exact cell-decomposition planner of Section
 //! 6.4 ([`cells`]), which proves infeasibility, and [`planner`], the one entry point to both
 //! that verifies what they find. Plans, their files and timed trajectories are in [`plan`],
-//! what a viewer animates of them in [`movie`]. The crate knows nothing of radio.
+//! what a viewer animates of them in [`movie`], and the experiments of Figs 6.8-6.11 and Section
+//! 6.4 in [`experiment`]. The crate knows nothing of radio.
 //!
 //! From a scenario file to a verified plan, its timed trajectories and a viewer page:
 //!
@@ -34,6 +35,7 @@ mod fixtures;
 
 pub mod cells;
 pub mod connectivity;
+pub mod experiment;
 pub mod geometry;
 pub mod movie;
 pub mod outage;

@@ -7,6 +7,7 @@ use std::time::Duration;
 use anyhow::Result;
 use camp_coord::cells;
 use camp_coord::connectivity::{Connectivity, MAX_ROBOTS};
+use camp_coord::experiment::Generator;
 use camp_coord::geometry::MAX_COORDINATE;
 use camp_coord::plan::{Method, Plan, PlanStatus, TimedPlan};
 use camp_coord::planner::{self, Answer, Progress, Request, Stats, Status};
@@ -825,16 +826,25 @@ pub struct CorridorArgs {
 impl CorridorArgs {
     /// The generator, checked.
     pub fn corridors(&self) -> Result<Corridors> {
-        let spec = Corridors {
+        let spec = self.spec();
+        spec.check().map_err(corridor_error)?;
+        Ok(spec)
+    }
+
+    /// The generator of a bench trial, checked.
+    pub fn generator(&self) -> Result<Generator> {
+        Generator::corridors(self.spec()).map_err(corridor_error)
+    }
+
+    fn spec(&self) -> Corridors {
+        Corridors {
             paths: self.paths,
             spacing_m: self.spacing,
             length_m: self.length,
             triangles: self.obstacles.unwrap_or(self.triangles * (self.paths - 1)),
             base: self.base,
             margin_m: self.margin,
-        };
-        spec.check().map_err(corridor_error)?;
-        Ok(spec)
+        }
     }
 }
 
@@ -900,16 +910,25 @@ pub struct FieldArgs {
 impl FieldArgs {
     /// The generator, checked.
     pub fn field(&self) -> Result<Field> {
-        let spec = Field {
+        let spec = self.spec();
+        spec.check().map_err(field_error)?;
+        Ok(spec)
+    }
+
+    /// The generator of a bench trial, checked.
+    pub fn generator(&self) -> Result<Generator> {
+        Generator::field(self.spec()).map_err(field_error)
+    }
+
+    fn spec(&self) -> Field {
+        Field {
             paths: self.paths,
             spacing_m: self.spacing,
             length_m: self.length,
             density_per_m2: self.density,
             size_m: self.size,
             margin_m: self.margin,
-        };
-        spec.check().map_err(field_error)?;
-        Ok(spec)
+        }
     }
 }
 

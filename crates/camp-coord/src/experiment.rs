@@ -1,0 +1,613 @@
+//! The experiments of Figs 6.8-6.11 and of Section 6.4 as library calls: random scenarios
+//! drawn from a seed, one planner run per trial, and the statistics of the runs. Trial `t`'s
+//! scenario comes from stream `t` of the seed, so any trial can be rerun alone.
+
+use std::time::{Duration, Instant};
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::cells;
+use crate::connectivity::Connectivity;
+use crate::outage::{Counts, ExactDetector, OutageDetector, Reach};
+use crate::planner::{self, Budget, Request, Stats, Status};
+use crate::rrt;
+use crate::scenario::{CorridorError, Corridors, Field, FieldError, ScenarioError};
+use crate::world::World;
+
+/// Random scenarios of one kind and size, checked when made, so that every draw ends (each
+/// generator tries a bounded number of times).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Generator(Kind);
+
+#[derive(Debug, Clone, PartialEq)]
+enum Kind {
+    Corridors(Corridors),
+    Field(Field),
+}
+
+/// Why a scenario could not be drawn.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DrawError {
+    /// The corridor generator's complaint.
+    #[error(transparent)]
+    Corridors(#[from] CorridorError),
+    /// The field generator's complaint.
+    #[error(transparent)]
+    Field(#[from] FieldError),
+    /// The scenario drawn is not a world (a bug in a generator).
+    #[error(transparent)]
+    World(#[from] ScenarioError),
+}
+
+impl Generator {
+    /// Parallel paths with triangles between them (Figs 6.8-6.11).
+    pub fn corridors(spec: Corridors) -> Result<Self, CorridorError> {
+        spec.check()?;
+        Ok(Generator(Kind::Corridors(spec)))
+    }
+
+    /// Straight paths across a field of random obstacles.
+    pub fn field(spec: Field) -> Result<Self, FieldError> {
+        spec.check()?;
+        Ok(Generator(Kind::Field(spec)))
+    }
+
+    /// Robots in each scenario.
+    pub fn robots(&self) -> usize {
+        match &self.0 {
+            Kind::Corridors(c) => c.paths,
+            Kind::Field(f) => f.paths,
+        }
+    }
+
+    /// The world drawn from stream `stream` of `seed`.
+    pub fn world(&self, seed: u64, stream: u64) -> Result<World, DrawError> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(stream);
+        let scenario = match &self.0 {
+            Kind::Corridors(c) => c.generate(&mut rng)?,
+            Kind::Field(f) => f.generate(&mut rng)?,
+        };
+        Ok(scenario.world()?)
+    }
+}
+
+/// Why a trial has no result.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TrialError {
+    /// Its scenario could not be drawn.
+    #[error(transparent)]
+    Draw(#[from] DrawError),
+    /// The planner refused it, or failed.
+    #[error(transparent)]
+    Planner(#[from] planner::Error),
+}
+
+/// The RRT experiment of Figs 6.8-6.11, over one or more team sizes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RrtSuite {
+    /// One generator per team size.
+    pub generators: Vec<Generator>,
+    /// Trials per team size.
+    pub trials: u64,
+    /// One scenario (stream 0) for every trial, so that the spread is the RRT's alone (Figs
+    /// 6.10, 6.11).
+    pub same_scenario: bool,
+    /// The seed of the scenarios; trial `t`'s RRT has seed `seed + t`.
+    pub seed: u64,
+    /// The search (its seed is replaced by each trial's).
+    pub settings: rrt::Settings,
+    /// What the group must keep.
+    pub connectivity: Connectivity,
+}
+
+/// One RRT trial.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct RrtTrial {
+    /// Robots.
+    pub paths: usize,
+    /// The trial's number.
+    pub trial: u64,
+    /// The stream of the seed its scenario came from.
+    pub scenario_seed: u64,
+    /// The RRT's seed.
+    pub rrt_seed: u64,
+    /// Whether it found a plan (verified).
+    pub solved: bool,
+    /// `"nodes"` or `"time"` when a budget ended the trial, empty when solved.
+    pub exhausted: &'static str,
+    /// The search's wall time (the whole budget when the time ran out while verifying), s.
+    pub seconds: f64,
+    /// Vertices in the trees.
+    pub nodes: usize,
+    /// Samples drawn.
+    pub iterations: u64,
+    /// Outage detector queries.
+    pub outage_queries: u64,
+    /// Links the detector followed over the trial's queries.
+    pub outage_links: u64,
+    /// Time spent in the detector's queries, s.
+    pub outage_seconds: f64,
+    /// Waypoints of the plan (0 unless solved).
+    pub waypoints: usize,
+}
+
+/// A trial with each of its outage queries' wall time, µs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RrtRun {
+    /// The trial.
+    pub trial: RrtTrial,
+    /// Each query's time, µs.
+    pub query_micros: Vec<f32>,
+}
+
+/// An outage detector that times every query of the one it wraps.
+struct Timed<D> {
+    inner: D,
+    micros: Vec<f32>,
+}
+
+impl<D: OutageDetector> OutageDetector for Timed<D> {
+    fn robots(&self) -> usize {
+        self.inner.robots()
+    }
+
+    fn reach(&mut self, x: &[f64], y: &[f64]) -> Reach {
+        let started = Instant::now();
+        let reach = self.inner.reach(x, y);
+        self.micros
+            .push((started.elapsed().as_secs_f64() * 1e6) as f32);
+        reach
+    }
+
+    fn free(&mut self, x: &[f64]) -> bool {
+        self.inner.free(x)
+    }
+
+    fn counts(&self) -> Counts {
+        self.inner.counts()
+    }
+}
+
+impl RrtSuite {
+    /// Every trial of every team size, in parallel on the current rayon pool (nothing but the
+    /// times depends on the pool), calling `progress` after each; in the order of
+    /// `generators`, then trials.
+    pub fn run(&self, progress: impl Fn() + Sync) -> Result<Vec<RrtRun>, TrialError> {
+        let jobs: Vec<(usize, u64)> = (0..self.generators.len())
+            .flat_map(|k| (0..self.trials).map(move |t| (k, t)))
+            .collect();
+        jobs.par_iter()
+            .map(|&(k, t)| {
+                let run = self.trial(k, t);
+                progress();
+                run
+            })
+            .collect()
+    }
+
+    /// Trial `t` of team size `k`.
+    pub fn trial(&self, k: usize, t: u64) -> Result<RrtRun, TrialError> {
+        let generator = &self.generators[k];
+        let stream = if self.same_scenario { 0 } else { t };
+        let world = generator.world(self.seed, stream)?;
+        let settings = rrt::Settings {
+            seed: self.seed.wrapping_add(t),
+            ..self.settings.clone()
+        };
+        let mut row = RrtTrial {
+            paths: generator.robots(),
+            trial: t,
+            scenario_seed: stream,
+            rrt_seed: settings.seed,
+            ..RrtTrial::default()
+        };
+        let request = Request::Rrt {
+            settings,
+            connectivity: self.connectivity,
+        };
+        let mut detector = Timed {
+            inner: ExactDetector::new(&world, self.connectivity),
+            micros: Vec::new(),
+        };
+        let answer = planner::solve_with(&world, &request, &mut detector, |_| {})?;
+        let Stats::Rrt(s) = answer.stats else {
+            unreachable!("an RRT request has the RRT's stats")
+        };
+        (row.seconds, row.nodes, row.iterations) = (s.seconds, s.nodes, s.iterations);
+        match &answer.status {
+            Status::Solved(plan) => (row.solved, row.waypoints) = (true, plan.waypoints.len()),
+            Status::GaveUp { budget, unverified } => {
+                row.exhausted = match budget {
+                    Budget::Time => "time",
+                    Budget::Nodes | Budget::Cells => "nodes",
+                };
+                // The time ran out while verifying a plan: the trial used its whole budget.
+                if let (Some(_), Some(limit)) = (unverified, self.settings.time_limit) {
+                    row.seconds = limit.as_secs_f64();
+                }
+            }
+            Status::Infeasible(_) => unreachable!("the RRT proves nothing infeasible"),
+        }
+        let counts = detector.counts();
+        (row.outage_queries, row.outage_links) = (counts.queries, counts.links);
+        row.outage_seconds = detector.micros.iter().map(|&m| f64::from(m)).sum::<f64>() * 1e-6;
+        Ok(RrtRun {
+            trial: row,
+            query_micros: detector.micros,
+        })
+    }
+}
+
+/// The statistics of a set of RRT trials; times and nodes over the solved ones.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RrtStatistics {
+    /// Trials.
+    pub trials: u64,
+    /// Trials solved.
+    pub solved: u64,
+    /// Their share.
+    pub success_rate: f64,
+    /// Solution time, s.
+    pub median_seconds: f64,
+    /// Solution time, s.
+    pub mean_seconds: f64,
+    /// Solution time, s.
+    pub p95_seconds: f64,
+    /// Tree vertices when solved.
+    pub median_nodes: f64,
+    /// Tree vertices when solved.
+    pub mean_nodes: f64,
+    /// Tree vertices when solved.
+    pub p95_nodes: f64,
+    /// Outage queries over every trial.
+    pub outage_queries: u64,
+    /// Queries per second of search.
+    pub outage_queries_per_second: f64,
+    /// The cost of one outage query over every trial's queries, µs.
+    pub mean_query_us: f64,
+    /// The cost of one outage query over every trial's queries, µs.
+    pub median_query_us: f64,
+    /// Links the detector followed per query.
+    pub links_per_query: f64,
+}
+
+impl RrtStatistics {
+    /// The statistics of `runs`.
+    pub fn of(runs: &[&RrtRun]) -> Self {
+        let solved = |f: fn(&RrtTrial) -> f64| {
+            let mut v: Vec<f64> = runs
+                .iter()
+                .filter(|r| r.trial.solved)
+                .map(|r| f(&r.trial))
+                .collect();
+            v.sort_by(f64::total_cmp);
+            v
+        };
+        let seconds = solved(|t| t.seconds);
+        let nodes = solved(|t| t.nodes as f64);
+        let mut micros: Vec<f64> = runs
+            .iter()
+            .flat_map(|r| r.query_micros.iter().map(|&m| f64::from(m)))
+            .collect();
+        micros.sort_by(f64::total_cmp);
+        let sum = |f: fn(&RrtTrial) -> f64| runs.iter().map(|r| f(&r.trial)).sum::<f64>();
+        let queries = sum(|t| t.outage_queries as f64);
+        RrtStatistics {
+            trials: runs.len() as u64,
+            solved: seconds.len() as u64,
+            success_rate: seconds.len() as f64 / runs.len() as f64,
+            median_seconds: quantile(&seconds, 0.5),
+            mean_seconds: mean(&seconds),
+            p95_seconds: quantile(&seconds, 0.95),
+            median_nodes: quantile(&nodes, 0.5),
+            mean_nodes: mean(&nodes),
+            p95_nodes: quantile(&nodes, 0.95),
+            outage_queries: queries as u64,
+            outage_queries_per_second: queries / sum(|t| t.seconds),
+            mean_query_us: 1e6 * sum(|t| t.outage_seconds) / queries,
+            median_query_us: quantile(&micros, 0.5),
+            links_per_query: sum(|t| t.outage_links as f64) / queries,
+        }
+    }
+}
+
+/// The exact planner's experiment of Section 6.4 on corridor scenarios, over combinations of
+/// paths and obstacles, optionally cross-checked against the RRT.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExactSuite {
+    /// One generator per combination (corridors), with its paths and obstacles.
+    pub combinations: Vec<(usize, usize, Generator)>,
+    /// Trials per combination.
+    pub trials: u64,
+    /// Trial `t`'s scenario comes from stream `t` of this seed.
+    pub seed: u64,
+    /// Each trial's time limit, which counts the search and the check of its plan.
+    pub time_limit: Option<Duration>,
+    /// Also run the bidirectional RRT under local connectivity with this node budget (seed
+    /// `t`), to count contradictions: an RRT plan where the exact planner says infeasible.
+    pub crosscheck: Option<usize>,
+}
+
+/// One exact trial.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExactTrial {
+    /// Robots.
+    pub paths: usize,
+    /// Triangles.
+    pub obstacles: usize,
+    /// The trial's number.
+    pub trial: u64,
+    /// `"solved"`, `"infeasible"` or `"gave_up"`.
+    pub status: &'static str,
+    /// The search's wall time, s.
+    pub seconds: f64,
+    /// Cells expanded.
+    pub cells_explored: usize,
+    /// n-cells in the graph.
+    pub nearest_cells: usize,
+    /// Cells in the graph.
+    pub cells_found: usize,
+    /// Slack programs solved.
+    pub adjacency_tests: usize,
+    /// Cells on the plan.
+    pub cells_on_path: usize,
+    /// With a cross-check, `"solved"` or `"gave_up"`: the RRT's answer (empty without).
+    pub rrt: &'static str,
+}
+
+/// The statistics of one combination's trials.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExactSummary {
+    /// Robots.
+    pub paths: usize,
+    /// Triangles.
+    pub obstacles: usize,
+    /// Trials run (draws whose start or goal is not locally connected are skipped).
+    pub trials: u64,
+    /// Trials solved.
+    pub solved: usize,
+    /// Trials proved infeasible.
+    pub infeasible: usize,
+    /// Trials out of time.
+    pub gave_up: usize,
+    /// Search time, s.
+    pub median_seconds: f64,
+    /// Search time, s.
+    pub mean_seconds: f64,
+    /// Search time, s.
+    pub max_seconds: f64,
+    /// Cells expanded.
+    pub mean_cells_explored: f64,
+    /// n-cells in the graph.
+    pub mean_nearest_cells: f64,
+    /// n-cells in the graph.
+    pub max_nearest_cells: usize,
+    /// Cells on the plan, over the solved trials.
+    pub mean_cells_on_path: f64,
+    /// With a cross-check: trials the RRT solved.
+    pub rrt_solved: Option<usize>,
+    /// With a cross-check: RRT plans where the exact planner did not find one.
+    pub contradictions: Option<usize>,
+}
+
+impl ExactSuite {
+    /// Every trial of every combination in order, calling `observe(paths, obstacles)` after
+    /// each (skipped or not); with each combination's summary.
+    pub fn run(
+        &self,
+        mut observe: impl FnMut(usize, usize),
+    ) -> Result<(Vec<ExactSummary>, Vec<ExactTrial>), TrialError> {
+        let mut rows = Vec::new();
+        let mut summaries = Vec::new();
+        for (paths, obstacles, generator) in &self.combinations {
+            let first = rows.len();
+            for t in 0..self.trials {
+                rows.extend(self.trial(generator, (*paths, *obstacles), t)?);
+                observe(*paths, *obstacles);
+            }
+            summaries.push(self.summary(*paths, *obstacles, &rows[first..]));
+        }
+        Ok((summaries, rows))
+    }
+
+    /// Trial `t`, or `None` when its start or goal is not locally connected.
+    fn trial(
+        &self,
+        generator: &Generator,
+        (paths, obstacles): (usize, usize),
+        t: u64,
+    ) -> Result<Option<ExactTrial>, TrialError> {
+        let world = generator.world(self.seed, t)?;
+        let local = |x: &[f64]| world.free(x, Connectivity::Local);
+        if !local(&vec![0.0; paths]) || !local(&world.goal()) {
+            return Ok(None);
+        }
+        let request = Request::Exact(cells::Settings {
+            time_limit: self.time_limit,
+            max_cells: None,
+        });
+        let answer = planner::solve(&world, &request, |_| {})?;
+        let rrt = match self.crosscheck {
+            None => "",
+            Some(max_nodes) => {
+                let request = Request::Rrt {
+                    settings: rrt::Settings {
+                        variant: rrt::Variant::Bidirectional,
+                        max_nodes,
+                        seed: t,
+                        ..rrt::Settings::default()
+                    },
+                    connectivity: Connectivity::Local,
+                };
+                match planner::solve(&world, &request, |_| {})?.status {
+                    Status::Solved(_) => "solved",
+                    _ => "gave_up",
+                }
+            }
+        };
+        let Stats::Exact(s) = answer.stats else {
+            unreachable!("an exact request has the exact planner's stats")
+        };
+        Ok(Some(ExactTrial {
+            paths,
+            obstacles,
+            trial: t,
+            status: match answer.status {
+                Status::Solved(_) => "solved",
+                Status::Infeasible(_) => "infeasible",
+                Status::GaveUp { .. } => "gave_up",
+            },
+            seconds: s.seconds,
+            cells_explored: s.cells_explored,
+            nearest_cells: s.nearest_cells,
+            cells_found: s.cells_found,
+            adjacency_tests: s.adjacency_tests,
+            cells_on_path: s.cells_on_path,
+            rrt,
+        }))
+    }
+
+    fn summary(&self, paths: usize, obstacles: usize, these: &[ExactTrial]) -> ExactSummary {
+        let count = |status: &str| these.iter().filter(|r| r.status == status).count();
+        let mut seconds: Vec<f64> = these.iter().map(|r| r.seconds).collect();
+        seconds.sort_by(f64::total_cmp);
+        let mean_of =
+            |f: &dyn Fn(&ExactTrial) -> f64| mean(&these.iter().map(f).collect::<Vec<_>>());
+        let solved_paths: Vec<f64> = these
+            .iter()
+            .filter(|r| r.status == "solved")
+            .map(|r| r.cells_on_path as f64)
+            .collect();
+        let crosschecked = |f: &dyn Fn(&ExactTrial) -> bool| {
+            self.crosscheck
+                .map(|_| these.iter().filter(|r| f(r)).count())
+        };
+        ExactSummary {
+            paths,
+            obstacles,
+            trials: these.len() as u64,
+            solved: count("solved"),
+            infeasible: count("infeasible"),
+            gave_up: count("gave_up"),
+            median_seconds: quantile(&seconds, 0.5),
+            mean_seconds: mean(&seconds),
+            max_seconds: seconds.last().copied().unwrap_or(f64::NAN),
+            mean_cells_explored: mean_of(&|r| r.cells_explored as f64),
+            mean_nearest_cells: mean_of(&|r| r.nearest_cells as f64),
+            max_nearest_cells: these.iter().map(|r| r.nearest_cells).max().unwrap_or(0),
+            mean_cells_on_path: mean(&solved_paths),
+            rrt_solved: crosschecked(&|r| r.rrt == "solved"),
+            contradictions: crosschecked(&|r| r.rrt == "solved" && r.status != "solved"),
+        }
+    }
+}
+
+/// The `q`-quantile of sorted `v` (linear interpolation); NaN when empty.
+fn quantile(v: &[f64], q: f64) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let h = q * (v.len() - 1) as f64;
+    let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
+    v[lo] + (h - lo as f64) * (v[hi] - v[lo])
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn corridors(paths: usize, triangles: usize, base: f64) -> Generator {
+        Generator::corridors(Corridors {
+            paths,
+            triangles,
+            base,
+            ..Corridors::default()
+        })
+        .expect("a valid generator")
+    }
+
+    #[test]
+    fn generators_are_checked_when_made_and_draw_by_stream() {
+        let bad = Corridors {
+            base: 1.5,
+            ..Corridors::default()
+        };
+        assert!(Generator::corridors(bad).is_err());
+        let g = corridors(3, 4, 0.2);
+        assert_eq!(g.world(7, 2).unwrap(), g.world(7, 2).unwrap());
+        assert_ne!(g.world(7, 2).unwrap(), g.world(7, 3).unwrap());
+    }
+
+    #[test]
+    fn the_rrt_suite_runs_each_trial_alone_as_in_parallel() {
+        let suite = RrtSuite {
+            generators: vec![corridors(3, 4, 0.2), corridors(4, 6, 0.2)],
+            trials: 3,
+            same_scenario: false,
+            seed: 5,
+            settings: rrt::Settings::default(),
+            connectivity: Connectivity::General,
+        };
+        let count = std::sync::atomic::AtomicUsize::new(0);
+        let runs = suite
+            .run(|| {
+                count.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            })
+            .expect("trials run");
+        assert_eq!((runs.len(), count.into_inner()), (6, 6));
+        for (i, run) in runs.iter().enumerate() {
+            let (k, t) = (i / 3, i as u64 % 3);
+            let alone = suite.trial(k, t).expect("a trial");
+            // Everything but the times.
+            let strip = |r: &RrtTrial| RrtTrial {
+                seconds: 0.0,
+                outage_seconds: 0.0,
+                ..r.clone()
+            };
+            assert_eq!(strip(&alone.trial), strip(&run.trial));
+            assert_eq!((run.trial.paths, run.trial.rrt_seed), ([3, 4][k], 5 + t));
+            assert_eq!(run.query_micros.len() as u64, run.trial.outage_queries);
+        }
+        let stats = RrtStatistics::of(&runs.iter().collect::<Vec<_>>());
+        let solved = runs.iter().filter(|r| r.trial.solved).count() as u64;
+        assert_eq!((stats.trials, stats.solved), (6, solved));
+        assert!(stats.median_seconds <= stats.p95_seconds || solved == 0);
+    }
+
+    #[test]
+    fn the_exact_suite_agrees_with_the_rrt_it_is_crosschecked_with() {
+        let suite = ExactSuite {
+            combinations: vec![(3, 4, corridors(3, 4, 0.5))],
+            trials: 8,
+            seed: 0,
+            time_limit: None,
+            crosscheck: Some(2000),
+        };
+        let mut seen = 0;
+        let (summaries, rows) = suite.run(|_, _| seen += 1).expect("trials run");
+        assert_eq!(seen, 8);
+        let s = &summaries[0];
+        assert_eq!(s.trials as usize, rows.len());
+        assert_eq!(s.solved + s.infeasible + s.gave_up, rows.len());
+        assert_eq!(s.gave_up, 0, "no budget was set");
+        assert_eq!(s.contradictions, Some(0));
+        assert!(s.rrt_solved.unwrap() <= s.solved);
+    }
+
+    #[test]
+    fn quantiles_interpolate_between_order_statistics() {
+        let v = [1.0, 2.0, 3.0, 4.0, 5.0];
+        assert_eq!(quantile(&v, 0.5), 3.0);
+        assert_eq!(quantile(&v, 0.95), 4.8);
+        assert_eq!(quantile(&v, 0.0), 1.0);
+        assert!(quantile(&[], 0.5).is_nan());
+    }
+}
