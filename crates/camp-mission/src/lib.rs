@@ -11,6 +11,7 @@
 //! - [`robot`]: the differential-drive robot driven through its offset point (L255-276).
 //! - [`sim`]: the team in closed loop under the connectivity guard, every step checked exactly.
 //! - [`mission`]: the office patrol of Fig. 1.5, run once per base-robot controller.
+//! - [`evaluate`]: each controller's run measured beside its counterfactuals.
 //!
 //! A motion controller of your own plugs in as the base robot's: here, one that stands
 //! wherever the SNR is above 10 dB and otherwise follows its reference. The guard keeps the
@@ -50,6 +51,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod evaluate;
 pub mod layers;
 pub mod mission;
 pub mod office;

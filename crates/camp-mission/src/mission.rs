@@ -5,12 +5,14 @@
 use std::sync::OnceLock;
 
 use camp_coord::geometry::Point;
+use camp_coord::movie::{Movie, Readout, Station};
 use camp_coord::plan::TimedPlan;
 use camp_motion::MotionError;
 use camp_motion::hybrid::{self, BufferRobot, Problem, Pruning, Relaxation, RelaxedDp, Rule};
 use camp_motion::stopping::{Online, StopAndGo, TrackingWindow};
 use camp_motion::timed::{ClosedLoop, StopBudget, Stopper, TrackingLoop};
 use camp_radio::field::Field;
+use camp_radio::units;
 use camp_radio::utility::Utility;
 
 use camp_motion::control::fading::{ChannelTriggered, StateTriggered, TimeTriggered};
@@ -313,6 +315,48 @@ impl Mission {
             run,
             throughput,
         })
+    }
+
+    /// What a viewer animates of `outcome`: the team at every step, every line of sight
+    /// tracked exactly between steps, the base station, and the base robot's SNR and
+    /// throughput.
+    pub fn movie(&self, outcome: &Outcome) -> Movie {
+        let (office, frames) = (&self.office, &outcome.run.frames);
+        let world = self.reference.world();
+        let times = frames.iter().map(|f| f.time_s).collect();
+        let positions = frames
+            .iter()
+            .map(|f| world.positions(&f.positions_m))
+            .collect();
+        let subtitle = format!(
+            "robot {} talks to the base station at ({}, {}) and runs the {} controller; \
+             {:.1} packets/s",
+            office.base_robot,
+            office.base_station[0],
+            office.base_station[1],
+            outcome.controller,
+            outcome.throughput
+        );
+        let title = format!("{}: {}", office.name, outcome.controller);
+        let mut movie = Movie::of(world, title, subtitle, (times, positions), None);
+        movie.station = Some(Station {
+            at: office.base_station,
+            robot: office.base_robot,
+        });
+        let utility = office.throughput();
+        movie.readouts = vec![
+            Readout {
+                label: "SNR".into(),
+                unit: "dB".into(),
+                values: frames.iter().map(|f| units::to_db(f.snr)).collect(),
+            },
+            Readout {
+                label: "throughput".into(),
+                unit: "packets/s".into(),
+                values: frames.iter().map(|f| utility.value(f.snr)).collect(),
+            },
+        ];
+        movie
     }
 
     /// `value` (of a point of the plane) at the base robot averaged over the run's time,

@@ -9,11 +9,12 @@ use std::time::{Duration, Instant};
 use anyhow::Result;
 use camp_coord::planner;
 use camp_coord::rrt::Settings;
+use camp_mission::evaluate::{Evaluation, Measured, REFADED_DRAWS};
 use camp_mission::layers::LayerError;
 use camp_mission::layers::{FileRoutes, RrtCoordinator};
 use camp_mission::mission::{BaseController, Mission, MissionRunError, Outcome};
 use camp_mission::office::{MissionFile, Office};
-use camp_mission::sim::{Guarding, Veto};
+use camp_mission::sim::Veto;
 use camp_radio::field::Field;
 use camp_radio::units;
 use camp_radio::utility::Utility;
@@ -23,7 +24,6 @@ use serde::Serialize;
 use crate::coord::{DEFAULT_TIME_LIMIT_S, looks};
 use crate::plot::scene::{self, Snapshot};
 use crate::plot::{PALETTE, Panel, Series, Style, stacked};
-use camp_coord::movie::{Movie, Readout, Station};
 
 use crate::{BadInput, Unsolved, check_outputs, csv_of, emit, print_json, write_output};
 
@@ -90,59 +90,9 @@ struct Summary {
     planning_s: f64,
     /// The mean SNR along the base robot's path (path loss and shadowing), dB.
     mean_snr_db: f64,
-    /// The smallest fraction of steps connected over all runs.
-    connected_fraction: f64,
-    /// The smallest gain of a fading controller over the constant-speed nominal, % (each
-    /// run's own is in `runs`).
-    throughput_gain_percent: Option<f64>,
-    /// The largest tracking error of any robot in any run, m.
-    max_tracking_error_m: f64,
-    /// The largest distance of a differential-drive body from its path point, m.
-    max_body_error_m: f64,
-    runs: Vec<RunSummary>,
+    #[serde(flatten)]
+    evaluation: Evaluation,
     outputs: Vec<PathBuf>,
-}
-
-#[derive(Debug, Serialize)]
-struct RunSummary {
-    controller: String,
-    throughput_packets_per_s: f64,
-    /// Over the constant-speed nominal, % (none if the nominal delivers nothing).
-    throughput_gain_percent: Option<f64>,
-    /// The same motion on maps with the fading drawn afresh (same path loss and shadowing),
-    /// averaged over draws: what it earns from where and when it stood, not from fading.
-    refaded_throughput_packets_per_s: f64,
-    /// The time-average of the local mean SNR (path loss and shadowing) at the base robot:
-    /// how much of a gain is where the robot was rather than fading, dB.
-    local_mean_snr_db: f64,
-    connected_fraction: f64,
-    /// The same controller with the guard keeping the tracking bound only: what the
-    /// connectivity half of the guard prevents (none for the nominal, which never strays).
-    bound_only_connected_fraction: Option<f64>,
-    max_tracking_error_m: Vec<f64>,
-    max_body_error_m: Vec<f64>,
-    /// The fraction of the time the base robot stood (moved less than a micrometre).
-    stand_fraction: f64,
-    /// Steps the guard refused because they would break the tracking bound.
-    vetoes_bound: usize,
-    /// Steps the guard refused because they, or the escape after them, would disconnect.
-    vetoes_connectivity: usize,
-    steps: usize,
-    duration_s: f64,
-    run_s: f64,
-}
-
-/// Fading draws the motion of each run is replayed on.
-const REFADED_DRAWS: u64 = 16;
-
-/// A run with what is measured beside it.
-struct Measured {
-    outcome: Outcome,
-    run_s: f64,
-    /// The same controller with the guard keeping the tracking bound only.
-    bound_only_connected: Option<f64>,
-    /// The same motion on other fading draws, packets/s.
-    refaded: f64,
 }
 
 /// One sample of one run, for `runs.csv`.
@@ -252,6 +202,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     }
     kinds.sort();
     kinds.dedup();
+    let runs = 2 * kinds.len() as u64 - 1;
     let files = Files::in_folder(&args.out, &kinds);
     let outputs: Vec<(&str, &Path)> = files.all().into_iter().map(|f| ("--out", f)).collect();
     let inputs: Vec<(&str, &Path)> = args
@@ -279,48 +230,17 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     let mission =
         Mission::plan(office, &FileRoutes, &coordinator).map_err(|e| mission_error(&name, e))?;
     let planning_s = started.elapsed().as_secs_f64();
-    // Every controller must suit the mission's speeds and bound before anything runs.
-    for &kind in &kinds {
-        mission
-            .controller(kind)
-            .map_err(|e| mission_error(&name, e))?;
-    }
-    let bar = crate::progress::bar(
-        Some(2 * kinds.len() as u64 - 1),
-        "{bar:30} {pos}/{len} {msg}",
-    );
-    let mut measured = Vec::with_capacity(kinds.len());
-    for &kind in &kinds {
-        bar.set_message(kind.name());
-        let started = Instant::now();
-        let outcome = mission.run(kind).map_err(|e| mission_error(&name, e))?;
-        let run_s = started.elapsed().as_secs_f64();
-        bar.inc(1);
-        let bound_only_connected = if kind == BaseController::Constant {
-            None
-        } else {
-            // The counterfactual: the guard keeping the tracking bound only. (Cloned after
-            // the run, so that the clone has chapter 5's controller solved.)
-            bar.set_message(format!("{kind}, guarding the bound only"));
-            let mut bound_only = mission.clone();
-            bound_only.stepping.guard = Guarding::Bound;
-            let connected = bound_only
-                .run(kind)
-                .map_err(|e| mission_error(&name, e))?
-                .run
-                .connected_fraction();
+    let bar = crate::progress::bar(Some(runs), "{bar:30} {pos}/{len} {msg}");
+    let measured = mission
+        .evaluate(&kinds, |kind, bound_only| {
             bar.inc(1);
-            Some(connected)
-        };
-        measured.push(Measured {
-            refaded: mission
-                .refaded_throughput(&outcome.run, REFADED_DRAWS)
-                .map_err(|e| mission_error(&name, e))?,
-            outcome,
-            run_s,
-            bound_only_connected,
-        });
-    }
+            bar.set_message(if bound_only {
+                format!("{kind}, guarding the bound only")
+            } else {
+                kind.name().to_string()
+            });
+        })
+        .map_err(|e| mission_error(&name, e))?;
     bar.finish_and_clear();
     let outcomes: Vec<&Outcome> = measured.iter().map(|m| &m.outcome).collect();
     write_outputs(&files, &mission, &outcomes)?;
@@ -345,73 +265,34 @@ fn summarize(
     outputs: Vec<PathBuf>,
 ) -> Summary {
     let office = &mission.office;
-    let base = office.base_robot;
-    let nominal = measured[0].outcome.throughput;
-    let gain = |throughput: f64| (nominal > 0.0).then(|| 100.0 * (throughput / nominal - 1.0));
-    let runs: Vec<RunSummary> = measured
-        .iter()
-        .map(|m| {
-            let o = &m.outcome;
-            let frames = &o.run.frames;
-            let standing: f64 = frames
-                .windows(2)
-                .filter(|w| (w[0].positions_m[base] - w[1].positions_m[base]).abs() < 1e-6)
-                .fold(0.0, |sum, w| sum + w[1].time_s - w[0].time_s);
-            RunSummary {
-                controller: o.controller.name().into(),
-                throughput_packets_per_s: o.throughput,
-                throughput_gain_percent: gain(o.throughput),
-                refaded_throughput_packets_per_s: m.refaded,
-                local_mean_snr_db: mission.base_average(&o.run, |p| mission.map.mean_snr_db(p)),
-                connected_fraction: o.run.connected_fraction(),
-                bound_only_connected_fraction: m.bound_only_connected,
-                max_tracking_error_m: o.run.max_tracking_error_m.clone(),
-                max_body_error_m: o.run.max_body_error_m.clone(),
-                stand_fraction: standing / o.run.duration_s(),
-                vetoes_bound: o.run.vetoes(Veto::Bound),
-                vetoes_connectivity: o.run.vetoes(Veto::Connectivity),
-                steps: frames.len() - 1,
-                duration_s: o.run.duration_s(),
-                run_s: m.run_s,
-            }
-        })
-        .collect();
-    let fold = |f: &dyn Fn(&RunSummary) -> f64, init: f64, pick: fn(f64, f64) -> f64| {
-        runs.iter().map(f).fold(init, pick)
-    };
     Summary {
         mission: office.name.clone(),
         robots: office.speeds.len(),
-        base_robot: base,
+        base_robot: office.base_robot,
         tracking_bound_m: office.tracking_bound_m,
         radio_seed: office.radio.seed,
         plan_seed: args.plan_seed,
         plan_duration_s: mission.reference.duration(),
         planning_s,
         mean_snr_db: mission.mean_snr_db(),
-        connected_fraction: fold(&|r| r.connected_fraction, 1.0, f64::min),
-        throughput_gain_percent: runs[1..]
-            .iter()
-            .map(|r| r.throughput_gain_percent)
-            .reduce(|a, b| Some(a?.min(b?)))
-            .flatten(),
-        max_tracking_error_m: fold(
-            &|r| r.max_tracking_error_m.iter().copied().fold(0.0, f64::max),
-            0.0,
-            f64::max,
-        ),
-        max_body_error_m: fold(
-            &|r| r.max_body_error_m.iter().copied().fold(0.0, f64::max),
-            0.0,
-            f64::max,
-        ),
-        runs,
+        evaluation: mission.summarize(measured),
         outputs,
     }
 }
 
 /// `runs.csv`, the figures and a viewer page per run (one per kind `files` was made for).
 fn write_outputs(files: &Files, mission: &Mission, outcomes: &[&Outcome]) -> Result<()> {
+    write_output(Some(&files.runs), &csv_of(&rows(mission, outcomes))?)?;
+    tracking_figure(&files.tracking, mission, outcomes)?;
+    office_figure(&files.office, mission, outcomes)?;
+    for (o, page_file) in outcomes.iter().zip(&files.views) {
+        write_output(Some(page_file), mission.movie(o).page().as_bytes())?;
+    }
+    Ok(())
+}
+
+/// Every sample of every run, for `runs.csv`.
+fn rows<'a>(mission: &Mission, outcomes: &[&'a Outcome]) -> Vec<Row<'a>> {
     let base = mission.office.base_robot;
     let utility = mission.office.throughput();
     let mut rows = Vec::new();
@@ -434,7 +315,13 @@ fn write_outputs(files: &Files, mission: &Mission, outcomes: &[&Outcome]) -> Res
             });
         }
     }
-    write_output(Some(&files.runs), &csv_of(&rows)?)?;
+    rows
+}
+
+/// The base robot's lead on its reference and the packets it delivers, every run.
+fn tracking_figure(figures: &[PathBuf], mission: &Mission, outcomes: &[&Outcome]) -> Result<()> {
+    let base = mission.office.base_robot;
+    let utility = mission.office.throughput();
     let series = |f: &dyn Fn(&Outcome) -> Vec<(f64, f64)>| -> Vec<Series> {
         outcomes
             .iter()
@@ -491,7 +378,7 @@ fn write_outputs(files: &Files, mission: &Mission, outcomes: &[&Outcome]) -> Res
             series: delivered,
         },
     ];
-    for figure in &files.tracking {
+    for figure in figures {
         stacked(
             figure,
             &format!(
@@ -502,6 +389,12 @@ fn write_outputs(files: &Files, mission: &Mission, outcomes: &[&Outcome]) -> Res
             &panels,
         )?;
     }
+    Ok(())
+}
+
+/// Snapshots of the office during the last run.
+fn office_figure(figures: &[PathBuf], mission: &Mission, outcomes: &[&Outcome]) -> Result<()> {
+    let base = mission.office.base_robot;
     let world = mission.reference.world();
     let last = outcomes.last().expect("the nominal at least");
     let frames = &last.run.frames;
@@ -515,7 +408,7 @@ fn write_outputs(files: &Files, mission: &Mission, outcomes: &[&Outcome]) -> Res
             }
         })
         .collect();
-    for floor in &files.office {
+    for floor in figures {
         scene::snapshots(
             floor,
             &format!(
@@ -529,42 +422,6 @@ fn write_outputs(files: &Files, mission: &Mission, outcomes: &[&Outcome]) -> Res
             &shots,
             3,
         )?;
-    }
-    for (o, page_file) in outcomes.iter().zip(&files.views) {
-        let times: Vec<f64> = o.run.frames.iter().map(|f| f.time_s).collect();
-        let positions: Vec<_> = o
-            .run
-            .frames
-            .iter()
-            .map(|f| world.positions(&f.positions_m))
-            .collect();
-        let subtitle = format!(
-            "robot {base} talks to the base station at ({}, {}) and runs the {} controller; \
-             {:.1} packets/s",
-            mission.office.base_station[0],
-            mission.office.base_station[1],
-            o.controller,
-            o.throughput
-        );
-        let title = format!("{}: {}", mission.office.name, o.controller);
-        let mut movie = Movie::of(world, title, subtitle, (times, positions), None);
-        movie.station = Some(Station {
-            at: mission.office.base_station,
-            robot: base,
-        });
-        movie.readouts = vec![
-            Readout {
-                label: "SNR".into(),
-                unit: "dB".into(),
-                values: o.run.frames.iter().map(|f| units::to_db(f.snr)).collect(),
-            },
-            Readout {
-                label: "throughput".into(),
-                unit: "packets/s".into(),
-                values: o.run.frames.iter().map(|f| utility.value(f.snr)).collect(),
-            },
-        ];
-        write_output(Some(page_file), movie.page().as_bytes())?;
     }
     Ok(())
 }
@@ -597,7 +454,7 @@ fn print_table(s: &Summary, out: &Path) -> Result<()> {
         "stands",
         "vetoes b/c",
     );
-    for r in &s.runs {
+    for r in &s.evaluation.runs {
         let gain = match r.throughput_gain_percent {
             _ if r.controller == BaseController::Constant.name() => "nominal".to_string(),
             Some(g) => format!("{g:+.1} %"),
@@ -616,7 +473,7 @@ fn print_table(s: &Summary, out: &Path) -> Result<()> {
             format!("{}/{}", r.vetoes_bound, r.vetoes_connectivity),
         );
     }
-    let unguarded: Vec<String> = s.runs[1..]
+    let unguarded: Vec<String> = s.evaluation.runs[1..]
         .iter()
         .filter_map(|r| {
             let f = r.bound_only_connected_fraction?;
@@ -637,7 +494,7 @@ fn print_table(s: &Summary, out: &Path) -> Result<()> {
          {:.1} cm of their path points.\nOutputs in {}: summary.json, runs.csv, tracking.svg/png, \
          office.svg/png and a viewer page per run (view-*.html).\n",
         unguarded.join(", "),
-        100.0 * s.max_body_error_m,
+        100.0 * s.evaluation.max_body_error_m,
         out.display()
     );
     emit(&text)
