@@ -192,9 +192,10 @@ mod tests {
         .unwrap();
         let mut heard = Vec::new();
         let measured = mission
-            .evaluate(&[BaseController::Channel, BaseController::Channel], |k, b| {
-                heard.push((k, b))
-            })
+            .evaluate(
+                &[BaseController::Channel, BaseController::Channel],
+                |k, b| heard.push((k, b)),
+            )
             .unwrap();
         // The nominal first, each controller once, the bound-only run after its own.
         assert_eq!(

@@ -6,7 +6,6 @@
 //! the contract of docs/formats.md. Every number in the report names the command that produced it, so
 //! each can be rerun and checked alone.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::sync::{Condvar, Mutex, PoisonError};
@@ -17,6 +16,7 @@ use clap::Args;
 use indicatif::ProgressBar;
 use nix::sys::signal::{Signal, kill};
 use nix::unistd::Pid;
+use serde::Serialize;
 use serde_json::Value;
 
 use crate::{BadInput, emit};
@@ -534,6 +534,7 @@ fn run_steps(steps: &[Step], jobs: usize, bar: &ProgressBar) -> Result<Vec<Done>
 }
 
 /// One reported number: the thesis' value, camp's, and why they differ.
+#[derive(Debug, Serialize)]
 struct Row {
     chapter: u8,
     what: String,
@@ -1188,103 +1189,99 @@ fn command_line(step: &Step, out: &Path) -> String {
     format!("camp {}", args.join(" "))
 }
 
-fn markdown(steps: &[Step], done: &[Done], rows: &[Row], out: &Path, header: &str) -> String {
-    let mut md = String::from("# camp against the thesis: the reproduction report\n\n");
-    md += header;
-    md += "\n\nEvery number below was computed by the command named in its row (listed at the \
-           end, with its time); the thesis' values are from its text and figures. Times \
-           compare Matlab on 2012 laptops with Rust on a shared 2-core machine, so only their \
-           order of magnitude means anything.\n";
-    for (chapter, title) in CHAPTERS {
-        let _ = write!(
-            md,
-            "\n## {title}\n\n| what | thesis | camp | difference | why they differ | command |\n|---|---|---|---|---|---|\n"
-        );
-        for row in rows.iter().filter(|r| r.chapter == chapter) {
-            let _ = writeln!(
-                md,
-                "| {} | {} | {} | {} | {} | `{}` |",
-                row.what, row.thesis, row.camp, row.difference, row.why, row.step
-            );
-        }
-        md += "\n";
-        for (c, name, caption) in FIGURES {
-            if c == chapter {
-                let _ = writeln!(md, "![{caption}](figures/{name}.svg)\n");
-            }
-        }
-        if chapter == 6 {
-            md += "Animated plans: [Fig 6.4 (RRT)](fig6_4.html), [Fig 6.14 (exact)](fig6_14.html) \
-                   (open the HTML files in a browser).\n";
+/// The report's templates: Markdown, and HTML whose text is escaped by the `text` filter.
+const MARKDOWN: &str = include_str!("../assets/reproduction.md.jinja");
+const HTML: &str = include_str!("../assets/reproduction.html.jinja");
+
+/// A chapter of the report: its rows and figures.
+#[derive(Debug, Serialize)]
+struct Chapter<'a> {
+    number: u8,
+    title: &'a str,
+    rows: Vec<&'a Row>,
+    figures: Vec<Figure>,
+}
+
+/// A figure of the report.
+#[derive(Debug, Serialize)]
+struct Figure {
+    name: &'static str,
+    caption: &'static str,
+}
+
+/// A command of the report, as its last table lists it.
+#[derive(Debug, Serialize)]
+struct CommandRow {
+    id: &'static str,
+    what: &'static str,
+    status: String,
+    seconds: String,
+    command: String,
+}
+
+/// What the templates see: the header, the chapters, and the commands with their times.
+#[derive(Debug, Serialize)]
+struct Report<'a> {
+    header: &'a str,
+    chapters: Vec<Chapter<'a>>,
+    commands: Vec<CommandRow>,
+}
+
+impl<'a> Report<'a> {
+    fn new(steps: &[Step], done: &[Done], rows: &'a [Row], out: &Path, header: &'a str) -> Self {
+        let chapters = CHAPTERS
+            .iter()
+            .map(|&(number, title)| Chapter {
+                number,
+                title,
+                rows: rows.iter().filter(|r| r.chapter == number).collect(),
+                figures: FIGURES
+                    .iter()
+                    .filter(|(c, _, _)| *c == number)
+                    .map(|&(_, name, caption)| Figure { name, caption })
+                    .collect(),
+            })
+            .collect();
+        let commands = steps
+            .iter()
+            .zip(done)
+            .map(|(step, d)| CommandRow {
+                id: step.id,
+                what: step.what,
+                status: d
+                    .error
+                    .as_ref()
+                    .map_or(String::new(), |e| format!(" (failed: {e})")),
+                seconds: format!("{:.2}", d.seconds),
+                command: command_line(step, out),
+            })
+            .collect();
+        Report {
+            header,
+            chapters,
+            commands,
         }
     }
-    md += "\n## The commands\n\n| step | what | seconds | command |\n|---|---|---|---|\n";
-    for (step, d) in steps.iter().zip(done) {
-        let status = d
-            .error
-            .as_ref()
-            .map_or(String::new(), |e| format!(" (failed: {e})"));
-        let _ = writeln!(
-            md,
-            "| `{}` | {}{status} | {:.2} | `{}` |",
-            step.id,
-            step.what,
-            d.seconds,
-            command_line(step, out)
-        );
+
+    /// The report through `template`.
+    fn render(&self, template: &str) -> Result<String> {
+        let mut env = minijinja::Environment::new();
+        let syntax = minijinja::syntax::SyntaxConfig::builder()
+            .keep_trailing_newline(true)
+            .build()
+            .context("the report's template syntax")?;
+        env.set_syntax(syntax);
+        env.set_auto_escape_callback(|_| minijinja::AutoEscape::None);
+        env.add_filter("text", |s: String| escape(&s));
+        env.render_str(template, minijinja::value::Serde(self))
+            .context("rendering the reproduction report (a bug in its template)")
     }
-    md
 }
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
-}
-
-fn html(rows: &[Row], header: &str) -> String {
-    let mut h = String::from(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>camp: \
-         reproduction report</title><style>body{font-family:system-ui,sans-serif;max-width:1100px;\
-         margin:24px auto;padding:0 16px;color:#222}table{border-collapse:collapse;margin:12px 0}\
-         td,th{border:1px solid #ccd;padding:4px 8px;vertical-align:top;font-size:14px}\
-         th{background:#f0f2f6}img{max-width:100%;border:1px solid #ddd;margin:8px 0}\
-         </style></head><body>\n<h1>camp against the thesis</h1>\n",
-    );
-    let _ = writeln!(h, "<p>{}</p>", escape(header));
-    for (chapter, title) in CHAPTERS {
-        let _ = writeln!(
-            h,
-            "<h2>{}</h2>\n<table><tr><th>what</th><th>thesis</th><th>camp</th><th>difference</th><th>why</th></tr>",
-            escape(title)
-        );
-        for row in rows.iter().filter(|r| r.chapter == chapter) {
-            let _ = writeln!(
-                h,
-                "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-                escape(&row.what),
-                escape(&row.thesis),
-                escape(&row.camp),
-                escape(&row.difference),
-                escape(&row.why)
-            );
-        }
-        h += "</table>\n";
-        for (c, name, caption) in FIGURES {
-            if c == chapter {
-                let _ = writeln!(
-                    h,
-                    "<figure><img src=\"figures/{name}.svg\" alt=\"{0}\"><figcaption>{0}</figcaption></figure>",
-                    escape(caption)
-                );
-            }
-        }
-        if chapter == 6 {
-            h += "<p>Animated plans: <a href=\"fig6_4.html\">Fig 6.4 (RRT)</a>, \
-                  <a href=\"fig6_14.html\">Fig 6.14 (exact)</a>.</p>\n";
-        }
-    }
-    h + "</body></html>\n"
 }
 
 /// `camp reproduce`.
@@ -1323,10 +1320,10 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         env!("CARGO_PKG_VERSION"),
         clock.elapsed().as_secs_f64()
     );
-    let md = markdown(&steps, &done, &rows, &args.out, &header);
-    std::fs::write(args.out.join("REPRODUCTION.md"), md)
+    let report = Report::new(&steps, &done, &rows, &args.out, &header);
+    std::fs::write(args.out.join("REPRODUCTION.md"), report.render(MARKDOWN)?)
         .with_context(|| format!("writing {}", args.out.display()))?;
-    std::fs::write(args.out.join("index.html"), html(&rows, &header))
+    std::fs::write(args.out.join("index.html"), report.render(HTML)?)
         .with_context(|| format!("writing {}", args.out.display()))?;
     let failed: Vec<String> = steps
         .iter()
@@ -1349,5 +1346,71 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
             failed.len(),
             failed.join("; ")
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_row_names_a_step_of_the_reproduction_and_a_chapter() {
+        let steps = steps(Path::new("/tmp/out"), true).expect("the shipped scenarios");
+        let done: Vec<Done> = steps
+            .iter()
+            .map(|_| Done {
+                json: None,
+                seconds: 0.0,
+                error: Some("not run".into()),
+            })
+            .collect();
+        let rows = rows(&Results {
+            steps: &steps,
+            done: &done,
+        });
+        assert!(!rows.is_empty());
+        for row in &rows {
+            assert!(steps.iter().any(|s| s.id == row.step), "{}", row.step);
+            assert!(CHAPTERS.iter().any(|(c, _)| *c == row.chapter));
+        }
+    }
+
+    #[test]
+    fn the_report_lists_each_row_once_and_escapes_html() {
+        let row = |chapter, what: &str| Row {
+            chapter,
+            what: what.into(),
+            thesis: "1 > 0".into(),
+            camp: "2".into(),
+            difference: "+1".into(),
+            why: "a & b".into(),
+            step: "law",
+        };
+        let rows = vec![row(3, "first <x>"), row(6, "second")];
+        let steps = vec![Step {
+            id: "law",
+            what: "the law",
+            args: vec!["hybrid".into(), "/tmp/out/figures/law.svg".into()],
+            after: &[],
+        }];
+        let done = vec![Done {
+            json: None,
+            seconds: 1.5,
+            error: Some("boom".into()),
+        }];
+        let report = Report::new(&steps, &done, &rows, Path::new("/tmp/out"), "head");
+        let md = report.render(MARKDOWN).expect("renders");
+        assert_eq!(
+            md.matches("| first <x> | 1 > 0 | 2 | +1 | a & b | `law` |")
+                .count(),
+            1
+        );
+        assert!(md.contains(
+            "| `law` | the law (failed: boom) | 1.50 | `camp hybrid OUT/figures/law.svg` |"
+        ));
+        assert_eq!(md.matches("\n## Chapter").count(), CHAPTERS.len());
+        let html = report.render(HTML).expect("renders");
+        assert!(html.contains("<td>first &lt;x&gt;</td><td>1 &gt; 0</td>"));
+        assert!(html.contains("<td>a &amp; b</td>") && html.ends_with("</body></html>\n"));
     }
 }
