@@ -356,13 +356,18 @@ fn solve(args: &SolveArgs) -> Result<()> {
     if args.json {
         return print_json(&out);
     }
+    emit(&solve_text(&out, controller.rule()))
+}
+
+/// What `camp hybrid solve` prints of its result, the shipped table read by `rule`.
+fn solve_text(out: &SolveOut, rule: Rule) -> String {
     let cycle = out.health.cycle.map_or("none".to_string(), |c| {
         format!(
             "period {:.1} s, stop fraction {:.2}",
             c.period_s, c.stop_fraction
         )
     });
-    emit(&format!(
+    format!(
         "relaxed DP: {} iterations in {:.2} s; N_k = {} at the end, stopped growing near k = {}\n\
          shipped: iteration {} ({} matrices, rule {:?}); closed loop: {cycle}\n\
          relaxation (5.5) at {} states: lower ratio <= {:.4}, upper ratio >= {:.4} ({})\n",
@@ -372,7 +377,7 @@ fn solve(args: &SolveArgs) -> Result<()> {
         out.stopped_growing_at.unwrap_or(0),
         out.shipped_iteration,
         out.candidates,
-        controller.rule(),
+        rule,
         out.relaxation_check.states,
         out.relaxation_check.lower_worst,
         out.relaxation_check.upper_worst,
@@ -381,7 +386,7 @@ fn solve(args: &SolveArgs) -> Result<()> {
         } else {
             "violated"
         },
-    ))
+    )
 }
 
 fn plot_sizes(path: &Path, rows: &[SizeRow], (alpha, eta): (f64, f64), thesis: bool) -> Result<()> {
@@ -611,17 +616,7 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
         ),
     )?;
     let x0 = args.run.x0()?;
-    let path = match &args.sine {
-        Some(s) if !(s.len() == 2 && s[0].abs() <= 1e3 && s[1] > 0.0 && s[1] <= 1e4) => {
-            return Err(BadInput(format!(
-                "--sine needs AMPLITUDE,WAVELENGTH with |amplitude| <= 1000 m and a wavelength \
-                 in (0, 10000] m, got {s:?}"
-            ))
-            .into());
-        }
-        Some(s) => Some((s[0], s[1])),
-        None => (!args.path_plot.is_empty()).then_some((2.0, 20.0)),
-    };
+    let path = sine_flag(args)?;
     let controller = args.source.load(args.rule)?;
     let plant = Plant {
         robot: *controller.problem().robot(),
@@ -645,24 +640,7 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
             SinePath::new(a, w, extent)
         })
         .transpose()?;
-    let rows: Vec<SampleRow> = run
-        .samples
-        .iter()
-        .map(|s| {
-            let xy = sine.as_ref().map(|p| p.at(v_ref * s.time_s + s.delta_m));
-            SampleRow {
-                time_s: s.time_s,
-                delta_m: s.delta_m,
-                speed_m_s: s.speed_m_s,
-                delta_integral: s.delta_integral,
-                buffer: s.buffer,
-                mode: s.mode,
-                u: s.u,
-                x_m: xy.map(|p| p[0]),
-                y_m: xy.map(|p| p[1]),
-            }
-        })
-        .collect();
+    let rows = sample_rows(&run, sine.as_ref(), v_ref);
     if let Some(path) = &args.output {
         write_output(Some(path), &csv_of(&rows)?)?;
     }
@@ -690,21 +668,55 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
     if args.json {
         return print_json(&out);
     }
-    {
-        emit(&format!(
-            "limit cycle: {}; max |Delta| {:.2} m, max buffer {:.2}, longest stop {:.1} s; \
+    emit(&format!(
+        "limit cycle: {}; max |Delta| {:.2} m, max buffer {:.2}, longest stop {:.1} s; \
              cost (5.1) from the start {:.2}\n",
-            cycle.map_or("none".into(), |c| format!(
-                "period {:.2} s ({} cycles), stop fraction {:.3}",
-                c.period_s, c.cycles, c.stop_fraction
-            )),
-            out.max_abs_delta_m,
-            out.max_buffer,
-            out.longest_stop_s,
-            out.discounted_cost
-        ))?;
-    }
-    Ok(())
+        cycle.map_or("none".into(), |c| format!(
+            "period {:.2} s ({} cycles), stop fraction {:.3}",
+            c.period_s, c.cycles, c.stop_fraction
+        )),
+        out.max_abs_delta_m,
+        out.max_buffer,
+        out.longest_stop_s,
+        out.discounted_cost
+    ))
+}
+
+/// The sinusoidal path `--sine` asks for, checked (by default (2, 20) m when the path is
+/// plotted).
+fn sine_flag(args: &SimulateArgs) -> Result<Option<(f64, f64)>> {
+    Ok(match &args.sine {
+        Some(s) if !(s.len() == 2 && s[0].abs() <= 1e3 && s[1] > 0.0 && s[1] <= 1e4) => {
+            return Err(BadInput(format!(
+                "--sine needs AMPLITUDE,WAVELENGTH with |amplitude| <= 1000 m and a wavelength \
+                 in (0, 10000] m, got {s:?}"
+            ))
+            .into());
+        }
+        Some(s) => Some((s[0], s[1])),
+        None => (!args.path_plot.is_empty()).then_some((2.0, 20.0)),
+    })
+}
+
+/// The samples of `run`, placed on `sine` if given.
+fn sample_rows(run: &Trajectory, sine: Option<&SinePath>, v_ref: f64) -> Vec<SampleRow> {
+    run.samples
+        .iter()
+        .map(|s| {
+            let xy = sine.map(|p| p.at(v_ref * s.time_s + s.delta_m));
+            SampleRow {
+                time_s: s.time_s,
+                delta_m: s.delta_m,
+                speed_m_s: s.speed_m_s,
+                delta_integral: s.delta_integral,
+                buffer: s.buffer,
+                mode: s.mode,
+                u: s.u,
+                x_m: xy.map(|p| p[0]),
+                y_m: xy.map(|p| p[1]),
+            }
+        })
+        .collect()
 }
 
 fn plot_run(path: &Path, run: &Trajectory, impulses: &[Impulse], noise: f64) -> Result<()> {
@@ -984,8 +996,17 @@ fn spread(args: &SpreadArgs) -> Result<()> {
     if let Some(path) = &args.output {
         write_output(Some(path), &csv_of(&rows)?)?;
     }
+    let summary = spread_summary(&args.tolerances, &rows);
+    if args.json {
+        return print_json(&summary);
+    }
+    emit(&spread_text(&summary))
+}
+
+/// Per tolerance and rule: how many controllers are healthy, their periods and median cost.
+fn spread_summary(tolerances: &[f64], rows: &[SpreadRow]) -> Vec<SpreadSummary> {
     let mut summary = Vec::new();
-    for &tolerance in &args.tolerances {
+    for &tolerance in tolerances {
         for rule in Rule::ALL {
             let mine: Vec<&SpreadRow> = rows
                 .iter()
@@ -1017,12 +1038,14 @@ fn spread(args: &SpreadArgs) -> Result<()> {
             });
         }
     }
-    if args.json {
-        return print_json(&summary);
-    }
+    summary
+}
+
+/// What `camp hybrid spread` prints of its summary.
+fn spread_text(summary: &[SpreadSummary]) -> String {
     let mut text =
         String::from("tolerance  rule        healthy  period of the healthy (s)  median J(x0)\n");
-    for s in &summary {
+    for s in summary {
         text += &format!(
             "{:<10e} {:<11} {:>3}/{:<3}  {:<25}  {}\n",
             s.tolerance,
@@ -1035,7 +1058,7 @@ fn spread(args: &SpreadArgs) -> Result<()> {
                 .map_or("-".into(), |c| format!("{c:.2}"))
         );
     }
-    emit(&text)
+    text
 }
 
 /// Arguments of `camp hybrid compare`.

@@ -363,7 +363,6 @@ fn bounds(args: &CurveArgs) -> Result<(Vec<f64>, &'static str)> {
 }
 
 fn curve(args: &CurveArgs) -> Result<()> {
-    let lambda = args.window.carrier.wavelength();
     let (bounds, bound_flag) = bounds(args)?;
     let mc = MonteCarlo {
         trials: args.trials,
@@ -398,47 +397,7 @@ fn curve(args: &CurveArgs) -> Result<()> {
         Some(points as u64),
         "{bar:30} {pos}/{len} {msg} [{elapsed}]",
     );
-    let mut rows = Vec::new();
-    for &case in &args.cases {
-        for &omega_db in &omegas {
-            let channel = args.channel.at(omega_db);
-            for &bound in &bounds {
-                bar.set_message(format!(
-                    "case {case}, Delta_max = {:.3} lambda, Omega = {omega_db} dB",
-                    bound / lambda
-                ));
-                let mut scenario =
-                    args.window
-                        .scenario(case, &channel, Some((bound, bound_flag)))?;
-                scenario.dense_field = match args.dense_field {
-                    DenseFieldArg::Sos => DenseField::SumOfSinusoids,
-                    DenseFieldArg::Markov => DenseField::MarkovChain,
-                };
-                scenario.dense_analysis = match args.dense_analysis {
-                    DenseAnalysisArg::Thesis => DenseAnalysis::Thesis,
-                    DenseAnalysisArg::Exact => DenseAnalysis::ExactChain,
-                };
-                let utility = channel.utility(&scenario.fading)?;
-                // The simulation first: it refuses bad counts before the analysis is paid for.
-                let sim = (args.trials > 0)
-                    .then(|| scenario.simulated(case, &utility, &mc))
-                    .transpose()
-                    .map_err(|e| in_flags(e.into(), &names(bound_flag)))?;
-                let analytic = scenario.analytic(case, &utility)?;
-                rows.push(CurveRow {
-                    case,
-                    omega_db,
-                    delta_max_over_lambda: bound / lambda,
-                    n_max: scenario.window(case)?.n_max(),
-                    analytic,
-                    simulated: sim.as_ref().map(|s| s.utilities[0].mean),
-                    simulated_stderr: sim.as_ref().map(|s| s.utilities[0].stderr),
-                    max_abs_delta_over_delta_max: sim.as_ref().map(|s| s.max_abs_delta_m / bound),
-                });
-                bar.inc(1);
-            }
-        }
-    }
+    let rows = curve_rows(args, &bounds, bound_flag, &omegas, &mc, &bar)?;
     bar.finish_and_clear();
     if let Some(path) = &args.output {
         crate::write_output(Some(path), &crate::csv_of(&rows)?)?;
@@ -463,6 +422,65 @@ fn curve(args: &CurveArgs) -> Result<()> {
     if args.json {
         return crate::print_json(&out);
     }
+    crate::emit(&curve_text(&out))
+}
+
+/// Every point of the curve: each case at each mean SNR and bound, analysed and simulated.
+fn curve_rows(
+    args: &CurveArgs,
+    bounds: &[f64],
+    bound_flag: &'static str,
+    omegas: &[f64],
+    mc: &MonteCarlo,
+    bar: &indicatif::ProgressBar,
+) -> Result<Vec<CurveRow>> {
+    let lambda = args.window.carrier.wavelength();
+    let mut rows = Vec::new();
+    for &case in &args.cases {
+        for &omega_db in omegas {
+            let channel = args.channel.at(omega_db);
+            for &bound in bounds {
+                bar.set_message(format!(
+                    "case {case}, Delta_max = {:.3} lambda, Omega = {omega_db} dB",
+                    bound / lambda
+                ));
+                let mut scenario =
+                    args.window
+                        .scenario(case, &channel, Some((bound, bound_flag)))?;
+                scenario.dense_field = match args.dense_field {
+                    DenseFieldArg::Sos => DenseField::SumOfSinusoids,
+                    DenseFieldArg::Markov => DenseField::MarkovChain,
+                };
+                scenario.dense_analysis = match args.dense_analysis {
+                    DenseAnalysisArg::Thesis => DenseAnalysis::Thesis,
+                    DenseAnalysisArg::Exact => DenseAnalysis::ExactChain,
+                };
+                let utility = channel.utility(&scenario.fading)?;
+                // The simulation first: it refuses bad counts before the analysis is paid for.
+                let sim = (args.trials > 0)
+                    .then(|| scenario.simulated(case, &utility, mc))
+                    .transpose()
+                    .map_err(|e| in_flags(e.into(), &names(bound_flag)))?;
+                let analytic = scenario.analytic(case, &utility)?;
+                rows.push(CurveRow {
+                    case,
+                    omega_db,
+                    delta_max_over_lambda: bound / lambda,
+                    n_max: scenario.window(case)?.n_max(),
+                    analytic,
+                    simulated: sim.as_ref().map(|s| s.utilities[0].mean),
+                    simulated_stderr: sim.as_ref().map(|s| s.utilities[0].stderr),
+                    max_abs_delta_over_delta_max: sim.as_ref().map(|s| s.max_abs_delta_m / bound),
+                });
+                bar.inc(1);
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// What `camp stopping curve` prints of its rows.
+fn curve_text(out: &CurveOut) -> String {
     let mut text = format!(
         "expected {:?} against the tracking bound (Omega = {} dB, m = {})\ncase  Delta_max/lambda  N_max    analytic   simulated (+- stderr)      gap\n",
         out.utility, out.omega_db, out.m
@@ -480,7 +498,7 @@ fn curve(args: &CurveArgs) -> Result<()> {
             r.case, r.delta_max_over_lambda, r.n_max, r.analytic
         );
     }
-    crate::emit(&text)
+    text
 }
 
 /// What the thesis reports on the figure these parameters draw: Fig 3.10's doubling at

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use camp_motion::timed::{
-    AffinePolicy, ClosedLoop, MAX_ESTIMATOR_WINDOW, OptimalPolicy, StopBudget, Table,
+    AffinePolicy, ClosedLoop, MAX_ESTIMATOR_WINDOW, OptimalPolicy, StopBudget, Table, TableResult,
     ThresholdPolicy, TrackingLoop, driving_utility,
 };
 use camp_radio::field::IidField;
@@ -228,10 +228,15 @@ fn table(args: &TableArgs) -> Result<()> {
     if args.json {
         return crate::print_json(&out);
     }
+    crate::emit(&table_text(args.distance, &omegas, &out))
+}
+
+/// What `camp timed table` prints of the table of `distance` m runs at mean SNRs `omegas`.
+fn table_text(distance: f64, omegas: &[f64], out: &TableResult) -> String {
     let header: Vec<String> = omegas.iter().map(|o| format!("{o:>7} dB")).collect();
     let mut text = format!(
         "Table 4.1: {} m runs over independent Rayleigh samples\n{:>10}  {:>9}  {}\n",
-        args.distance,
+        distance,
         "",
         "RMS error",
         header.join("")
@@ -265,7 +270,7 @@ fn table(args: &TableArgs) -> Result<()> {
         "stability is guaranteed while the estimation error stays within Omega_bar = {:.1} dB\n",
         out.omega_bar_db
     );
-    crate::emit(&text)
+    text
 }
 
 /// A gain in per cent for the table, `n/a` where it is not a number (no utility while driving).
@@ -506,53 +511,7 @@ fn policy(args: &PolicyArgs) -> Result<()> {
 
 fn plot(path: &std::path::Path, args: &PolicyArgs, rows: &[PolicyRow]) -> Result<()> {
     if let [row] = rows {
-        let optimal = row
-            .policy
-            .iter()
-            .map(|p| (p.snr_db, p.optimal_kkt_s))
-            .collect();
-        let threshold = row
-            .policy
-            .iter()
-            .map(|p| (p.snr_db, p.threshold_s))
-            .collect();
-        let (lo, hi) = (
-            row.policy.first().map_or(0.0, |p| p.snr_db),
-            row.policy.last().map_or(1.0, |p| p.snr_db),
-        );
-        let series = vec![
-            Series {
-                label: "optimal (1 dB bins)".into(),
-                points: optimal,
-                color: PALETTE[0],
-                style: Style::Line,
-            },
-            Series {
-                label: "threshold".into(),
-                points: threshold,
-                color: PALETTE[1],
-                style: Style::Dashed,
-            },
-            Series {
-                label: "drive time tau_d".into(),
-                points: vec![(lo, args.tau_d), (hi, args.tau_d)],
-                color: PALETTE[3],
-                style: Style::Dashed,
-            },
-        ];
-        let panel = Panel {
-            y_label: "stop length (s)".into(),
-            series,
-        };
-        return stacked(
-            path,
-            &format!(
-                "Stop-length policies at Omega = {} dB (cf. Fig 4.2)",
-                row.omega_db
-            ),
-            "SNR (dB)",
-            &[panel],
-        );
+        return plot_shapes(path, args.tau_d, row);
     }
     let line =
         |f: fn(&PolicyRow) -> f64| rows.iter().map(|r| (r.omega_db, f(r))).collect::<Vec<_>>();
@@ -584,6 +543,57 @@ fn plot(path: &std::path::Path, args: &PolicyArgs, rows: &[PolicyRow]) -> Result
         path,
         "Average throughput of the stop-length policies (cf. Fig 4.3)",
         "mean SNR Omega (dB)",
+        &[panel],
+    )
+}
+
+/// The stop-length policies at one mean SNR (Fig 4.2), beside the drive time `tau_d`.
+fn plot_shapes(path: &std::path::Path, tau_d: f64, row: &PolicyRow) -> Result<()> {
+    let optimal = row
+        .policy
+        .iter()
+        .map(|p| (p.snr_db, p.optimal_kkt_s))
+        .collect();
+    let threshold = row
+        .policy
+        .iter()
+        .map(|p| (p.snr_db, p.threshold_s))
+        .collect();
+    let (lo, hi) = (
+        row.policy.first().map_or(0.0, |p| p.snr_db),
+        row.policy.last().map_or(1.0, |p| p.snr_db),
+    );
+    let series = vec![
+        Series {
+            label: "optimal (1 dB bins)".into(),
+            points: optimal,
+            color: PALETTE[0],
+            style: Style::Line,
+        },
+        Series {
+            label: "threshold".into(),
+            points: threshold,
+            color: PALETTE[1],
+            style: Style::Dashed,
+        },
+        Series {
+            label: "drive time tau_d".into(),
+            points: vec![(lo, tau_d), (hi, tau_d)],
+            color: PALETTE[3],
+            style: Style::Dashed,
+        },
+    ];
+    let panel = Panel {
+        y_label: "stop length (s)".into(),
+        series,
+    };
+    stacked(
+        path,
+        &format!(
+            "Stop-length policies at Omega = {} dB (cf. Fig 4.2)",
+            row.omega_db
+        ),
+        "SNR (dB)",
         &[panel],
     )
 }
