@@ -16,7 +16,7 @@ use clap::Args;
 use indicatif::ProgressBar;
 use nix::sys::signal::{Signal, kill};
 use nix::unistd::Pid;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::{BadInput, emit};
@@ -40,13 +40,34 @@ pub struct ReproduceArgs {
 /// One command of the reproduction.
 struct Step {
     /// Its name, and the file name of its JSON output.
-    id: &'static str,
+    id: String,
     /// What it reproduces.
-    what: &'static str,
+    what: String,
     /// The arguments to `camp`.
     args: Vec<String>,
     /// Steps whose files it reads.
-    after: &'static [&'static str],
+    after: Vec<String>,
+}
+
+/// The commands, as `assets/reproduction.toml` lists them (its head says how).
+const STEPS: &str = include_str!("../assets/reproduction.toml");
+
+/// A command as the file lists it.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StepSpec {
+    id: String,
+    what: String,
+    command: String,
+    #[serde(default)]
+    after: Vec<String>,
+}
+
+/// The file of commands.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StepFile {
+    step: Vec<StepSpec>,
 }
 
 /// What a step produced.
@@ -76,302 +97,63 @@ fn scenario(name: &str) -> Result<String> {
         })
 }
 
-/// The commands, in the order the report lists them.
+/// The commands, in the order the report lists them, their placeholders filled in for the
+/// output folder `out` and the run's size.
 fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
-    // The flags that write figure `name` as SVG and PNG, with `flag` (`--plot` and kin).
-    let figure = |flag: &str, name: &str| -> Vec<String> {
-        ["svg", "png"]
-            .iter()
-            .flat_map(|ext| {
-                [
-                    flag.to_string(),
-                    out.join(format!("figures/{name}.{ext}"))
-                        .display()
-                        .to_string(),
-                ]
-            })
-            .collect()
-    };
-    let fig = |name: &str| figure("--plot", name);
-    let data = |name: &str| out.join(format!("data/{name}")).display().to_string();
-    let words = |s: &str| s.split_whitespace().map(String::from).collect::<Vec<_>>();
-    let join = |parts: &[Vec<String>]| parts.concat();
-    let (trials, bench_trials, iterations, horizon) = if quick {
-        ("40", "20", "60", "30")
+    let file: StepFile =
+        toml::from_str(STEPS).context("assets/reproduction.toml (a bug in camp)")?;
+    let sizes: [(&str, &str); 4] = if quick {
+        [
+            ("trials", "40"),
+            ("bench_trials", "20"),
+            ("iterations", "60"),
+            ("horizon", "30"),
+        ]
     } else {
-        ("200", "100", "100", "50")
+        [
+            ("trials", "200"),
+            ("bench_trials", "100"),
+            ("iterations", "100"),
+            ("horizon", "50"),
+        ]
     };
-    let step = |id, what, args: Vec<String>| Step {
-        id,
-        what,
-        args,
-        after: &[],
-    };
-    // Chapter 5's steps read the one table that relaxed DP ships.
-    let controller = data("controller.json");
-    let table_step = |id, what, args: Vec<String>| Step {
-        id,
-        what,
-        args: join(&[args, vec!["--controller".into(), controller.clone()]]),
-        after: &["relaxed_dp"],
-    };
-    let plan_args = |file: &str, extra: &str, name: &str, figures: &[Vec<String>]| {
-        Ok::<_, anyhow::Error>(join(&[
-            vec!["plan".into(), scenario(file)?],
-            words(extra),
-            words("--json --quiet -o"),
-            vec![data(name)],
-            figures.concat(),
-        ]))
-    };
-    let bench = |suite: &str, same: bool, name: &str| {
-        join(&[
-            words(&format!(
-                "bench plan --variant thesis --suite {suite} --trials {bench_trials} --time-limit 60 --seed 0 --json --quiet"
-            )),
-            if same {
-                words("--same-scenario")
-            } else {
-                vec![]
+    let in_out = |name: &str| out.join(name).display().to_string();
+    let expand = |token: &str| -> Result<Vec<String>> {
+        let Some(inner) = token.strip_prefix('{').and_then(|t| t.strip_suffix('}')) else {
+            return Ok(vec![token.to_string()]);
+        };
+        Ok(match inner.split_once(':') {
+            Some(("plot" | "path-plot" | "plot-cspace", name)) => {
+                let flag = format!("--{}", &inner[..inner.len() - name.len() - 1]);
+                ["svg", "png"]
+                    .iter()
+                    .flat_map(|ext| [flag.clone(), in_out(&format!("figures/{name}.{ext}"))])
+                    .collect()
+            }
+            Some(("data", name)) => vec![in_out(&format!("data/{name}"))],
+            Some(("out", name)) => vec![in_out(name)],
+            Some(("scenario", name)) => vec![scenario(name)?],
+            _ => match sizes.iter().find(|(k, _)| *k == inner) {
+                Some((_, v)) => vec![v.to_string()],
+                None => return Err(anyhow!("assets/reproduction.toml: no placeholder {token}")),
             },
-            fig(name),
-        ])
+        })
     };
-    let mut steps = vec![
-        step(
-            "thresholds_1a",
-            "Fig 3.3: stop thresholds, case 1A",
-            join(&[
-                words("stopping thresholds --case 1A --delta-max lambda --json"),
-                fig("fig3_3_thresholds_1a"),
-            ]),
-        ),
-        step(
-            "thresholds_1b",
-            "Figs 3.4, 3.5: stop thresholds, case 1B",
-            join(&[
-                words("stopping thresholds --case 1B --delta-max lambda --json"),
-                fig("fig3_5_thresholds_1b"),
-            ]),
-        ),
-        step(
-            "pdfs",
-            "Figs 3.7, 3.8: the SNR distributions",
-            join(&[words("stopping pdf"), fig("fig3_7_3_8_pdfs")]),
-        ),
-        step(
-            "trajectory",
-            "Fig 3.9: one trajectory, case 1A",
-            join(&[
-                words("stopping simulate --case 1A"),
-                fig("fig3_9_trajectory"),
-            ]),
-        ),
-        step(
-            "capacity",
-            "Table 3.2, Fig 3.10: capacity against the tracking bound",
-            join(&[
-                words(&format!("stopping curve --json --trials {trials} --seed 1")),
-                fig("fig3_10_capacity"),
-            ]),
-        ),
-        step(
-            "throughput",
-            "Fig 3.11: throughput against the tracking bound (kappa = 2)",
-            join(&[
-                words(&format!(
-                    "stopping curve --utility throughput --omega-db 3 --ber-scale 2 --json \
-                     --trials {trials} --seed 1"
-                )),
-                fig("fig3_11_throughput"),
-            ]),
-        ),
-        step(
-            "throughput_stated_ber",
-            "Fig 3.11 with the BER the text states (kappa = 1)",
-            words(&format!(
-                "stopping curve --utility throughput --omega-db 3 --ber-scale 1 --cases 0,1A \
-                 --bounds 4lambda --json --trials {trials} --seed 1"
-            )),
-        ),
-        step(
-            "throughput_vs_omega",
-            "Fig 3.20: throughput against Omega (m = 1.5)",
-            join(&[
-                words(&format!(
-                    "stopping curve --utility throughput --m 1.5 \
-                     --omegas-db=-5,-2.5,0,2.5,5,7.5,10,12.5,15,17.5,20 --bounds 2lambda \
-                     --cases 0,1A --json --trials {trials} --seed 1"
-                )),
-                fig("fig3_20_throughput_vs_omega"),
-            ]),
-        ),
-        step(
-            "policy_shapes",
-            "Fig 4.2: stop-length policies at 10 dB",
-            join(&[
-                words("timed policy --utility throughput --omega-db 10 --packet-bytes 21"),
-                fig("fig4_2_policies"),
-            ]),
-        ),
-        step(
-            "policies",
-            "Fig 4.3: average throughput of the stop-length policies",
-            join(&[
-                words(
-                    "timed policy --utility throughput --omegas-db=0,2,4,6,8,10,12,14,16,18,20 --json",
-                ),
-                fig("fig4_3_throughput"),
-            ]),
-        ),
-        step(
-            "table_4_1",
-            "Table 4.1: the closed-loop trade-off",
-            words("timed table --utility throughput --packet-rate 64 --ber-scale 4 --json"),
-        ),
-        step(
-            "step_response",
-            "Fig 4.13: a step response of the tracking loop",
-            join(&[words("timed step --tau-d 3"), fig("fig4_13_step")]),
-        ),
-        step(
-            "relaxed_dp",
-            "Fig 5.2: relaxed dynamic programming",
-            join(&[
-                words(&format!("hybrid solve --iterations {iterations} --json -o")),
-                vec![controller.clone()],
-                fig("fig5_2_sizes"),
-            ]),
-        ),
-        table_step(
-            "law",
-            "Fig 5.3: the control law",
-            join(&[words("hybrid law"), fig("fig5_3_law")]),
-        ),
-        table_step(
-            "plane",
-            "Fig 5.4: the robot on a sinusoidal path",
-            join(&[
-                words("hybrid simulate --sine 2,20 --duration 30 --json"),
-                figure("--path-plot", "fig5_4_plane"),
-            ]),
-        ),
-        table_step(
-            "limit_cycle",
-            "Fig 5.5: the limit cycle and an impulse of data",
-            join(&[
-                words("hybrid simulate --impulse 40:5 --json"),
-                fig("fig5_5_cycle"),
-            ]),
-        ),
-        table_step(
-            "limit_cycle_thesis",
-            "Fig 5.5: the limit cycle under the thesis' literal law",
-            words("hybrid simulate --rule thesis --duration 120 --json"),
-        ),
-        table_step(
-            "laws",
-            "Section 5.2: each law's cost beside a near-optimal reference",
-            words(&format!(
-                "hybrid compare --duration 30 --settle 10 --horizon {horizon} --max-switches 3 --json"
-            )),
-        ),
-        table_step(
-            "noise",
-            "Fig 5.6: noisy stand throughput",
-            join(&[
-                words("hybrid simulate --stand-noise-std 2 --duration 120 --json"),
-                fig("fig5_6_noise"),
-            ]),
-        ),
-        step(
-            "fig6_4",
-            "Figs 6.4-6.6: three robots, two obstacles (RRT)",
-            plan_args(
-                "fig6_4.toml",
-                "--variant thesis --seed 1 --shortcut",
-                "fig6_4.plan.json",
-                &[
-                    fig("fig6_6_snapshots"),
-                    figure("--plot-cspace", "fig6_5_cspace"),
-                ],
-            )?,
-        ),
-        step(
-            "fig6_7",
-            "Fig 6.7: seven robots, 19 obstacles (RRT)",
-            plan_args(
-                "fig6_7.toml",
-                "--variant thesis --seed 0 --snapshots 1",
-                "fig6_7.plan.json",
-                &[fig("fig6_7_snapshot")],
-            )?,
-        ),
-        step(
-            "small",
-            "Fig 6.8: random scenarios, small triangles",
-            bench("small", false, "fig6_8_small"),
-        ),
-        step(
-            "large",
-            "Fig 6.9: random scenarios, large triangles",
-            bench("large", false, "fig6_9_large"),
-        ),
-        step(
-            "same_small",
-            "Fig 6.10: one scenario, small triangles",
-            bench("small", true, "fig6_10_same_small"),
-        ),
-        step(
-            "same_large",
-            "Fig 6.11: one scenario, large triangles",
-            bench("large", true, "fig6_11_same_large"),
-        ),
-        step(
-            "fig6_14",
-            "Fig 6.14: four robots, three obstacles (exact)",
-            plan_args(
-                "fig6_14.toml",
-                "--method exact",
-                "fig6_14.plan.json",
-                &[fig("fig6_14_switches")],
-            )?,
-        ),
-        step(
-            "fig6_15",
-            "Fig 6.15: six paths, ten obstacles (exact)",
-            plan_args(
-                "fig6_15.toml",
-                "--method exact",
-                "fig6_15.plan.json",
-                &[fig("fig6_15_switches")],
-            )?,
-        ),
-    ];
-    for (id, file) in [("fig6_4", "fig6_4.toml"), ("fig6_14", "fig6_14.toml")] {
-        let mut args = vec!["view".to_string(), scenario(file)?];
-        args.push(data(&format!("{id}.plan.json")));
-        args.extend([
-            "-o".to_string(),
-            out.join(format!("{id}.html")).display().to_string(),
-        ]);
+    let mut steps = Vec::new();
+    for spec in file.step {
+        let mut args = Vec::new();
+        for token in spec.command.split_whitespace() {
+            args.extend(expand(token)?);
+        }
         steps.push(Step {
-            id: if id == "fig6_4" {
-                "view_fig6_4"
-            } else {
-                "view_fig6_14"
-            },
-            what: "the animated viewer of the plan",
+            id: spec.id,
+            what: spec.what,
             args,
-            after: if id == "fig6_4" {
-                &["fig6_4"]
-            } else {
-                &["fig6_14"]
-            },
+            after: spec.after,
         });
     }
     for step in &steps {
-        for dep in step.after {
+        for dep in &step.after {
             assert!(
                 steps.iter().any(|s| s.id == *dep),
                 "step {} waits for {dep}, which is not a step",
@@ -461,10 +243,10 @@ fn run_step(exe: &Path, step: &Step) -> Done {
 /// whose input failed is skipped, so no step reads a stale file.
 fn run_steps(steps: &[Step], jobs: usize, bar: &ProgressBar) -> Result<Vec<Done>> {
     let exe = std::env::current_exe().context("finding the camp binary")?;
-    struct State {
+    struct State<'a> {
         started: Vec<bool>,
         done: Vec<Option<Done>>,
-        running: Vec<&'static str>,
+        running: Vec<&'a str>,
     }
     let state = Mutex::new(State {
         started: vec![false; steps.len()],
@@ -492,7 +274,7 @@ fn run_steps(steps: &[Step], jobs: usize, bar: &ProgressBar) -> Result<Vec<Done>
                             });
                             if let Some(k) = ready {
                                 s.started[k] = true;
-                                s.running.push(steps[k].id);
+                                s.running.push(&steps[k].id);
                                 bar.set_message(s.running.join(", "));
                                 break k;
                             }
@@ -616,22 +398,56 @@ fn ratio_text(camp: Option<f64>, thesis: f64) -> String {
 }
 
 /// Every thesis number beside camp's.
+/// The rows of the report, chapter by chapter.
 fn rows(r: &Results) -> Vec<Row> {
-    let mut rows = Vec::new();
-    let mut push =
-        |chapter, what: &str, thesis: String, camp: String, difference: String, why: &str, step| {
-            rows.push(Row {
-                chapter,
-                what: what.to_string(),
-                thesis,
-                camp,
-                difference,
-                why: why.to_string(),
-                step,
-            });
-        };
+    let mut rows = Rows {
+        chapter: 0,
+        rows: Vec::new(),
+    };
+    chapter3_horizons(r, &mut rows);
+    chapter3_gains(r, &mut rows);
+    chapter3_dense(r, &mut rows);
+    chapter4_table(r, &mut rows);
+    chapter4_stability(r, &mut rows);
+    chapter4_policies(r, &mut rows);
+    chapter5(r, &mut rows);
+    chapter6_rrt(r, &mut rows);
+    chapter6_exact(r, &mut rows);
+    rows.rows
+}
 
-    // Chapter 3.
+/// The rows so far, and the chapter the next ones belong to.
+struct Rows {
+    chapter: u8,
+    rows: Vec<Row>,
+}
+
+impl Rows {
+    /// Adds a row of the current chapter, from step `step`.
+    fn push(
+        &mut self,
+        what: &str,
+        thesis: String,
+        camp: String,
+        difference: String,
+        why: &str,
+        step: &'static str,
+    ) {
+        self.rows.push(Row {
+            chapter: self.chapter,
+            what: what.to_string(),
+            thesis,
+            camp,
+            difference,
+            why: why.to_string(),
+            step,
+        });
+    }
+}
+
+/// Table 3.2's horizons and Fig 3.3-3.5's thresholds.
+fn chapter3_horizons(r: &Results, rows: &mut Rows) {
+    rows.chapter = 3;
     for (case, thesis, label) in [
         ("1A", [1.0, 2.0, 5.0, 7.0, 10.0, 15.0, 20.0], "independent"),
         (
@@ -647,8 +463,7 @@ fn rows(r: &Results) -> Vec<Row> {
                     .and_then(|row| row["n_max"].as_f64())
             })
             .collect();
-        push(
-            3,
+        rows.push(
             &format!("Table 3.2: N_max, {label} samples, Delta_max = lambda/4 ... 4 lambda"),
             list(&thesis.map(Some), 0),
             list(&camp, 0),
@@ -659,8 +474,7 @@ fn rows(r: &Results) -> Vec<Row> {
         );
     }
     let t1b = r.num("thresholds_1b", "/thresholds_db/0");
-    push(
-        3,
+    rows.push(
         "Fig 3.4: first threshold of case 1B, rho = 0.87 between neighbours",
         "-1.7 dB".into(),
         format!("{} dB", fmt(t1b, 2)),
@@ -670,6 +484,11 @@ fn rows(r: &Results) -> Vec<Row> {
          correlation (see docs/stopping.md).",
         "thresholds_1b",
     );
+}
+
+/// Figs 3.10 and 3.11: what stopping gains at 4 lambda.
+fn chapter3_gains(r: &Results, rows: &mut Rows) {
+    rows.chapter = 3;
     let gain = |id: &str, case: &str| {
         let at = r.curve(id, case, 4.0)?["analytic"].as_f64()?;
         let nominal = r.curve(id, "0", 4.0)?["analytic"].as_f64()?;
@@ -684,8 +503,7 @@ fn rows(r: &Results) -> Vec<Row> {
             Some((row["simulated"].as_f64()? / row["analytic"].as_f64()? - 1.0).abs() * 100.0)
         })
         .try_fold(0.0_f64, |m, d| Some(m.max(d?)));
-    push(
-        3,
+    rows.push(
         "Fig 3.10: capacity gain at Delta_max = 4 lambda, only the distribution known (1A)",
         "about x2 (\"roughly doubles\")".into(),
         format!("x{}", fmt(g, 3)),
@@ -703,8 +521,7 @@ fn rows(r: &Results) -> Vec<Row> {
     let nominal1 = r
         .curve("throughput_stated_ber", "0", 4.0)
         .and_then(|row| row["analytic"].as_f64());
-    push(
-        3,
+    rows.push(
         "Fig 3.11: nominal throughput at Omega = 3 dB, R0 = 1 (packets/s)",
         "0.11".into(),
         format!(
@@ -718,8 +535,7 @@ fn rows(r: &Results) -> Vec<Row> {
         "throughput",
     );
     let g = gain("throughput", "1A");
-    push(
-        3,
+    rows.push(
         "Fig 3.11: throughput gain at 4 lambda, case 1A (kappa = 2)",
         "x5 or more".into(),
         format!("x{}", fmt(g, 2)),
@@ -733,14 +549,18 @@ fn rows(r: &Results) -> Vec<Row> {
         "The claim is a lower bound, and camp's exact analysis of case 1A meets it.",
         "throughput",
     );
+}
+
+/// Fig 3.11: dense partial information against sparse full information.
+fn chapter3_dense(r: &Results, rows: &mut Rows) {
+    rows.chapter = 3;
     let (b, a) = (
         r.curve("throughput", "1B", 4.0)
             .and_then(|row| row["analytic"].as_f64()),
         r.curve("throughput", "2A", 4.0)
             .and_then(|row| row["analytic"].as_f64()),
     );
-    push(
-        3,
+    rows.push(
         "Fig 3.11: dense partial information (1B) beats sparse full information (2A), at 4 lambda",
         "1B above 2A".into(),
         format!("1B {} vs 2A {} (analysis)", fmt(b, 3), fmt(a, 3)),
@@ -753,15 +573,17 @@ fn rows(r: &Results) -> Vec<Row> {
          the thesis' 1B analysis overestimates by a few per cent.",
         "throughput",
     );
+}
 
-    // Chapter 4.
+/// Table 4.1: the open- and closed-loop rows.
+fn chapter4_table(r: &Results, rows: &mut Rows) {
+    rows.chapter = 4;
     let omegas = ["0", "3", "6", "10"];
     let open: Vec<Option<f64>> = omegas
         .iter()
         .map(|o| r.num("table_4_1", &format!("/open_loop_improvement_percent/{o}")))
         .collect();
-    push(
-        4,
+    rows.push(
         "Table 4.1: open-loop improvement at Omega = 0 / 3 / 6 / 10 dB (%)",
         "150 / 100 / 40 / 13".into(),
         list(&open, 0),
@@ -782,8 +604,7 @@ fn rows(r: &Results) -> Vec<Row> {
         .iter()
         .map(|o| row_of(0.9).and_then(|row| row["improvement_percent"][o].as_f64()))
         .collect();
-    push(
-        4,
+    rows.push(
         "Table 4.1, a = 0.9: RMS position error (m)",
         "1.5".into(),
         fmt(rms(0.9), 2),
@@ -792,8 +613,7 @@ fn rows(r: &Results) -> Vec<Row> {
          or seed, and its value is rounded to two digits.",
         "table_4_1",
     );
-    push(
-        4,
+    rows.push(
         "Table 4.1, a = 0.9: improvement at 0 / 3 / 6 / 10 dB (%)",
         "133 / 83 / 39 / 13".into(),
         list(&closed, 0),
@@ -803,8 +623,7 @@ fn rows(r: &Results) -> Vec<Row> {
          thesis does not give its estimator's start-up or its run length.",
         "table_4_1",
     );
-    push(
-        4,
+    rows.push(
         "Table 4.1, a = 0.5: RMS position error (m)",
         "0.83".into(),
         fmt(rms(0.5), 2),
@@ -813,9 +632,13 @@ fn rows(r: &Results) -> Vec<Row> {
          stops themselves.",
         "table_4_1",
     );
+}
+
+/// Section 4.3: the stability bound and the circle criterion.
+fn chapter4_stability(r: &Results, rows: &mut Rows) {
+    rows.chapter = 4;
     let bar_db = r.num("table_4_1", "/omega_bar_db");
-    push(
-        4,
+    rows.push(
         "Omega_bar, the SNR bound of the stability analysis (dB)",
         "12".into(),
         fmt(bar_db, 2),
@@ -833,8 +656,7 @@ fn rows(r: &Results) -> Vec<Row> {
                 .all(|row| row["circle_criterion_holds"] == true),
         )
     });
-    push(
-        4,
+    rows.push(
         "Circle criterion: stability guaranteed for a >= 0.5",
         "holds for a >= 0.5".into(),
         match stable {
@@ -851,6 +673,11 @@ fn rows(r: &Results) -> Vec<Row> {
          which contains the thesis' statement.",
         "table_4_1",
     );
+}
+
+/// Figs 4.2 and 4.3: the stop-length policies.
+fn chapter4_policies(r: &Results, rows: &mut Rows) {
+    rows.chapter = 4;
     let policy_at = |omega: f64, key: &str| {
         r.json("policies")?["rows"]
             .as_array()?
@@ -860,8 +687,7 @@ fn rows(r: &Results) -> Vec<Row> {
     };
     let gain_pc =
         |key: &str| Some((policy_at(0.0, key)? / policy_at(0.0, "driving")? - 1.0) * 100.0);
-    push(
-        4,
+    rows.push(
         "Fig 4.3: optimal against threshold stop-length policy, Omega = 0 dB (gain over driving, %)",
         "\"differ very little\"".into(),
         format!(
@@ -894,12 +720,14 @@ fn rows(r: &Results) -> Vec<Row> {
          thesis' local solutions presumably missed.",
         "policies",
     );
+}
 
-    // Chapter 5.
+/// Chapter 5: relaxed dynamic programming and its limit cycle.
+fn chapter5(r: &Results, rows: &mut Rows) {
+    rows.chapter = 5;
     let stopped = r.num("relaxed_dp", "/stopped_growing_at");
     let kept = r.num("relaxed_dp", "/candidates");
-    push(
-        5,
+    rows.push(
         "Fig 5.2: iteration after which N_k stops growing (alpha = 2, eta = 0.9)",
         "about 50".into(),
         format!("{} ({} matrices kept)", fmt(stopped, 0), fmt(kept, 0)),
@@ -911,8 +739,7 @@ fn rows(r: &Results) -> Vec<Row> {
     );
     let fraction = r.num("limit_cycle", "/stop_fraction");
     let thesis_period = r.num("limit_cycle_thesis", "/period_s");
-    push(
-        5,
+    rows.push(
         "Fig 5.5: period of the limit cycle under the thesis' literal law (s)",
         "5.6".into(),
         fmt(thesis_period, 1),
@@ -938,8 +765,7 @@ fn rows(r: &Results) -> Vec<Row> {
             )
         })
     };
-    push(
-        5,
+    rows.push(
         "Fig 5.5: period and cost (5.1) from rest of camp's default law, beside a near-optimal \
          reference",
         "5.6 s (no cost reported)".into(),
@@ -958,8 +784,7 @@ fn rows(r: &Results) -> Vec<Row> {
          and is within a few per cent of it; the thesis' law is further off (docs/hybrid.md).",
         "laws",
     );
-    push(
-        5,
+    rows.push(
         "Fig 5.5: fraction of the time standing",
         "50 %".into(),
         fraction.map_or("failed".into(), |f| format!("{:.1} %", f * 100.0)),
@@ -968,11 +793,13 @@ fn rows(r: &Results) -> Vec<Row> {
          times in each mode over a cycle.",
         "limit_cycle",
     );
+}
 
-    // Chapter 6.
+/// Figs 6.7-6.11: the RRT's times and success rates.
+fn chapter6_rrt(r: &Results, rows: &mut Rows) {
+    rows.chapter = 6;
     let secs = |id: &str| r.num(id, "/stats/seconds");
-    push(
-        6,
+    rows.push(
         "Fig 6.7: seven robots, 19 obstacles (RRT, seconds)",
         "144 (2 min 24 s)".into(),
         format!("{} s", fmt(secs("fig6_7"), 3)),
@@ -1016,8 +843,7 @@ fn rows(r: &Results) -> Vec<Row> {
         let solved = r.num(id, "/summaries/0/success_rate").map(|s| s * 100.0);
         let camp_mean = r.num(id, "/summaries/0/mean_seconds");
         let trials = r.num(id, "/summaries/0/trials");
-        push(
-            6,
+        rows.push(
             &format!("{label}: solved (%)"),
             format!("{rate:.0}"),
             format!("{} of {} trials", fmt(solved, 0), fmt(trials, 0)),
@@ -1026,8 +852,7 @@ fn rows(r: &Results) -> Vec<Row> {
             id,
         );
         if mean.is_finite() {
-            push(
-                6,
+            rows.push(
                 &format!("{label}: mean solution time (s)"),
                 format!("{mean}"),
                 fmt(camp_mean, 4),
@@ -1038,8 +863,13 @@ fn rows(r: &Results) -> Vec<Row> {
             );
         }
     }
-    push(
-        6,
+}
+
+/// Figs 6.14 and 6.15: the exact planner.
+fn chapter6_exact(r: &Results, rows: &mut Rows) {
+    rows.chapter = 6;
+    let secs = |id: &str| r.num(id, "/stats/seconds");
+    rows.push(
         "Fig 6.14: four robots, three obstacles (exact, seconds)",
         "2.9".into(),
         format!("{} s", fmt(secs("fig6_14"), 4)),
@@ -1047,8 +877,7 @@ fn rows(r: &Results) -> Vec<Row> {
         "Matlab on a 2.7 GHz i7 against Rust; camp's scenario is modelled on the figure.",
         "fig6_14",
     );
-    push(
-        6,
+    rows.push(
         "Fig 6.15: six paths, ten obstacles (exact, seconds)",
         "566 (9 min 26 s)".into(),
         format!("{} s", fmt(secs("fig6_15"), 2)),
@@ -1058,8 +887,7 @@ fn rows(r: &Results) -> Vec<Row> {
         "fig6_15",
     );
     let nearest = r.num("fig6_15", "/stats/nearest_cells");
-    push(
-        6,
+    rows.push(
         "Fig 6.15: T0 cells in the graph",
         "381".into(),
         fmt(nearest, 0),
@@ -1069,8 +897,7 @@ fn rows(r: &Results) -> Vec<Row> {
         "fig6_15",
     );
     let on_path = r.num("fig6_15", "/stats/cells_on_path");
-    push(
-        6,
+    rows.push(
         "Fig 6.15: cells on the solution path",
         "21".into(),
         fmt(on_path, 0),
@@ -1078,7 +905,6 @@ fn rows(r: &Results) -> Vec<Row> {
         "A different scenario; camp's A* minimises the number of cells passed.",
         "fig6_15",
     );
-    rows
 }
 
 /// The figures, by chapter, with captions.
@@ -1211,9 +1037,9 @@ struct Figure {
 
 /// A command of the report, as its last table lists it.
 #[derive(Debug, Serialize)]
-struct CommandRow {
-    id: &'static str,
-    what: &'static str,
+struct CommandRow<'a> {
+    id: &'a str,
+    what: &'a str,
     status: String,
     seconds: String,
     command: String,
@@ -1224,11 +1050,11 @@ struct CommandRow {
 struct Report<'a> {
     header: &'a str,
     chapters: Vec<Chapter<'a>>,
-    commands: Vec<CommandRow>,
+    commands: Vec<CommandRow<'a>>,
 }
 
 impl<'a> Report<'a> {
-    fn new(steps: &[Step], done: &[Done], rows: &'a [Row], out: &Path, header: &'a str) -> Self {
+    fn new(steps: &'a [Step], done: &[Done], rows: &'a [Row], out: &Path, header: &'a str) -> Self {
         let chapters = CHAPTERS
             .iter()
             .map(|&(number, title)| Chapter {
@@ -1246,8 +1072,8 @@ impl<'a> Report<'a> {
             .iter()
             .zip(done)
             .map(|(step, d)| CommandRow {
-                id: step.id,
-                what: step.what,
+                id: &step.id,
+                what: &step.what,
                 status: d
                     .error
                     .as_ref()
@@ -1388,10 +1214,10 @@ mod tests {
         };
         let rows = vec![row(3, "first <x>"), row(6, "second")];
         let steps = vec![Step {
-            id: "law",
-            what: "the law",
+            id: "law".into(),
+            what: "the law".into(),
             args: vec!["hybrid".into(), "/tmp/out/figures/law.svg".into()],
-            after: &[],
+            after: vec![],
         }];
         let done = vec![Done {
             json: None,
