@@ -347,7 +347,7 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
     }
     match summary(&answer) {
         Ok(summary) if json_out => {
-            eprint!("{summary}");
+            crate::note(&summary);
             Ok(())
         }
         Ok(summary) => emit(&summary),
@@ -373,15 +373,15 @@ fn check_figures(world: &World, args: &PlanArgs) -> Result<bool> {
     }
     let cspace = (2..=3).contains(&n);
     if !cspace && !args.plot_cspace.is_empty() {
-        eprintln!(
+        crate::note(&format!(
             "warning: --plot-cspace draws 2 or 3 robots; this scenario has {n}, so {} is not \
-             drawn",
+             drawn\n",
             args.plot_cspace
                 .iter()
                 .map(|p| p.display().to_string())
                 .collect::<Vec<_>>()
                 .join(", ")
-        );
+        ));
     }
     Ok(cspace)
 }

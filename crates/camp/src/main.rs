@@ -124,7 +124,18 @@ impl BadInput {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     progress::set_quiet(cli.quiet);
-    let outcome = match &cli.command {
+    match dispatch(&cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            ExitCode::from(exit_code(&error))
+        }
+    }
+}
+
+/// Runs one command: `main`'s, or one of `camp reproduce`'s steps.
+fn dispatch(command: &Command) -> Result<()> {
+    match command {
         Command::Radio(command) => radio::run(command),
         Command::Stopping(command) => stopping::run(command),
         Command::Timed(command) => timed::run(command),
@@ -141,13 +152,6 @@ fn main() -> ExitCode {
             let mut script = Vec::new();
             clap_complete::generate(*shell, &mut Cli::command(), "camp", &mut script);
             emit(&String::from_utf8_lossy(&script))
-        }
-    };
-    match outcome {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(error) => {
-            eprintln!("error: {error:#}");
-            ExitCode::from(exit_code(&error))
         }
     }
 }
@@ -170,11 +174,41 @@ fn exit_code(error: &anyhow::Error) -> u8 {
     if bad_input { 2 } else { 1 }
 }
 
+thread_local! {
+    /// What this thread's command has printed, while [`captured`] runs it.
+    static CAPTURED: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Runs `f` with what it prints on stdout kept and returned instead, its notes and progress
+/// bars left out: a command run in process (`camp reproduce`'s steps), on this thread.
+pub fn captured<T>(f: impl FnOnce() -> T) -> (T, String) {
+    let outer = CAPTURED.with(|c| c.replace(Some(String::new())));
+    let value = f();
+    let text = CAPTURED.with(|c| c.replace(outer)).unwrap_or_default();
+    (value, text)
+}
+
+/// Whether this thread's output is being [`captured`].
+pub fn capturing() -> bool {
+    CAPTURED.with(|c| c.borrow().is_some())
+}
+
 /// Writes `text` to stdout; a closed pipe (`camp ... | head`) ends the output quietly.
 pub fn emit(text: &str) -> Result<()> {
+    if let Some(()) = CAPTURED.with(|c| c.borrow_mut().as_mut().map(|out| out.push_str(text))) {
+        return Ok(());
+    }
     match std::io::stdout().lock().write_all(text.as_bytes()) {
         Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
         _ => Ok(()),
+    }
+}
+
+/// Writes `text`, a summary or a warning beside the output, to stderr (not while
+/// [`captured`]).
+pub fn note(text: &str) {
+    if !capturing() {
+        eprint!("{text}");
     }
 }
 

@@ -1,5 +1,5 @@
 //! Progress bars on stderr. indicatif draws them only when stderr is a terminal; `--quiet`
-//! hides them everywhere.
+//! hides them everywhere, and a command run in process by `camp reproduce` draws none.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -15,7 +15,7 @@ pub fn set_quiet(quiet: bool) {
 /// A bar of `len` steps, or a spinner without `len`, drawn by the indicatif `template`.
 pub fn bar(len: Option<u64>, template: &str) -> ProgressBar {
     let bar = match len {
-        _ if QUIET.load(Ordering::Relaxed) => ProgressBar::hidden(),
+        _ if QUIET.load(Ordering::Relaxed) || crate::capturing() => ProgressBar::hidden(),
         Some(len) => ProgressBar::new(len),
         None => ProgressBar::new_spinner(),
     };

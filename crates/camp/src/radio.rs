@@ -260,7 +260,7 @@ fn fit(args: &FitArgs) -> Result<()> {
             }
         })?;
     for warning in &fit.warnings {
-        eprintln!("warning: {}: {warning}", trace.source);
+        crate::note(&format!("warning: {}: {warning}\n", trace.source));
     }
     if args.json {
         crate::print_json(&fit)

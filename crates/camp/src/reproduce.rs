@@ -1,21 +1,19 @@
 //! `camp reproduce`: every table and figure of chapters 3-6, with the thesis' numbers beside
 //! camp's.
 //!
-//! The report is built the way a reader would rebuild it: by running camp's own commands
-//! (child processes of this binary, one per core at a time) and reading their `--json` output,
-//! the contract of docs/formats.md. Every number in the report names the command that produced it, so
+//! The report is built the way a reader would rebuild it: by running camp's own commands (in
+//! this process, one per core at a time, each exactly as `camp` would run it) and reading their
+//! `--json` output, the contract of docs/formats.md. Every number in the report names the command that produced it, so
 //! each can be rerun and checked alone.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
-use std::sync::{Condvar, Mutex, PoisonError};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Mutex, PoisonError};
 use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow};
-use clap::Args;
+use clap::{Args, Parser};
 use indicatif::ProgressBar;
-use nix::sys::signal::{Signal, kill};
-use nix::unistd::Pid;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
@@ -164,155 +162,96 @@ fn steps(out: &Path, quick: bool) -> Result<Vec<Step>> {
     Ok(steps)
 }
 
-/// The process ids of the steps now running, so that an interrupt can stop them too.
-static RUNNING: Mutex<Vec<u32>> = Mutex::new(Vec::new());
-
-/// On SIGINT or SIGTERM, passes an interrupt on to the running steps before exiting as
-/// interrupted (130), so that none goes on writing into the report.
-fn forward_interrupts() -> Result<()> {
-    ctrlc::set_handler(|| {
-        let running = RUNNING.lock().unwrap_or_else(PoisonError::into_inner);
-        for &pid in running.iter() {
-            if let Ok(pid) = i32::try_from(pid) {
-                // A step that has just ended is no longer there to be told: nothing to do.
-                let _ = kill(Pid::from_raw(pid), Signal::SIGINT);
-            }
-        }
-        std::process::exit(130);
-    })
-    .context("installing the interrupt handler")
+/// On SIGINT or SIGTERM, exits as interrupted (130) at once: every step runs in this process,
+/// so none goes on writing into the report.
+fn exit_on_interrupt() -> Result<()> {
+    ctrlc::set_handler(|| std::process::exit(130)).context("installing the interrupt handler")
 }
 
-/// Starts `exe` with `args`, registered in [`RUNNING`] while it runs, and collects its output.
-fn run_registered(exe: &Path, args: &[String]) -> std::io::Result<Output> {
-    // Spawning under the lock: the handler either sees the child or exits before it starts.
-    let child = {
-        let mut running = RUNNING.lock().unwrap_or_else(PoisonError::into_inner);
-        let child = Command::new(exe)
-            .args(args)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()?;
-        running.push(child.id());
-        child
-    };
-    let id = child.id();
-    let output = child.wait_with_output();
-    RUNNING
-        .lock()
-        .unwrap_or_else(PoisonError::into_inner)
-        .retain(|&p| p != id);
-    output
-}
-
-/// Runs one step's command; a step that passes `--json` must print JSON.
-fn run_step(exe: &Path, step: &Step) -> Done {
+/// Runs one step's command in this process, as `camp` would run it, keeping what it prints;
+/// a step that passes `--json` must print JSON.
+fn run_step(step: &Step) -> Done {
     let clock = Instant::now();
-    let seconds = || clock.elapsed().as_secs_f64();
-    match run_registered(exe, &step.args) {
-        Ok(out) if out.status.success() => {
-            let json = serde_json::from_slice(&out.stdout).ok();
-            let error = (json.is_none() && step.args.iter().any(|a| a == "--json"))
-                .then(|| "printed no JSON".to_string());
-            Done {
-                json,
-                seconds: seconds(),
-                error,
-            }
-        }
-        Ok(out) => Done {
-            json: None,
-            seconds: seconds(),
-            error: Some(
-                String::from_utf8_lossy(&out.stderr)
-                    .lines()
-                    .last()
-                    .unwrap_or("no message")
-                    .to_string(),
-            ),
-        },
-        Err(e) => Done {
-            json: None,
-            seconds: 0.0,
-            error: Some(format!("cannot run {}: {e}", exe.display())),
-        },
+    let (outcome, stdout) = crate::captured(|| {
+        let args = std::iter::once("camp").chain(step.args.iter().map(String::as_str));
+        let cli = crate::Cli::try_parse_from(args)?;
+        crate::dispatch(&cli.command)
+    });
+    let seconds = clock.elapsed().as_secs_f64();
+    let error = match outcome {
+        Err(e) => Some(format!("{e:#}")),
+        Ok(()) => None,
+    };
+    let json = serde_json::from_str(&stdout).ok();
+    let error = error.or_else(|| {
+        (json.is_none() && step.args.iter().any(|a| a == "--json"))
+            .then(|| "printed no JSON".to_string())
+    });
+    Done {
+        json: if error.is_none() { json } else { None },
+        seconds,
+        error,
     }
 }
 
-/// Runs the steps, `jobs` at a time, each as soon as the steps it reads are done; a step
-/// whose input failed is skipped, so no step reads a stale file.
-fn run_steps(steps: &[Step], jobs: usize, bar: &ProgressBar) -> Result<Vec<Done>> {
-    let exe = std::env::current_exe().context("finding the camp binary")?;
-    struct State<'a> {
-        started: Vec<bool>,
-        done: Vec<Option<Done>>,
-        running: Vec<&'a str>,
-    }
-    let state = Mutex::new(State {
-        started: vec![false; steps.len()],
-        done: (0..steps.len()).map(|_| None).collect(),
-        running: Vec::new(),
-    });
-    let wake = Condvar::new();
+/// Runs the steps on `jobs` threads of their own, in waves: each wave every step whose inputs
+/// are done; a step whose input failed is skipped, so no step reads a stale file.
+fn run_steps(steps: &[Step], jobs: usize, bar: &ProgressBar) -> Vec<Done> {
     let index = |id: &str| steps.iter().position(|s| s.id == id);
-    std::thread::scope(|scope| {
-        for _ in 0..jobs {
-            scope.spawn(|| {
-                loop {
-                    let k = {
-                        let mut s = state.lock().expect("no worker panics while holding it");
-                        loop {
-                            if s.started.iter().all(|&b| b) {
-                                return;
-                            }
-                            let ready = (0..steps.len()).find(|&k| {
-                                !s.started[k]
-                                    && steps[k]
-                                        .after
-                                        .iter()
-                                        .all(|a| index(a).is_some_and(|i| s.done[i].is_some()))
-                            });
-                            if let Some(k) = ready {
-                                s.started[k] = true;
-                                s.running.push(&steps[k].id);
-                                bar.set_message(s.running.join(", "));
-                                break k;
-                            }
-                            s = wake.wait(s).expect("no worker panics while holding it");
-                        }
-                    };
-                    let failed = {
-                        let s = state.lock().expect("no worker panics while holding it");
-                        steps[k].after.iter().find(|a| {
-                            index(a).is_some_and(|i| {
-                                s.done[i].as_ref().is_some_and(|d| d.error.is_some())
-                            })
-                        })
-                    };
-                    let done = match failed {
-                        Some(dep) => Done {
-                            json: None,
-                            seconds: 0.0,
-                            error: Some(format!("skipped: `{dep}` failed")),
-                        },
-                        None => run_step(&exe, &steps[k]),
-                    };
-                    let mut s = state.lock().expect("no worker panics while holding it");
-                    s.running.retain(|id| *id != steps[k].id);
-                    s.done[k] = Some(done);
-                    bar.inc(1);
-                    bar.set_message(s.running.join(", "));
-                    wake.notify_all();
-                }
-            });
+    let mut done: Vec<Option<Done>> = (0..steps.len()).map(|_| None).collect();
+    while done.iter().any(Option::is_none) {
+        let ready: Vec<usize> = (0..steps.len())
+            .filter(|&k| {
+                done[k].is_none()
+                    && steps[k]
+                        .after
+                        .iter()
+                        .all(|a| index(a).is_some_and(|i| done[i].is_some()))
+            })
+            .collect();
+        assert!(
+            !ready.is_empty(),
+            "the steps wait for each other in a circle"
+        );
+        let failed = |k: usize| {
+            steps[k].after.iter().find(|a| {
+                index(a).is_some_and(|i| done[i].as_ref().is_some_and(|d| d.error.is_some()))
+            })
+        };
+        let run = |k: usize| {
+            bar.set_message(steps[k].id.clone());
+            let d = match failed(k) {
+                Some(dep) => Done {
+                    json: None,
+                    seconds: 0.0,
+                    error: Some(format!("skipped: `{dep}` failed")),
+                },
+                None => run_step(&steps[k]),
+            };
+            bar.inc(1);
+            d
+        };
+        // Threads of their own, not a rayon pool's: a step that waits on rayon work must not
+        // run another step meanwhile on its thread, or that step's time would count as its.
+        let next = AtomicUsize::new(0);
+        let wave: Mutex<Vec<(usize, Done)>> = Mutex::new(Vec::new());
+        std::thread::scope(|scope| {
+            for _ in 0..jobs.min(ready.len()) {
+                scope.spawn(|| {
+                    while let Some(&k) = ready.get(next.fetch_add(1, Ordering::Relaxed)) {
+                        let d = run(k);
+                        wave.lock()
+                            .unwrap_or_else(PoisonError::into_inner)
+                            .push((k, d));
+                    }
+                });
+            }
+        });
+        for (k, d) in wave.into_inner().unwrap_or_else(PoisonError::into_inner) {
+            done[k] = Some(d);
         }
-    });
-    let state = state.into_inner().expect("no worker panicked");
-    Ok(state
-        .done
-        .into_iter()
-        .map(|d| d.expect("every step ran"))
-        .collect())
+    }
+    done.into_iter().flatten().collect()
 }
 
 /// One reported number: the thesis' value, camp's, and why they differ.
@@ -1121,13 +1060,13 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     let jobs = args
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(2, |n| n.get()));
-    forward_interrupts()?;
+    exit_on_interrupt()?;
     let bar = crate::progress::bar(
         Some(steps.len() as u64),
         "{bar:30} {pos}/{len} commands [{elapsed}] {wide_msg}",
     );
     let clock = Instant::now();
-    let done = run_steps(&steps, jobs, &bar)?;
+    let done = run_steps(&steps, jobs, &bar);
     bar.finish_and_clear();
     for (step, d) in steps.iter().zip(&done) {
         if let Some(json) = &d.json {

@@ -60,58 +60,53 @@ fn the_quick_reproduction_reports_every_chapter_with_reasons_and_figures() {
     }
 }
 
-/// The processes whose command line mentions `needle`, by /proc (Linux).
-fn processes_mentioning(needle: &str) -> Vec<String> {
-    let Ok(entries) = std::fs::read_dir("/proc") else {
-        return Vec::new();
-    };
-    entries
-        .filter_map(Result::ok)
-        .filter(|e| {
-            e.file_name()
-                .to_string_lossy()
-                .bytes()
-                .all(|b| b.is_ascii_digit())
-        })
-        .filter_map(|e| std::fs::read(e.path().join("cmdline")).ok())
-        .map(|bytes| String::from_utf8_lossy(&bytes).replace('\0', " "))
-        .filter(|line| line.contains(needle))
-        .collect()
+/// Every file under `dir` with its size and modification time.
+fn snapshot(dir: &std::path::Path) -> Vec<(std::path::PathBuf, u64, std::time::SystemTime)> {
+    let mut files = Vec::new();
+    let mut folders = vec![dir.to_path_buf()];
+    while let Some(folder) = folders.pop() {
+        for entry in std::fs::read_dir(&folder).into_iter().flatten().flatten() {
+            let meta = entry.metadata().expect("a file's metadata");
+            if meta.is_dir() {
+                folders.push(entry.path());
+            } else {
+                let modified = meta.modified().expect("a modification time");
+                files.push((entry.path(), meta.len(), modified));
+            }
+        }
+    }
+    files.sort();
+    files
 }
 
 #[test]
-fn an_interrupt_stops_the_running_steps_too() {
-    // SIGINT to camp reproduce alone (as `kill -INT` sends it, not a terminal's Ctrl-C to the
-    // whole group): its steps must stop with it, not write into the report afterwards.
+fn an_interrupt_ends_the_run_at_once() {
+    // SIGINT to camp reproduce (as `kill -INT` sends it): it exits as interrupted, and nothing
+    // goes on writing into the report afterwards.
     let dir = tempfile::tempdir().expect("a temporary folder");
     let out = dir.path().join("interrupted");
-    let out_text = out.to_str().expect("a UTF-8 path").to_string();
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let mut parent = std::process::Command::new(env!("CARGO_BIN_EXE_camp"))
-        .args(["reproduce", "--quick", "--quiet", "--out", &out_text])
+    let mut run = std::process::Command::new(env!("CARGO_BIN_EXE_camp"))
+        .args(["reproduce", "--quick", "--quiet", "--out"])
+        .arg(&out)
         .current_dir(&root)
         .spawn()
         .expect("camp runs");
-    // Wait until steps are running (each names the report's folder in its arguments).
+    // Wait until steps are writing figures.
     let started = std::time::Instant::now();
-    while processes_mentioning(&out_text).len() < 2 {
-        assert!(started.elapsed().as_secs() < 60, "no step started");
-        std::thread::sleep(std::time::Duration::from_millis(50));
+    while std::fs::read_dir(out.join("figures")).map_or(0, |d| d.count()) == 0 {
+        assert!(started.elapsed().as_secs() < 60, "no step wrote a figure");
+        std::thread::sleep(std::time::Duration::from_millis(20));
     }
     let killed = std::process::Command::new("kill")
-        .args(["-INT", &parent.id().to_string()])
+        .args(["-INT", &run.id().to_string()])
         .status()
         .expect("kill runs");
     assert!(killed.success());
-    let status = parent.wait().expect("camp ends");
+    let status = run.wait().expect("camp ends");
     assert_eq!(status.code(), Some(130), "{status:?}");
-    let ended = std::time::Instant::now();
-    while !processes_mentioning(&out_text).is_empty() {
-        assert!(
-            ended.elapsed().as_secs() < 5,
-            "steps still running: {:?}",
-            processes_mentioning(&out_text)
-        );
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
+    let after = snapshot(&out);
+    std::thread::sleep(std::time::Duration::from_secs(2));
+    assert_eq!(snapshot(&out), after, "files changed after the interrupt");
+    assert!(!out.join("REPRODUCTION.md").exists());
 }
