@@ -42,7 +42,7 @@ pub mod link;
 pub mod markov;
 mod nakagami;
 pub mod quadrature;
-pub mod special;
+mod special;
 pub mod stats;
 pub mod trace;
 pub mod units;

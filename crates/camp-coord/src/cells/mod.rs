@@ -17,12 +17,14 @@ mod slack;
 
 use std::time::{Duration, Instant};
 
-pub use cell::{Cell, Topology};
+use cell::{Cell, Topology};
 pub use explain::Explanation;
 pub use proof::{Block, Infeasibility};
-pub use restricted::{MAX_PER_LINK, NotRestricted, Restricted, STRAIGHT};
-pub use search::{Edge, Graph, Node};
-pub use slack::{MIN_SLACK, SolverFailure, Witness};
+use restricted::Restricted;
+pub use restricted::{MAX_PER_LINK, NotRestricted, STRAIGHT};
+use search::Graph;
+pub use slack::{MIN_SLACK, SolverFailure};
+use slack::Witness;
 
 use crate::plan::Switch;
 use crate::world::World;
@@ -98,13 +100,13 @@ pub struct Outcome {
     /// Where the topology changes: at each waypoint between the first and the last.
     pub switches: Vec<Switch>,
     /// The cells of the solution, by index in the graph.
-    pub path: Vec<usize>,
+    path: Vec<usize>,
     /// For an infeasible instance, why.
     pub proof: Option<Infeasibility>,
-    /// The explored cell adjacency graph.
-    pub graph: Graph,
+    /// The explored cell adjacency graph ([`Explanation`] shows it).
+    graph: Graph,
     /// The instance in its rotated frame.
-    pub restricted: Restricted,
+    restricted: Restricted,
     /// What it took.
     pub stats: Stats,
 }
