@@ -472,6 +472,26 @@ mod tests {
         }
     }
 
+    #[test]
+    fn worlds_requests_and_answers_are_owned_values_that_threads_share() {
+        fn owned<T: Clone + Send + Sync + 'static>() {}
+        owned::<World>();
+        owned::<Request>();
+        owned::<Answer>();
+        owned::<crate::plan::TimedPlan>();
+        // One world, shared by two threads, plans the same in each.
+        let world = std::sync::Arc::new(relay());
+        let plans: Vec<Status> = (0..2)
+            .map(|_| {
+                let world = std::sync::Arc::clone(&world);
+                std::thread::spawn(move || solve(&world, &Request::default(), |_| {}))
+            })
+            .map(|h| h.join().expect("no panic").expect("ends connected").status)
+            .collect();
+        assert!(matches!(plans[0], Status::Solved(_)));
+        assert_eq!(plans[0], plans[1]);
+    }
+
     /// The exact detector, counting the queries it answers.
     struct Counting<'w>(ExactDetector<'w>, u64);
 

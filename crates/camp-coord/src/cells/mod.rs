@@ -23,8 +23,8 @@ pub use proof::{Block, Infeasibility};
 use restricted::Restricted;
 pub use restricted::{MAX_PER_LINK, NotRestricted, STRAIGHT};
 use search::Graph;
-pub use slack::{MIN_SLACK, SolverFailure};
 use slack::Witness;
+pub use slack::{MIN_SLACK, SolverFailure};
 
 use crate::plan::Switch;
 use crate::world::World;
