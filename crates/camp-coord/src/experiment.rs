@@ -14,7 +14,7 @@ use crate::connectivity::Connectivity;
 use crate::outage::{Counts, ExactDetector, OutageDetector, Reach};
 use crate::planner::{self, Budget, Request, Stats, Status};
 use crate::rrt;
-use crate::scenario::{CorridorError, Corridors, Field, FieldError, ScenarioError};
+use crate::scenario::{CorridorError, Corridors, Field, FieldError, Scenario, ScenarioError};
 use crate::world::World;
 
 /// Random scenarios of one kind and size, checked when made, so that every draw ends (each
@@ -63,15 +63,19 @@ impl Generator {
         }
     }
 
-    /// The world drawn from stream `stream` of `seed`.
-    pub fn world(&self, seed: u64, stream: u64) -> Result<World, DrawError> {
+    /// The scenario drawn from stream `stream` of `seed`.
+    pub fn scenario(&self, seed: u64, stream: u64) -> Result<Scenario, DrawError> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(stream);
-        let scenario = match &self.0 {
+        Ok(match &self.0 {
             Kind::Corridors(c) => c.generate(&mut rng)?,
             Kind::Field(f) => f.generate(&mut rng)?,
-        };
-        Ok(scenario.world()?)
+        })
+    }
+
+    /// The world of [`Generator::scenario`].
+    pub fn world(&self, seed: u64, stream: u64) -> Result<World, DrawError> {
+        Ok(self.scenario(seed, stream)?.world()?)
     }
 }
 

@@ -9,15 +9,15 @@ use std::time::Duration;
 
 use anyhow::{Context, Result};
 use camp_coord::experiment::{
-    DrawError, ExactSuite, ExactSummary, ExactTrial, Generator, RrtRun, RrtStatistics, RrtSuite,
-    RrtTrial, TrialError,
+    ExactSuite, ExactSummary, ExactTrial, Generator, RrtRun, RrtStatistics, RrtSuite, RrtTrial,
+    TrialError,
 };
 use clap::{Args, Subcommand, ValueEnum};
 use serde::Serialize;
 
 use crate::coord::{
     CorridorArgs, DEFAULT_TIME_LIMIT_S, FieldArgs, MAX_TIME_LIMIT_S, RrtArgs, VariantArg,
-    corridor_error, field_error, planner_error,
+    draw_error, planner_error,
 };
 use crate::plot::{PALETTE, Panel, Series, Style, figure_file, histogram, loglog};
 use crate::{BadInput, check_outputs, csv_of, emit, flags, print_json, write_output};
@@ -329,9 +329,7 @@ fn summarize(args: &PlanBenchArgs, paths: usize, runs: &[&RrtRun]) -> Summary {
 /// A trial's complaint for the user: a generator's names the flags that set what it names.
 fn trial_error(error: TrialError) -> anyhow::Error {
     match error {
-        TrialError::Draw(DrawError::Corridors(e)) => corridor_error(e),
-        TrialError::Draw(DrawError::Field(e)) => field_error(e),
-        TrialError::Draw(e @ DrawError::World(_)) => e.into(),
+        TrialError::Draw(e) => draw_error(e),
         TrialError::Planner(e) => planner_error(e, &"a generated scenario"),
     }
 }

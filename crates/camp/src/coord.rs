@@ -7,7 +7,7 @@ use std::time::Duration;
 use anyhow::Result;
 use camp_coord::cells;
 use camp_coord::connectivity::{Connectivity, MAX_ROBOTS};
-use camp_coord::experiment::Generator;
+use camp_coord::experiment::{DrawError, Generator};
 use camp_coord::geometry::MAX_COORDINATE;
 use camp_coord::plan::{Method, Plan, PlanStatus, TimedPlan};
 use camp_coord::planner::{self, Answer, Progress, Request, Stats, Status};
@@ -19,8 +19,6 @@ use camp_coord::scenario::{
 use camp_coord::verify::{PlanError, Verifier};
 use camp_coord::world::{MIN_CLEARANCE, World};
 use clap::{Args, Subcommand, ValueEnum};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use crate::flags;
@@ -825,31 +823,30 @@ pub struct CorridorArgs {
 
 impl CorridorArgs {
     /// The generator, checked.
-    pub fn corridors(&self) -> Result<Corridors> {
-        let spec = self.spec();
-        spec.check().map_err(corridor_error)?;
-        Ok(spec)
-    }
-
-    /// The generator of a bench trial, checked.
     pub fn generator(&self) -> Result<Generator> {
-        Generator::corridors(self.spec()).map_err(corridor_error)
-    }
-
-    fn spec(&self) -> Corridors {
-        Corridors {
+        let spec = Corridors {
             paths: self.paths,
             spacing_m: self.spacing,
             length_m: self.length,
             triangles: self.obstacles.unwrap_or(self.triangles * (self.paths - 1)),
             base: self.base,
             margin_m: self.margin,
-        }
+        };
+        Generator::corridors(spec).map_err(corridor_error)
+    }
+}
+
+/// A generator's complaint about a draw, with the flags that set what it names.
+pub fn draw_error(error: DrawError) -> anyhow::Error {
+    match error {
+        DrawError::Corridors(e) => corridor_error(e),
+        DrawError::Field(e) => field_error(e),
+        e @ DrawError::World(_) => e.into(),
     }
 }
 
 /// A corridor generator's complaint, with the flags that set what it names.
-pub fn corridor_error(error: CorridorError) -> anyhow::Error {
+fn corridor_error(error: CorridorError) -> anyhow::Error {
     let flag = match &error {
         CorridorError::Value(OutOfRange { field, .. }) if *field == "triangles" => {
             "--triangles or --obstacles".into()
@@ -909,31 +906,21 @@ pub struct FieldArgs {
 
 impl FieldArgs {
     /// The generator, checked.
-    pub fn field(&self) -> Result<Field> {
-        let spec = self.spec();
-        spec.check().map_err(field_error)?;
-        Ok(spec)
-    }
-
-    /// The generator of a bench trial, checked.
     pub fn generator(&self) -> Result<Generator> {
-        Generator::field(self.spec()).map_err(field_error)
-    }
-
-    fn spec(&self) -> Field {
-        Field {
+        let spec = Field {
             paths: self.paths,
             spacing_m: self.spacing,
             length_m: self.length,
             density_per_m2: self.density,
             size_m: self.size,
             margin_m: self.margin,
-        }
+        };
+        Generator::field(spec).map_err(field_error)
     }
 }
 
 /// A field generator's complaint, with the flags that set what it names.
-pub fn field_error(error: FieldError) -> anyhow::Error {
+fn field_error(error: FieldError) -> anyhow::Error {
     let flag = match &error {
         FieldError::Value(e) => flag_of(e),
         FieldError::NoDraw { .. } => "--size, --density and --spacing".into(),
@@ -943,22 +930,11 @@ pub fn field_error(error: FieldError) -> anyhow::Error {
 
 /// `camp scenario`: the generated scenario, named with its seed.
 pub fn scenario(command: &ScenarioCommand) -> Result<()> {
-    let (mut s, seed, output) = match command {
-        ScenarioCommand::Corridors(args) => (
-            args.corridors()?
-                .generate(&mut ChaCha8Rng::seed_from_u64(args.seed))
-                .map_err(corridor_error)?,
-            args.seed,
-            &args.output,
-        ),
-        ScenarioCommand::Field(args) => (
-            args.field()?
-                .generate(&mut ChaCha8Rng::seed_from_u64(args.seed))
-                .map_err(field_error)?,
-            args.seed,
-            &args.output,
-        ),
+    let (generator, seed, output) = match command {
+        ScenarioCommand::Corridors(args) => (args.generator()?, args.seed, &args.output),
+        ScenarioCommand::Field(args) => (args.generator()?, args.seed, &args.output),
     };
+    let mut s = generator.scenario(seed, 0).map_err(draw_error)?;
     s.name = format!("{} (seed {seed})", s.name);
     write_output(output.as_deref(), s.to_toml().as_bytes())
 }
