@@ -6,9 +6,10 @@
 
 #![allow(clippy::print_stdout)] // an example shows its results
 
-use camp_coord::cells::{self, Infeasibility};
+use camp_coord::cells;
 use camp_coord::geometry::{Polygon, Polyline};
 use camp_coord::planner::{self, Request, Status};
+use camp_coord::proof::Infeasibility;
 use camp_coord::world::World;
 
 fn line(y: f64) -> Result<Polyline, Box<dyn std::error::Error>> {

@@ -33,6 +33,7 @@
 #[cfg(test)]
 mod fixtures;
 
+#[cfg(feature = "exact")]
 pub mod cells;
 pub mod connectivity;
 pub mod experiment;
@@ -41,6 +42,7 @@ pub mod movie;
 pub mod outage;
 pub mod plan;
 pub mod planner;
+pub mod proof;
 pub mod rrt;
 pub mod scenario;
 pub mod schema;

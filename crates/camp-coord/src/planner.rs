@@ -5,10 +5,12 @@
 
 use std::time::{Duration, Instant};
 
-use crate::cells::{self, Explanation, Infeasibility};
+#[cfg(feature = "exact")]
+use crate::cells::{self, Explanation};
 use crate::connectivity::Connectivity;
 use crate::outage::{ExactDetector, OutageDetector};
 use crate::plan::{Method, Plan, PlanStats, PlanStatus, Switch};
+use crate::proof::Infeasibility;
 use crate::rrt;
 use crate::verify::{PlanError, Verified, Verifier};
 use crate::world::World;
@@ -26,6 +28,7 @@ pub enum Request {
     },
     /// The cell decomposition of Section 6.4: parallel straight paths under local
     /// connectivity; a plan or a proof that none exists.
+    #[cfg(feature = "exact")]
     Exact(cells::Settings),
 }
 
@@ -44,6 +47,7 @@ impl Request {
     pub fn connectivity(&self) -> Connectivity {
         match self {
             Request::Rrt { connectivity, .. } => *connectivity,
+            #[cfg(feature = "exact")]
             Request::Exact(_) => Connectivity::Local,
         }
     }
@@ -52,6 +56,7 @@ impl Request {
     pub fn method(&self) -> Method {
         match self {
             Request::Rrt { .. } => Method::Rrt,
+            #[cfg(feature = "exact")]
             Request::Exact(_) => Method::Exact,
         }
     }
@@ -60,6 +65,7 @@ impl Request {
     fn time_limit(&self) -> Option<Duration> {
         match self {
             Request::Rrt { settings, .. } => settings.time_limit,
+            #[cfg(feature = "exact")]
             Request::Exact(settings) => settings.time_limit,
         }
     }
@@ -71,6 +77,7 @@ pub enum Progress {
     /// The RRT's, reported every few hundred samples.
     Rrt(rrt::Progress),
     /// The exact planner's, reported after every cell it expands.
+    #[cfg(feature = "exact")]
     Exact(cells::Progress),
 }
 
@@ -135,14 +142,25 @@ pub enum Stats {
     /// The RRT's counts.
     Rrt(rrt::Stats),
     /// The exact planner's counts.
+    #[cfg(feature = "exact")]
     Exact(cells::Stats),
 }
 
 impl Stats {
+    /// The RRT's counts, if the RRT searched.
+    pub fn rrt(&self) -> Option<&rrt::Stats> {
+        match self {
+            Stats::Rrt(s) => Some(s),
+            #[cfg(feature = "exact")]
+            Stats::Exact(_) => None,
+        }
+    }
+
     /// The search's wall time (without the check of its plan), s.
     pub fn seconds(&self) -> f64 {
         match self {
             Stats::Rrt(s) => s.seconds,
+            #[cfg(feature = "exact")]
             Stats::Exact(s) => s.seconds,
         }
     }
@@ -156,6 +174,7 @@ pub struct Answer {
     /// What the search did.
     pub stats: Stats,
     /// The exact planner's search, for [`Answer::explanation`].
+    #[cfg(feature = "exact")]
     cells: Option<Box<cells::Outcome>>,
 }
 
@@ -169,6 +188,7 @@ impl Answer {
     }
 
     /// The exact planner's explored cell graph (`None` for the RRT).
+    #[cfg(feature = "exact")]
     pub fn explanation(&self) -> Option<Explanation> {
         self.cells.as_deref().map(Explanation::of)
     }
@@ -193,6 +213,7 @@ impl Answer {
                     ..PlanStats::default()
                 },
             ),
+            #[cfg(feature = "exact")]
             Stats::Exact(s) => (
                 Method::Exact,
                 PlanStats {
@@ -232,6 +253,7 @@ pub enum Error {
         connectivity: Connectivity,
     },
     /// The exact planner cannot take the world, or its solver failed.
+    #[cfg(feature = "exact")]
     #[error(transparent)]
     Exact(#[from] cells::Error),
     /// A planner's plan failed the verifier: a bug in camp, not an answer.
@@ -262,7 +284,7 @@ pub fn solve_with(
     world: &World,
     request: &Request,
     detector: &mut impl OutageDetector,
-    mut observe: impl FnMut(&Progress),
+    observe: impl FnMut(&Progress),
 ) -> Result<Answer, Error> {
     let deadline = request.time_limit().map(|t| Instant::now() + t);
     let left = || deadline.map(|d| d.saturating_duration_since(Instant::now()));
@@ -279,49 +301,13 @@ pub fn solve_with(
             });
         }
     }
-    let (found, stats, cells, gave_up) = match request {
-        Request::Rrt { settings, .. } => {
-            let settings = rrt::Settings {
-                time_limit: left(),
-                ..settings.clone()
-            };
-            let outcome = rrt::plan(detector, &world.goal(), &settings, |p| {
-                observe(&Progress::Rrt(*p))
-            });
-            let budget = match outcome.exhausted {
-                Some(rrt::Budget::Time) => Budget::Time,
-                _ => Budget::Nodes,
-            };
-            let found = (outcome.status == rrt::Status::Solved).then(|| Solution {
-                waypoints: outcome.waypoints,
-                switches: Vec::new(),
-            });
-            (found, Stats::Rrt(outcome.stats), None, budget)
-        }
-        Request::Exact(settings) => {
-            let settings = cells::Settings {
-                time_limit: left(),
-                ..*settings
-            };
-            let mut outcome = cells::plan(world, &settings, |p| observe(&Progress::Exact(*p)))?;
-            let found = (outcome.status == cells::Status::Solved).then(|| Solution {
-                waypoints: std::mem::take(&mut outcome.waypoints),
-                switches: std::mem::take(&mut outcome.switches),
-            });
-            let budget = match outcome.status {
-                cells::Status::GaveUp(cells::Budget::Cells) => Budget::Cells,
-                _ => Budget::Time,
-            };
-            (
-                found,
-                Stats::Exact(outcome.stats),
-                Some(Box::new(outcome)),
-                budget,
-            )
-        }
+    let search = match request {
+        Request::Rrt { settings, .. } => search_rrt(world, settings, left(), detector, observe),
+        #[cfg(feature = "exact")]
+        Request::Exact(settings) => search_cells(world, settings, left(), observe)?,
     };
-    let status = match found {
-        Some(solution) => {
+    let status = match (search.found, search.proof) {
+        (Some(solution), _) => {
             let waypoints = solution.waypoints.len();
             match verifier.certify(solution, deadline) {
                 Ok(Some(verified)) => Status::Solved(verified),
@@ -337,18 +323,85 @@ pub fn solve_with(
                 }
             }
         }
-        None => match cells.as_ref().and_then(|c| c.proof.clone()) {
-            Some(proof) => Status::Infeasible(proof),
-            None => Status::GaveUp {
-                budget: gave_up,
-                unverified: None,
-            },
+        (None, Some(proof)) => Status::Infeasible(proof),
+        (None, None) => Status::GaveUp {
+            budget: search.budget,
+            unverified: None,
         },
     };
     Ok(Answer {
         status,
-        stats,
-        cells,
+        stats: search.stats,
+        #[cfg(feature = "exact")]
+        cells: search.cells,
+    })
+}
+
+/// What a planner found, before the verifier has seen it.
+struct Search {
+    found: Option<Solution>,
+    proof: Option<Infeasibility>,
+    /// The budget that ran out, if nothing was found or proved.
+    budget: Budget,
+    stats: Stats,
+    #[cfg(feature = "exact")]
+    cells: Option<Box<cells::Outcome>>,
+}
+
+fn search_rrt(
+    world: &World,
+    settings: &rrt::Settings,
+    time_limit: Option<Duration>,
+    detector: &mut impl OutageDetector,
+    mut observe: impl FnMut(&Progress),
+) -> Search {
+    let settings = rrt::Settings {
+        time_limit,
+        ..settings.clone()
+    };
+    let outcome = rrt::plan(detector, &world.goal(), &settings, |p| {
+        observe(&Progress::Rrt(*p))
+    });
+    Search {
+        found: (outcome.status == rrt::Status::Solved).then(|| Solution {
+            waypoints: outcome.waypoints,
+            switches: Vec::new(),
+        }),
+        proof: None,
+        budget: match outcome.exhausted {
+            Some(rrt::Budget::Time) => Budget::Time,
+            _ => Budget::Nodes,
+        },
+        stats: Stats::Rrt(outcome.stats),
+        #[cfg(feature = "exact")]
+        cells: None,
+    }
+}
+
+#[cfg(feature = "exact")]
+fn search_cells(
+    world: &World,
+    settings: &cells::Settings,
+    time_limit: Option<Duration>,
+    mut observe: impl FnMut(&Progress),
+) -> Result<Search, Error> {
+    let settings = cells::Settings {
+        time_limit,
+        ..*settings
+    };
+    let mut outcome = cells::plan(world, &settings, |p| observe(&Progress::Exact(*p)))?;
+    Ok(Search {
+        found: (outcome.status == cells::Status::Solved).then(|| Solution {
+            waypoints: std::mem::take(&mut outcome.waypoints),
+            switches: std::mem::take(&mut outcome.switches),
+        }),
+        proof: outcome.proof.clone(),
+        budget: match outcome.status {
+            cells::Status::GaveUp(cells::Budget::Cells) => Budget::Cells,
+            _ => Budget::Time,
+        },
+        stats: Stats::Exact(outcome.stats),
+        cells: Some(Box::new(outcome)),
     })
 }
 

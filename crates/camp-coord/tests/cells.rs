@@ -1,9 +1,12 @@
 //! The exact planner on worlds whose answer is known by construction: plans pass the verifier
 //! under local connectivity, and instances without a solution are proved infeasible.
 
-use camp_coord::cells::{self, Block, Infeasibility, Settings, Status};
+#![cfg(feature = "exact")]
+
+use camp_coord::cells::{self, Settings, Status};
 use camp_coord::connectivity::Connectivity;
 use camp_coord::geometry::{Polygon, Polyline};
+use camp_coord::proof::{Block, Infeasibility};
 use camp_coord::verify::verify;
 use camp_coord::world::World;
 

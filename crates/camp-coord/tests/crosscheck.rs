@@ -4,6 +4,8 @@
 //! solution exists (the exact planner must find one), and an exact "infeasible" means no RRT
 //! may ever solve the instance. Every exact plan must pass the independent verifier.
 
+#![cfg(feature = "exact")]
+
 use camp_coord::cells::{self, Status};
 use camp_coord::connectivity::Connectivity;
 use camp_coord::outage::ExactDetector;

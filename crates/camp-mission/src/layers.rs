@@ -12,7 +12,7 @@
 use camp_coord::connectivity::Connectivity;
 use camp_coord::geometry::{Point, Polyline};
 use camp_coord::plan::TimedPlan;
-use camp_coord::planner::{self, Request, Stats, Status, solve};
+use camp_coord::planner::{self, Request, Status, solve};
 use camp_coord::rrt::Settings;
 use camp_coord::world::{World, WorldError};
 
@@ -124,9 +124,10 @@ impl Coordinator for RrtCoordinator {
             connectivity: Connectivity::General,
         };
         let answer = solve(&world, &request, |_| {})?;
-        let Stats::Rrt(stats) = answer.stats else {
-            unreachable!("an RRT request has the RRT's stats")
-        };
+        let stats = *answer
+            .stats
+            .rrt()
+            .expect("an RRT request has the RRT's stats");
         let Status::Solved(plan) = answer.status else {
             return Err(LayerError::Unsolved {
                 nodes: stats.nodes,

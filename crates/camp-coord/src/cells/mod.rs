@@ -19,7 +19,6 @@ use std::time::{Duration, Instant};
 
 use cell::{Cell, Topology};
 pub use explain::Explanation;
-pub use proof::{Block, Infeasibility};
 use restricted::Restricted;
 pub use restricted::{MAX_PER_LINK, NotRestricted, STRAIGHT};
 use search::Graph;
@@ -27,6 +26,7 @@ use slack::Witness;
 pub use slack::{MIN_SLACK, SolverFailure};
 
 use crate::plan::Switch;
+use crate::proof::Infeasibility;
 use crate::world::World;
 use search::End;
 

@@ -1,0 +1,239 @@
+//! The exact planner's experiment of Section 6.4: corridor scenarios over combinations of
+//! paths and obstacles, optionally cross-checked against the RRT.
+
+use std::time::Duration;
+
+use serde::Serialize;
+
+use super::{Generator, TrialError, mean, quantile};
+use crate::cells;
+use crate::connectivity::Connectivity;
+use crate::planner::{self, Request, Stats, Status};
+use crate::rrt;
+
+/// The exact planner's experiment of Section 6.4 on corridor scenarios, over combinations of
+/// paths and obstacles, optionally cross-checked against the RRT.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExactSuite {
+    /// One generator per combination (corridors), with its paths and obstacles.
+    pub combinations: Vec<(usize, usize, Generator)>,
+    /// Trials per combination.
+    pub trials: u64,
+    /// Trial `t`'s scenario comes from stream `t` of this seed.
+    pub seed: u64,
+    /// Each trial's time limit, which counts the search and the check of its plan.
+    pub time_limit: Option<Duration>,
+    /// Also run the bidirectional RRT under local connectivity with this node budget (seed
+    /// `t`), to count contradictions: an RRT plan where the exact planner says infeasible.
+    pub crosscheck: Option<usize>,
+}
+
+/// One exact trial.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExactTrial {
+    /// Robots.
+    pub paths: usize,
+    /// Triangles.
+    pub obstacles: usize,
+    /// The trial's number.
+    pub trial: u64,
+    /// `"solved"`, `"infeasible"` or `"gave_up"`.
+    pub status: &'static str,
+    /// The search's wall time, s.
+    pub seconds: f64,
+    /// Cells expanded.
+    pub cells_explored: usize,
+    /// n-cells in the graph.
+    pub nearest_cells: usize,
+    /// Cells in the graph.
+    pub cells_found: usize,
+    /// Slack programs solved.
+    pub adjacency_tests: usize,
+    /// Cells on the plan.
+    pub cells_on_path: usize,
+    /// With a cross-check, `"solved"` or `"gave_up"`: the RRT's answer (empty without).
+    pub rrt: &'static str,
+}
+
+/// The statistics of one combination's trials.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExactSummary {
+    /// Robots.
+    pub paths: usize,
+    /// Triangles.
+    pub obstacles: usize,
+    /// Trials run (draws whose start or goal is not locally connected are skipped).
+    pub trials: u64,
+    /// Trials solved.
+    pub solved: usize,
+    /// Trials proved infeasible.
+    pub infeasible: usize,
+    /// Trials out of time.
+    pub gave_up: usize,
+    /// Search time, s.
+    pub median_seconds: f64,
+    /// Search time, s.
+    pub mean_seconds: f64,
+    /// Search time, s.
+    pub max_seconds: f64,
+    /// Cells expanded.
+    pub mean_cells_explored: f64,
+    /// n-cells in the graph.
+    pub mean_nearest_cells: f64,
+    /// n-cells in the graph.
+    pub max_nearest_cells: usize,
+    /// Cells on the plan, over the solved trials.
+    pub mean_cells_on_path: f64,
+    /// With a cross-check: trials the RRT solved.
+    pub rrt_solved: Option<usize>,
+    /// With a cross-check: RRT plans where the exact planner did not find one.
+    pub contradictions: Option<usize>,
+}
+
+impl ExactSuite {
+    /// Every trial of every combination in order, calling `observe(paths, obstacles)` after
+    /// each (skipped or not); with each combination's summary.
+    pub fn run(
+        &self,
+        mut observe: impl FnMut(usize, usize),
+    ) -> Result<(Vec<ExactSummary>, Vec<ExactTrial>), TrialError> {
+        let mut rows = Vec::new();
+        let mut summaries = Vec::new();
+        for (paths, obstacles, generator) in &self.combinations {
+            let first = rows.len();
+            for t in 0..self.trials {
+                rows.extend(self.trial(generator, (*paths, *obstacles), t)?);
+                observe(*paths, *obstacles);
+            }
+            summaries.push(self.summary(*paths, *obstacles, &rows[first..]));
+        }
+        Ok((summaries, rows))
+    }
+
+    /// Trial `t`, or `None` when its start or goal is not locally connected.
+    fn trial(
+        &self,
+        generator: &Generator,
+        (paths, obstacles): (usize, usize),
+        t: u64,
+    ) -> Result<Option<ExactTrial>, TrialError> {
+        let world = generator.world(self.seed, t)?;
+        let local = |x: &[f64]| world.free(x, Connectivity::Local);
+        if !local(&vec![0.0; paths]) || !local(&world.goal()) {
+            return Ok(None);
+        }
+        let request = Request::Exact(cells::Settings {
+            time_limit: self.time_limit,
+            max_cells: None,
+        });
+        let answer = planner::solve(&world, &request, |_| {})?;
+        let rrt = match self.crosscheck {
+            None => "",
+            Some(max_nodes) => {
+                let request = Request::Rrt {
+                    settings: rrt::Settings {
+                        variant: rrt::Variant::Bidirectional,
+                        max_nodes,
+                        seed: t,
+                        ..rrt::Settings::default()
+                    },
+                    connectivity: Connectivity::Local,
+                };
+                match planner::solve(&world, &request, |_| {})?.status {
+                    Status::Solved(_) => "solved",
+                    _ => "gave_up",
+                }
+            }
+        };
+        let Stats::Exact(s) = answer.stats else {
+            unreachable!("an exact request has the exact planner's stats")
+        };
+        Ok(Some(ExactTrial {
+            paths,
+            obstacles,
+            trial: t,
+            status: match answer.status {
+                Status::Solved(_) => "solved",
+                Status::Infeasible(_) => "infeasible",
+                Status::GaveUp { .. } => "gave_up",
+            },
+            seconds: s.seconds,
+            cells_explored: s.cells_explored,
+            nearest_cells: s.nearest_cells,
+            cells_found: s.cells_found,
+            adjacency_tests: s.adjacency_tests,
+            cells_on_path: s.cells_on_path,
+            rrt,
+        }))
+    }
+
+    fn summary(&self, paths: usize, obstacles: usize, these: &[ExactTrial]) -> ExactSummary {
+        let count = |status: &str| these.iter().filter(|r| r.status == status).count();
+        let mut seconds: Vec<f64> = these.iter().map(|r| r.seconds).collect();
+        seconds.sort_by(f64::total_cmp);
+        let mean_of =
+            |f: &dyn Fn(&ExactTrial) -> f64| mean(&these.iter().map(f).collect::<Vec<_>>());
+        let solved_paths: Vec<f64> = these
+            .iter()
+            .filter(|r| r.status == "solved")
+            .map(|r| r.cells_on_path as f64)
+            .collect();
+        let crosschecked = |f: &dyn Fn(&ExactTrial) -> bool| {
+            self.crosscheck
+                .map(|_| these.iter().filter(|r| f(r)).count())
+        };
+        ExactSummary {
+            paths,
+            obstacles,
+            trials: these.len() as u64,
+            solved: count("solved"),
+            infeasible: count("infeasible"),
+            gave_up: count("gave_up"),
+            median_seconds: quantile(&seconds, 0.5),
+            mean_seconds: mean(&seconds),
+            max_seconds: seconds.last().copied().unwrap_or(f64::NAN),
+            mean_cells_explored: mean_of(&|r| r.cells_explored as f64),
+            mean_nearest_cells: mean_of(&|r| r.nearest_cells as f64),
+            max_nearest_cells: these.iter().map(|r| r.nearest_cells).max().unwrap_or(0),
+            mean_cells_on_path: mean(&solved_paths),
+            rrt_solved: crosschecked(&|r| r.rrt == "solved"),
+            contradictions: crosschecked(&|r| r.rrt == "solved" && r.status != "solved"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Corridors;
+
+    fn corridors(paths: usize, triangles: usize, base: f64) -> Generator {
+        Generator::corridors(Corridors {
+            paths,
+            triangles,
+            base,
+            ..Corridors::default()
+        })
+        .expect("a valid generator")
+    }
+
+    #[test]
+    fn the_exact_suite_agrees_with_the_rrt_it_is_crosschecked_with() {
+        let suite = ExactSuite {
+            combinations: vec![(3, 4, corridors(3, 4, 0.5))],
+            trials: 8,
+            seed: 0,
+            time_limit: None,
+            crosscheck: Some(2000),
+        };
+        let mut seen = 0;
+        let (summaries, rows) = suite.run(|_, _| seen += 1).expect("trials run");
+        assert_eq!(seen, 8);
+        let s = &summaries[0];
+        assert_eq!(s.trials as usize, rows.len());
+        assert_eq!(s.solved + s.infeasible + s.gave_up, rows.len());
+        assert_eq!(s.gave_up, 0, "no budget was set");
+        assert_eq!(s.contradictions, Some(0));
+        assert!(s.rrt_solved.unwrap() <= s.solved);
+    }
+}
