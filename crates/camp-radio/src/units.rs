@@ -29,6 +29,71 @@ pub fn to_db(ratio: f64) -> f64 {
     10.0 * ratio.log10()
 }
 
+/// A length as chapter 3 writes distances along a path: metres, or a multiple of the carrier
+/// wavelength (`2lambda`, `lambda/12`, `3lambda/2`), which the carrier resolves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Length {
+    /// Metres.
+    Metres(f64),
+    /// Wavelengths.
+    Wavelengths(f64),
+}
+
+/// Text that is not a [`Length`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "`{0}` is not a length: write metres (`0.25`, `0.25m`) or wavelengths (`2lambda`, \
+     `lambda/12`, `3lambda/2`)"
+)]
+pub struct NotALength(pub String);
+
+impl std::str::FromStr for Length {
+    type Err = NotALength;
+
+    /// `0.25`, `0.25m`, `2lambda`, `lambda/12`, `3lambda/2`, `1.5 λ`, `2*lambda`.
+    fn from_str(text: &str) -> Result<Self, NotALength> {
+        let bad = || NotALength(text.to_string());
+        let number = |t: &str| t.trim().parse::<f64>().map_err(|_| bad());
+        let t = text.trim();
+        let length = match t.find("lambda").or_else(|| t.find('λ')) {
+            Some(at) => {
+                let marker = if t[at..].starts_with("lambda") {
+                    "lambda".len()
+                } else {
+                    'λ'.len_utf8()
+                };
+                let (before, after) = (t[..at].trim(), t[at + marker..].trim());
+                let factor = if before.is_empty() {
+                    1.0
+                } else {
+                    number(before.trim_end_matches('*'))?
+                };
+                let divisor = match after.strip_prefix('/') {
+                    Some(d) => number(d)?,
+                    None if after.is_empty() => 1.0,
+                    None => return Err(bad()),
+                };
+                Length::Wavelengths(factor / divisor)
+            }
+            None => Length::Metres(number(t.strip_suffix('m').unwrap_or(t))?),
+        };
+        match length {
+            Length::Metres(v) | Length::Wavelengths(v) if v.is_finite() => Ok(length),
+            _ => Err(bad()),
+        }
+    }
+}
+
+impl Length {
+    /// The length in metres, for carrier wavelength `wavelength` (m).
+    pub fn metres(self, wavelength: f64) -> f64 {
+        match self {
+            Length::Metres(m) => m,
+            Length::Wavelengths(w) => w * wavelength,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -44,5 +109,30 @@ mod tests {
     #[test]
     fn wavelength_at_2_4_ghz_is_12_5_cm() {
         assert!((default_wavelength() - 0.124_913_524_166_666_7).abs() < 1e-12);
+    }
+
+    #[test]
+    fn lengths_in_metres_and_wavelengths() {
+        let metres = |text: &str| text.parse::<Length>().map(|l| l.metres(0.125));
+        assert_eq!(metres("0.25"), Ok(0.25));
+        assert_eq!(metres("0.25m"), Ok(0.25));
+        assert_eq!(metres("2lambda"), Ok(0.25));
+        assert_eq!(metres("lambda/12"), Ok(0.125 / 12.0));
+        assert_eq!(metres("3lambda/2"), Ok(0.1875));
+        assert_eq!(metres("1.5 λ"), Ok(0.1875));
+        assert_eq!(metres("2*lambda"), Ok(0.25));
+        for bad in [
+            "",
+            "lambda/",
+            "two lambda",
+            "1e400",
+            "3lambdas",
+            "5 km",
+            "nan",
+            "lambda/0",
+            "inf lambda",
+        ] {
+            assert_eq!(metres(bad), Err(NotALength(bad.to_string())), "{bad}");
+        }
     }
 }

@@ -17,9 +17,10 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::channel::in_flags;
-use crate::length::{CarrierArgs, Length};
+use crate::length::{CarrierArgs, within};
 use crate::stopping::MAX_SPEED;
 use crate::{BadInput, MAX_DB, flags};
+use camp_radio::units::Length;
 
 /// The most rows a simulated trace may have (10 km at lambda/12, about 40 MB of CSV, written
 /// in a second or two).
@@ -244,9 +245,7 @@ pub fn run(command: &RadioCommand) -> Result<()> {
 
 fn fit(args: &FitArgs) -> Result<()> {
     let wavelength_m = args.carrier.wavelength();
-    let window_m = args
-        .window
-        .within("window", wavelength_m, 0.0, MAX_LENGTH_M)?;
+    let window_m = within(args.window, "window", wavelength_m, 0.0, MAX_LENGTH_M)?;
     let trace = RssTrace::read_csv_with(&args.trace, &args.layout())?;
     let fit = trace
         .fit(&FitOptions {
@@ -343,9 +342,10 @@ struct FieldLengths {
 impl FieldArgs {
     /// The lengths, each checked against its flag's range.
     fn lengths(&self, lambda: f64) -> Result<FieldLengths> {
-        let metres = |flag: &str, length: Length| length.within(flag, lambda, 0.0, MAX_LENGTH_M);
+        let metres = |flag: &str, length: Length| within(length, flag, lambda, 0.0, MAX_LENGTH_M);
         let distance = |flag: &str, length: Option<Length>, default: f64| {
-            length.unwrap_or(Length::Metres(default)).within(
+            within(
+                length.unwrap_or(Length::Metres(default)),
                 flag,
                 lambda,
                 MIN_DISTANCE_M,

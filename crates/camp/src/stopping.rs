@@ -14,9 +14,10 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use crate::channel::{ChannelArgs, OmegaSweep, in_flags};
-use crate::length::{CarrierArgs, Length};
+use crate::length::{CarrierArgs, within};
 use crate::plot::{INK, PALETTE, Panel, Series, Style, stacked};
 use crate::{BadInput, flags};
+use camp_radio::units::Length;
 
 /// The fastest speed the flags take, m/s.
 pub const MAX_SPEED: f64 = 100.0;
@@ -117,7 +118,13 @@ impl WindowArgs {
     /// The tracking bound of `--delta-max`, m.
     fn delta_max(&self) -> Result<f64> {
         let bound = self.delta_max.unwrap_or(Length::Wavelengths(1.0));
-        Ok(bound.within("delta-max", self.carrier.wavelength(), 0.0, MAX_LENGTH_M)?)
+        Ok(within(
+            bound,
+            "delta-max",
+            self.carrier.wavelength(),
+            0.0,
+            MAX_LENGTH_M,
+        )?)
     }
 
     /// The scenario for `case` with this window over `channel`'s fading, with the tracking
@@ -136,7 +143,7 @@ impl WindowArgs {
         };
         let mut scenario = Scenario::thesis(fading, lambda, delta_max);
         if let Some(delta) = self.delta {
-            let spacing = delta.within("delta", lambda, 0.0, MAX_LENGTH_M)?;
+            let spacing = within(delta, "delta", lambda, 0.0, MAX_LENGTH_M)?;
             if case.dense() {
                 scenario.dense_spacing = spacing;
             } else {
@@ -357,7 +364,7 @@ fn bounds(args: &CurveArgs) -> Result<(Vec<f64>, &'static str)> {
     };
     let metres = given
         .iter()
-        .map(|b| b.within("bounds", lambda, 0.0, MAX_LENGTH_M))
+        .map(|&b| within(b, "bounds", lambda, 0.0, MAX_LENGTH_M))
         .collect::<Result<Vec<_>, _>>()?;
     Ok((metres, "--bounds"))
 }
