@@ -15,6 +15,11 @@ pub struct Links {
     rows: Vec<u64>,
 }
 
+/// Every pair `[i, j]` of `n` robots with `i < j`, in order: the links a group can have.
+pub fn pairs(n: usize) -> impl Iterator<Item = [usize; 2]> {
+    (0..n).flat_map(move |i| (i + 1..n).map(move |j| [i, j]))
+}
+
 impl Links {
     /// No links among `n <= MAX_ROBOTS` robots.
     pub fn empty(n: usize) -> Self {

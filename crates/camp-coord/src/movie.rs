@@ -9,7 +9,7 @@
 
 use serde::Serialize;
 
-use crate::connectivity::Connectivity;
+use crate::connectivity::{Connectivity, pairs};
 use crate::geometry::Point;
 use crate::plan::TimedPlan;
 use crate::verify::Verifier;
@@ -165,8 +165,7 @@ pub fn link_tracks(world: &World, times: &[f64], positions: &[Vec<Point>]) -> Ve
     let verifier = Verifier::new(world, Connectivity::General);
     let n = positions.first().map_or(0, Vec::len);
     let last = positions.len().saturating_sub(1);
-    (0..n)
-        .flat_map(|i| (i + 1..n).map(move |j| [i, j]))
+    pairs(n)
         .map(|[i, j]| {
             let mut changes: Vec<(f64, bool)> = Vec::new();
             // A lone frame is a move that stays there.

@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use anyhow::Result;
 use camp_coord::cells;
-use camp_coord::connectivity::{Connectivity, MAX_ROBOTS};
+use camp_coord::connectivity::{Connectivity, MAX_ROBOTS, pairs};
 use camp_coord::experiment::{DrawError, Generator};
 use camp_coord::geometry::MAX_COORDINATE;
 use camp_coord::plan::{Method, Plan, PlanStatus, TimedPlan};
@@ -437,16 +437,16 @@ fn draw_plan(world: &World, plan: &Plan, args: &PlanArgs, cspace: bool) -> Resul
 /// Every pair's line of sight at `x`, open or blocked.
 pub fn looks(world: &World, x: &[f64]) -> Vec<([usize; 2], Look)> {
     let links = world.links(x);
-    let n = world.paths().len();
-    (0..n)
-        .flat_map(|i| (i + 1..n).map(move |j| [i, j]))
+    pairs(world.paths().len())
         .map(|[i, j]| {
-            let look = if links.has(i, j) {
-                Look::Open
-            } else {
-                Look::Blocked
-            };
-            ([i, j], look)
+            (
+                [i, j],
+                if links.has(i, j) {
+                    Look::Open
+                } else {
+                    Look::Blocked
+                },
+            )
         })
         .collect()
 }

@@ -32,7 +32,7 @@ mod reference;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use crate::connectivity::{Candidates, Connectivity, Links};
+use crate::connectivity::{Candidates, Connectivity, Links, pairs};
 use crate::geometry::{Aabb, Point, convex_hull, convex_polygons_meet};
 use crate::world::World;
 use events::{Move, Piece, pair_events};
@@ -139,9 +139,7 @@ impl<'w> Scene<'w> {
             .map(|p| convex_hull(p.vertices()))
             .collect();
         let pairs: Vec<(usize, usize)> = match notion {
-            Connectivity::General => (0..n)
-                .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
-                .collect(),
+            Connectivity::General => pairs(n).map(|[i, j]| (i, j)).collect(),
             Connectivity::Local => (0..n)
                 .flat_map(|i| [(i, i + 1), (i, i + 2)])
                 .filter(|&(_, j)| j < n)
