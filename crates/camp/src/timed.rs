@@ -5,15 +5,14 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use camp_motion::timed::{
-    AffinePolicy, ClosedLoop, MAX_ESTIMATOR_WINDOW, OptimalPolicy, StopBudget, Table, TableResult,
-    ThresholdPolicy, TrackingLoop, driving_utility,
+    ClosedLoop, MAX_ESTIMATOR_WINDOW, PolicyComparison, StopBudget, Table, TableResult,
+    TrackingLoop,
 };
 use camp_radio::field::IidField;
 use camp_radio::units;
 use clap::{Args, Subcommand};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use serde::Serialize;
 
 use crate::channel::{ChannelArgs, OmegaSweep, in_flags, omega_values};
 use crate::length::CarrierArgs;
@@ -411,34 +410,6 @@ pub struct PolicyArgs {
     pub plot: Vec<PathBuf>,
 }
 
-#[derive(Debug, Serialize)]
-struct PolicyRow {
-    omega_db: f64,
-    /// Average utility (4.2) when driving at constant speed.
-    driving: f64,
-    /// ... with the threshold policy (4.3).
-    threshold: f64,
-    /// ... with the optimal policy of the 1 dB quantized problem (Clarabel).
-    optimal: f64,
-    /// ... with the optimum of the continuous problem (KKT solution on 0.02 dB bins).
-    exact_optimum: f64,
-    threshold_snr_db: f64,
-    qcqp_solve_s: f64,
-    /// The quantized optimum: stop length per 1 dB bin, from the bin's lower edge.
-    policy: Vec<PolicyPoint>,
-}
-
-#[derive(Debug, Serialize)]
-struct PolicyPoint {
-    snr_db: f64,
-    /// Clarabel's solution.
-    optimal_s: f64,
-    /// The exact solution of the same quantized problem (its KKT conditions): Clarabel's
-    /// differs from it only in bins of probability below ~1e-8, where the problem is flat.
-    optimal_kkt_s: f64,
-    threshold_s: f64,
-}
-
 /// The stop budget, with errors in flags.
 fn budget(tau_d: f64, sigma2: f64) -> Result<StopBudget> {
     StopBudget::new(tau_d, sigma2).map_err(|e| in_flags(e.into(), &names("--a")))
@@ -447,41 +418,15 @@ fn budget(tau_d: f64, sigma2: f64) -> Result<StopBudget> {
 fn policy(args: &PolicyArgs) -> Result<()> {
     let budget = budget(args.tau_d, args.sigma2)?;
     let omegas = args.sweep.values(&args.channel);
-    let mut rows = Vec::new();
-    for &omega_db in &omegas {
-        let channel = args.channel.at(omega_db);
-        let fading = channel.fading()?;
-        let utility = channel.utility(&fading)?;
-        let driving = driving_utility(&utility, &fading);
-        let threshold = ThresholdPolicy::new(&budget, &fading);
-        let start = std::time::Instant::now();
-        let optimal = OptimalPolicy::solve(&utility, &fading, &budget)?;
-        let qcqp_solve_s = start.elapsed().as_secs_f64();
-        let (_, exact) = AffinePolicy::continuous(&utility, &fading, &budget);
-        let kkt = AffinePolicy::on_bins(&optimal.bins, &budget);
-        let policy = (1..optimal.bins.len())
-            .filter(|&i| optimal.bins.edges[i].is_finite())
-            .map(|i| {
-                let edge = optimal.bins.edges[i];
-                PolicyPoint {
-                    snr_db: units::to_db(edge),
-                    optimal_s: optimal.stops[i],
-                    optimal_kkt_s: kkt.stop_for_utility(optimal.bins.utility[i]),
-                    threshold_s: threshold.stop_s(edge * 1.000_001),
-                }
-            })
-            .collect();
-        rows.push(PolicyRow {
-            omega_db,
-            driving,
-            threshold: threshold.performance(&utility, &fading).average,
-            optimal: optimal.performance(driving).average,
-            exact_optimum: exact.average,
-            threshold_snr_db: units::to_db(threshold.threshold),
-            qcqp_solve_s,
-            policy,
-        });
-    }
+    let rows = omegas
+        .iter()
+        .map(|&omega_db| {
+            let channel = args.channel.at(omega_db);
+            let fading = channel.fading()?;
+            let utility = channel.utility(&fading)?;
+            Ok(PolicyComparison::new(omega_db, &fading, &utility, &budget)?)
+        })
+        .collect::<Result<Vec<_>>>()?;
     for path in &args.plot {
         plot(path, args, &rows)?;
     }
@@ -509,12 +454,13 @@ fn policy(args: &PolicyArgs) -> Result<()> {
     crate::emit(&text)
 }
 
-fn plot(path: &std::path::Path, args: &PolicyArgs, rows: &[PolicyRow]) -> Result<()> {
+fn plot(path: &std::path::Path, args: &PolicyArgs, rows: &[PolicyComparison]) -> Result<()> {
     if let [row] = rows {
         return plot_shapes(path, args.tau_d, row);
     }
-    let line =
-        |f: fn(&PolicyRow) -> f64| rows.iter().map(|r| (r.omega_db, f(r))).collect::<Vec<_>>();
+    let line = |f: fn(&PolicyComparison) -> f64| {
+        rows.iter().map(|r| (r.omega_db, f(r))).collect::<Vec<_>>()
+    };
     let series = vec![
         Series {
             label: "optimal (1 dB QCQP)".into(),
@@ -548,7 +494,7 @@ fn plot(path: &std::path::Path, args: &PolicyArgs, rows: &[PolicyRow]) -> Result
 }
 
 /// The stop-length policies at one mean SNR (Fig 4.2), beside the drive time `tau_d`.
-fn plot_shapes(path: &std::path::Path, tau_d: f64, row: &PolicyRow) -> Result<()> {
+fn plot_shapes(path: &std::path::Path, tau_d: f64, row: &PolicyComparison) -> Result<()> {
     let optimal = row
         .policy
         .iter()

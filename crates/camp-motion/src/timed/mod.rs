@@ -7,6 +7,7 @@
 //! its reference; the circle criterion (4.8) says for which poles that is guaranteed stable.
 
 mod closed_loop;
+mod compare;
 mod policy;
 mod table;
 mod tracking;
@@ -15,6 +16,7 @@ pub use closed_loop::{
     ClosedLoop, Cycle, LoopRun, MAX_ESTIMATOR_WINDOW, MAX_RUN_SAMPLES, MAX_START_M, StopDecision,
     Stopper,
 };
+pub use compare::{PolicyComparison, PolicyPoint};
 pub use policy::{
     AffinePolicy, BIN_DB, BIN_RANGE_DB, FINE_BIN_DB, OptimalPolicy, PolicyPerformance, SnrBins,
     StopBudget, ThresholdPolicy, driving_utility,
