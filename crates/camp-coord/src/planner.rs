@@ -156,6 +156,15 @@ impl Stats {
         }
     }
 
+    /// The exact planner's counts, if it searched.
+    #[cfg(feature = "exact")]
+    pub fn exact(&self) -> Option<&cells::Stats> {
+        match self {
+            Stats::Exact(s) => Some(s),
+            Stats::Rrt(_) => None,
+        }
+    }
+
     /// The search's wall time (without the check of its plan), s.
     pub fn seconds(&self) -> f64 {
         match self {

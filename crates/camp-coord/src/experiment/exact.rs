@@ -8,7 +8,7 @@ use serde::Serialize;
 use super::{Generator, TrialError, mean, quantile};
 use crate::cells;
 use crate::connectivity::Connectivity;
-use crate::planner::{self, Request, Stats, Status};
+use crate::planner::{self, Request, Status};
 use crate::rrt;
 
 /// The exact planner's experiment of Section 6.4 on corridor scenarios, over combinations of
@@ -145,9 +145,10 @@ impl ExactSuite {
                 }
             }
         };
-        let Stats::Exact(s) = answer.stats else {
-            unreachable!("an exact request has the exact planner's stats")
-        };
+        let s = *answer
+            .stats
+            .exact()
+            .expect("an exact request has the exact planner's stats");
         Ok(Some(ExactTrial {
             paths,
             obstacles,
@@ -204,18 +205,8 @@ impl ExactSuite {
 
 #[cfg(test)]
 mod tests {
+    use super::super::corridors;
     use super::*;
-    use crate::scenario::Corridors;
-
-    fn corridors(paths: usize, triangles: usize, base: f64) -> Generator {
-        Generator::corridors(Corridors {
-            paths,
-            triangles,
-            base,
-            ..Corridors::default()
-        })
-        .expect("a valid generator")
-    }
 
     #[test]
     fn the_exact_suite_agrees_with_the_rrt_it_is_crosschecked_with() {

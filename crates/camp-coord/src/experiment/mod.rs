@@ -339,19 +339,21 @@ fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len() as f64
 }
 
+/// A checked corridor generator, for the tests of both suites.
+#[cfg(test)]
+fn corridors(paths: usize, triangles: usize, base: f64) -> Generator {
+    Generator::corridors(Corridors {
+        paths,
+        triangles,
+        base,
+        ..Corridors::default()
+    })
+    .expect("a valid generator")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn corridors(paths: usize, triangles: usize, base: f64) -> Generator {
-        Generator::corridors(Corridors {
-            paths,
-            triangles,
-            base,
-            ..Corridors::default()
-        })
-        .expect("a valid generator")
-    }
 
     #[test]
     fn generators_are_checked_when_made_and_draw_by_stream() {
