@@ -275,6 +275,19 @@ pub enum Error {
     },
 }
 
+impl Error {
+    /// Whether the input is at fault (a start or goal that breaks the connectivity asked for,
+    /// a world the exact method cannot take) rather than camp: a CLI exits 2 for it.
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            Error::End { .. } => true,
+            #[cfg(feature = "exact")]
+            Error::Exact(e) => matches!(e, cells::Error::NotRestricted(_)),
+            Error::Unverified { .. } => false,
+        }
+    }
+}
+
 /// Plans for `world` as `request` asks, reporting progress to `observe`, and verifies the plan
 /// found, all within the request's time limit.
 pub fn solve(

@@ -192,18 +192,14 @@ impl RrtArgs {
 
     /// The search settings.
     pub fn settings(&self) -> Settings {
+        let preset = Settings::of(self.variant.into());
         Settings {
-            variant: self.variant.into(),
             max_nodes: self.max_nodes,
             time_limit: Some(Duration::from_secs_f64(self.time_limit)),
             seed: self.seed,
-            shortcut: self.shortcut
-                || (!self.no_shortcut && self.variant == VariantArg::Bidirectional),
-            partial: self.partial.unwrap_or(match self.variant {
-                VariantArg::Thesis => Settings::thesis().partial,
-                VariantArg::Bidirectional => Settings::default().partial,
-            }),
-            ..Settings::default()
+            shortcut: (self.shortcut || preset.shortcut) && !self.no_shortcut,
+            partial: self.partial.unwrap_or(preset.partial),
+            ..preset
         }
     }
 
@@ -290,13 +286,10 @@ fn solve(world: &World, request: &Request, scenario: &Path) -> Result<Answer> {
 /// that breaks the connectivity asked for, or a world the exact method cannot take, is bad
 /// input (exit 2); a plan failing the verifier, or the solver failing, is a bug (exit 1).
 pub fn planner_error(error: planner::Error, source: &dyn std::fmt::Display) -> anyhow::Error {
-    match error {
-        planner::Error::End { .. } => BadInput(format!("{source}: {error}")).into(),
-        planner::Error::Exact(cells::Error::NotRestricted(e)) => BadInput(format!(
-            "{source}: not an instance of the exact method's problem: {e}"
-        ))
-        .into(),
-        e => e.into(),
+    if error.is_bad_input() {
+        BadInput(format!("{source}: {error}")).into()
+    } else {
+        error.into()
     }
 }
 

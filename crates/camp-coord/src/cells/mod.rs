@@ -115,7 +115,7 @@ pub struct Outcome {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Error {
     /// The world is not an instance of the restricted problem.
-    #[error(transparent)]
+    #[error("not an instance of the exact method's problem: {0}")]
     NotRestricted(#[from] NotRestricted),
     /// The linear-programming solver failed (a numerical failure, not an answer).
     #[error(transparent)]

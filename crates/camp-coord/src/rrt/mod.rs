@@ -82,6 +82,15 @@ impl Settings {
             partial: 0.0,
         }
     }
+
+    /// The settings a variant runs with unless told otherwise: [`Settings::thesis`] for the
+    /// thesis' variant, the default for the bidirectional search.
+    pub fn of(variant: Variant) -> Self {
+        match variant {
+            Variant::Thesis => Settings::thesis(),
+            Variant::Bidirectional => Settings::default(),
+        }
+    }
 }
 
 /// How a search ended.

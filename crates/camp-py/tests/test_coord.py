@@ -1,0 +1,176 @@
+"""Chapter 6 from Python: the same plans, verdicts and timings as the CLI's, data instead of
+sentences for the proofs, clear errors, and planning that lets other threads run."""
+
+import json
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import camp
+
+# Two robots on parallel paths and a wall between them that their line of sight can never
+# pass: no plan exists, so the RRT searches until its time limit.
+WALLED = dict(
+    paths=[[[0, 0], [9, 0]], [[0, 2], [9, 2]]],
+    obstacles=[[[4, 0.5], [5, 0.5], [5, 1.5], [4, 1.5]]],
+    name="walled",
+)
+
+
+def test_scenarios_load_from_files_text_and_arrays(scenarios):
+    path = scenarios / "fig6_4.toml"
+    loaded = camp.Scenario.load(path)
+    again = camp.Scenario(
+        paths=[np.asarray(p) for p in loaded.paths],
+        obstacles=[o.tolist() for o in loaded.obstacles],
+        name=loaded.name,
+    )
+    parsed = camp.Scenario.parse(loaded.to_toml())
+    for other in (again, parsed):
+        assert other.to_toml() == loaded.to_toml()
+    assert len(loaded) == 3
+    lengths = [np.linalg.norm(np.diff(p, axis=0), axis=1).sum() for p in loaded.paths]
+    assert np.allclose(loaded.lengths, lengths)
+    assert loaded.positions(np.zeros(3)).tolist() == [p[0].tolist() for p in loaded.paths]
+    assert loaded.connected(np.zeros(3))
+
+
+@pytest.mark.parametrize(
+    "name, args, kwargs",
+    [
+        ("fig6_4.toml", ["--seed", "3"], dict(seed=3)),
+        ("fig6_7.toml", ["--variant", "thesis", "--seed", "2"], dict(variant="thesis", seed=2)),
+        ("fig6_14.toml", ["--method", "exact"], dict(method="exact")),
+        ("fig6_15.toml", ["--method", "exact"], dict(method="exact")),
+    ],
+)
+def test_plans_equal_the_cli_plan_files(cli, scenarios, name, args, kwargs):
+    path = scenarios / name
+    ours = camp.plan(camp.Scenario.load(path), **kwargs)
+    theirs = cli.run("plan", path, *args, "--no-timing", "--quiet", check=False).stdout
+    assert ours.to_json(timing=False) == theirs
+    file = json.loads(theirs)
+    assert ours.status == file["status"]
+    assert ours.waypoints.tolist() == file["waypoints"]
+
+
+def test_an_infeasible_instance_comes_with_its_proof_as_data(scenarios):
+    plan = camp.plan(camp.Scenario(**WALLED), "exact")
+    assert plan.status == "infeasible"
+    assert plan.proof["kind"] == "impassable"
+    assert plan.proof["blocks"] == [{"robots": [0, 1], "obstacle": 0, "relays": []}]
+    assert plan.reason.startswith("robots 0 and 1 can never get past obstacle 0")
+    assert plan.waypoints.shape[0] == 0
+    with pytest.raises(camp.InputError, match="no waypoints to follow"):
+        plan.timed()
+
+
+def test_verify_agrees_with_the_cli(cli, scenarios, tmp_path):
+    path = scenarios / "fig6_4.toml"
+    scenario = camp.Scenario.load(path)
+    plan = camp.plan(scenario, seed=5)
+    file = tmp_path / "plan.json"
+    file.write_text(plan.to_json())
+    assert camp.verify(scenario, plan) == cli.json("verify", path, file)
+    # A straight dash from the start to the goal loses sight behind the obstacles.
+    dash = np.array([np.zeros(3), scenario.lengths])
+    verdict = camp.verify(scenario, dash)
+    assert verdict["connected"] is False and "outage" in verdict
+    file.write_text(json.dumps({"status": "solved", "method": "line", "waypoints": dash.tolist()}))
+    assert verdict == json.loads(cli.run("verify", path, file, "--json", check=False).stdout)
+
+
+def test_timed_plans_match_camp_trajectory(cli, scenarios, tmp_path):
+    path = scenarios / "fig6_4.toml"
+    scenario = camp.Scenario.load(path)
+    plan = camp.plan(scenario, seed=5)
+    file = tmp_path / "plan.json"
+    file.write_text(plan.to_json())
+    speeds = [0.5, 1.0, 2.0]
+    timed = plan.timed(speeds)
+    cli_timing = cli.json("trajectory", path, file, "--speeds", "0.5,1,2")
+    assert timed.times.tolist() == cli_timing["waypoint_times_s"]
+    assert timed.duration == cli_timing["duration_s"]
+    cli.run("trajectory", path, file, "--speeds", "0.5,1,2", "-o", tmp_path / "tr")
+    for i, trajectory in enumerate(timed.trajectories()):
+        rows = np.genfromtxt(tmp_path / "tr" / f"robot_{i}.csv", delimiter=",", names=True)
+        for column in rows.dtype.names:
+            assert np.allclose(trajectory[column], rows[column], rtol=1e-12), column
+    # Sampled: at the waypoint times the robots are at the waypoints, on their paths.
+    arc, xy, speed = timed.sample(timed.times)
+    assert np.allclose(arc, plan.waypoints)
+    assert xy.shape == (len(timed.times), 3, 2) and speed.shape == arc.shape
+    assert np.all(np.abs(speed) <= np.array(speeds) + 1e-12)
+    assert np.allclose(xy[0], scenario.positions(np.zeros(3)))
+    # The same from waypoints alone, and a viewer page.
+    again = camp.TimedPlan(scenario, plan.waypoints, speeds)
+    assert again.times.tolist() == timed.times.tolist()
+    assert "<html" in timed.page("fig 6.4").lower()
+
+
+def test_bad_input_raises_with_the_cli_message(cli, scenarios, tmp_path):
+    broken = tmp_path / "broken.toml"
+    broken.write_text('[[robots]]\npath = [[0.0, 0.0]]\n')
+    with pytest.raises(camp.InputError) as raised:
+        camp.Scenario.load(broken)
+    done = cli.run("plan", broken, check=False)
+    assert done.returncode == 2
+    assert done.stderr.strip() == f"error: {raised.value}"
+    with pytest.raises(camp.InputError, match="cannot read"):
+        camp.Scenario.load(tmp_path / "missing.toml")
+    scenario = camp.Scenario.load(scenarios / "fig6_4.toml")
+    with pytest.raises(camp.InputError, match="method"):
+        camp.plan(scenario, "dijkstra")
+    with pytest.raises(camp.InputError, match="max_nodes"):
+        camp.plan(scenario, max_nodes=1)
+    with pytest.raises(camp.InputError, match="not an instance of the exact method's problem"):
+        camp.plan(scenario, "exact")
+    with pytest.raises(camp.InputError, match="speeds"):
+        camp.TimedPlan(scenario, [[0, 0, 0]], [1.0, 0.0, 1.0])
+    with pytest.raises(camp.InputError, match="waypoint 0 has 2 entries"):
+        camp.verify(scenario, [[0, 0]])
+    with pytest.raises(camp.InputError, match="obstacles"):
+        camp.Scenario(paths=[[[0, 0], [1, 0]]], obstacles=[[[0, 0], [1, 1]]])
+    with pytest.raises(TypeError):
+        camp.Scenario(paths="not a path")
+
+
+def test_planning_releases_the_gil():
+    scenario = camp.Scenario(**WALLED)
+    done = threading.Event()
+    answers = []
+
+    def search():
+        answers.append(camp.plan(scenario, time_limit=1.0, max_nodes=100_000_000))
+        done.set()
+
+    worker = threading.Thread(target=search)
+    started = time.perf_counter()
+    worker.start()
+    spins = 0
+    while not done.is_set():
+        spins += 1
+    worker.join()
+    # While the search ran for its second, this thread kept running Python: with the GIL held
+    # by the search it could not have run a single bytecode until the search returned.
+    assert answers[0].status == "gave_up" and answers[0].budget == "time"
+    assert time.perf_counter() - started >= 1.0
+    assert spins > 10_000
+
+
+def test_threads_plan_at_once_and_get_the_serial_plans(scenarios):
+    scenario = camp.Scenario.load(scenarios / "fig6_7.toml")
+    serial = [camp.plan(scenario, seed=s).to_json(timing=False) for s in range(4)]
+    results = [None] * 4
+
+    def run(s):
+        results[s] = camp.plan(scenario, seed=s).to_json(timing=False)
+
+    threads = [threading.Thread(target=run, args=(s,)) for s in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert results == serial
