@@ -8,7 +8,9 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use crate::layers::{FileRoutes, RrtCoordinator};
 use crate::mission::{BaseController, Mission, MissionRunError, Outcome};
+use crate::office::Office;
 use crate::sim::{Guarding, Veto};
 
 /// Fading draws the motion of each run is replayed on.
@@ -172,6 +174,88 @@ impl Mission {
             max_body_error_m: worst(&|r| largest(&r.max_body_error_m), 0.0, f64::max),
             runs,
         }
+    }
+}
+
+/// The office patrol end to end, as `camp demo` runs it: the file's routes planned by the RRT
+/// coordinator, then the constant-speed nominal and each fading controller with their
+/// counterfactuals.
+#[derive(Debug, Clone)]
+pub struct Patrol {
+    /// The mission.
+    pub office: Office,
+    /// The base robot's fading controllers to run beside the nominal.
+    pub controllers: Vec<BaseController>,
+    /// The coordinator (its seed is the report's `plan_seed`).
+    pub coordinator: RrtCoordinator,
+}
+
+/// A patrol's runs and their report.
+#[derive(Debug, Clone)]
+pub struct Patrolled {
+    /// The planned mission.
+    pub mission: Mission,
+    /// Each run, the nominal first.
+    pub measured: Vec<Measured>,
+    /// What `camp demo --json` prints of them.
+    pub report: Report,
+}
+
+/// The summary of a patrol.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    /// The mission's name.
+    pub mission: String,
+    /// Robots in the team.
+    pub robots: usize,
+    /// The robot that talks to the base station.
+    pub base_robot: usize,
+    /// How far it may lead or lag its reference, m.
+    pub tracking_bound_m: f64,
+    /// The seed of the radio map.
+    pub radio_seed: u64,
+    /// The seed of the coordinator's RRT.
+    pub plan_seed: u64,
+    /// How long the coordinated plan's motion takes, s.
+    pub plan_duration_s: f64,
+    /// How long finding and verifying it took, s.
+    pub planning_s: f64,
+    /// The mean SNR along the base robot's path (path loss and shadowing), dB.
+    pub mean_snr_db: f64,
+    /// The runs.
+    #[serde(flatten)]
+    pub evaluation: Evaluation,
+}
+
+impl Patrol {
+    /// Plans the mission and runs it, telling `observe` of each run as [`Mission::evaluate`]
+    /// does.
+    pub fn run(
+        &self,
+        observe: impl FnMut(BaseController, bool),
+    ) -> Result<Patrolled, MissionRunError> {
+        let started = Instant::now();
+        let mission = Mission::plan(self.office.clone(), &FileRoutes, &self.coordinator)?;
+        let planning_s = started.elapsed().as_secs_f64();
+        let measured = mission.evaluate(&self.controllers, observe)?;
+        let office = &mission.office;
+        let report = Report {
+            mission: office.name.clone(),
+            robots: office.speeds.len(),
+            base_robot: office.base_robot,
+            tracking_bound_m: office.tracking_bound_m,
+            radio_seed: office.radio.seed,
+            plan_seed: self.coordinator.settings.seed,
+            plan_duration_s: mission.reference.duration(),
+            planning_s,
+            mean_snr_db: mission.mean_snr_db(),
+            evaluation: mission.summarize(&measured),
+        };
+        Ok(Patrolled {
+            mission,
+            measured,
+            report,
+        })
     }
 }
 

@@ -174,6 +174,25 @@ pub struct Office {
 /// The radio map of the link to the base station, SNR at every point of the plane.
 pub type RadioMap = Composite<[f64; 2], PlaneWaves>;
 
+/// The office patrol of Fig 1.5 (`scenarios/office.toml`), built in so that it runs anywhere.
+pub const OFFICE: &str = include_str!("../../../scenarios/office.toml");
+
+impl Office {
+    /// The mission in `text` (a mission file), its radio map drawn from `seed` instead of the
+    /// file's `radio.seed` when given, and named `name` when the file gives it none.
+    pub fn read(text: &str, name: &str, seed: Option<u64>) -> Result<Office, MissionError> {
+        let mut file = MissionFile::parse(text)?;
+        if let Some(seed) = seed {
+            file.radio.seed = seed;
+        }
+        let mut office = file.office()?;
+        if office.name.is_empty() {
+            office.name = name.to_string();
+        }
+        Ok(office)
+    }
+}
+
 impl MissionFile {
     /// Reads a mission file (TOML); every missing field is reported at once.
     pub fn parse(text: &str) -> Result<MissionFile, MissionError> {

@@ -4,6 +4,7 @@
 
 mod coord;
 mod errors;
+mod mission;
 
 use pyo3::prelude::*;
 
@@ -24,5 +25,6 @@ fn _camp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     submodule(m, "coord", coord::fill)?;
+    submodule(m, "mission", mission::fill)?;
     Ok(())
 }

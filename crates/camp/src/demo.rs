@@ -4,16 +4,15 @@
 //! channel-, time- and state-triggered ones of chapters 3-5) on the same plan and radio map.
 
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use anyhow::Result;
 use camp_coord::planner;
 use camp_coord::rrt::Settings;
-use camp_mission::evaluate::{Evaluation, Measured, REFADED_DRAWS};
-use camp_mission::layers::LayerError;
-use camp_mission::layers::{FileRoutes, RrtCoordinator};
+use camp_mission::evaluate::{Patrol, Patrolled, REFADED_DRAWS, Report};
+use camp_mission::layers::{LayerError, RrtCoordinator};
 use camp_mission::mission::{BaseController, Mission, MissionRunError, Outcome};
-use camp_mission::office::{MissionFile, Office};
+use camp_mission::office::{OFFICE, Office};
 use camp_mission::sim::Veto;
 use camp_radio::field::Field;
 use camp_radio::units;
@@ -26,9 +25,6 @@ use crate::plot::scene::{self, Snapshot};
 use crate::plot::{PALETTE, Panel, Series, Style, stacked};
 
 use crate::{BadInput, Unsolved, check_outputs, csv_of, emit, print_json, write_output};
-
-/// The office of Fig 1.5, built into the binary so that `camp demo` runs anywhere.
-const OFFICE: &str = include_str!("../../../scenarios/office.toml");
 
 /// Arguments of `camp demo`.
 #[derive(Debug, Args)]
@@ -78,20 +74,8 @@ impl From<ControllerArg> for BaseController {
 /// What `camp demo --json` prints (and writes to `summary.json`).
 #[derive(Debug, Serialize)]
 struct Summary {
-    mission: String,
-    robots: usize,
-    base_robot: usize,
-    tracking_bound_m: f64,
-    radio_seed: u64,
-    plan_seed: u64,
-    /// How long the coordinated plan's motion takes, s.
-    plan_duration_s: f64,
-    /// How long finding and verifying it took, s.
-    planning_s: f64,
-    /// The mean SNR along the base robot's path (path loss and shadowing), dB.
-    mean_snr_db: f64,
     #[serde(flatten)]
-    evaluation: Evaluation,
+    report: Report,
     outputs: Vec<PathBuf>,
 }
 
@@ -121,16 +105,8 @@ fn read_mission(args: &DemoArgs) -> Result<(Office, String)> {
         ),
         None => (OFFICE.to_string(), "scenarios/office.toml".to_string()),
     };
-    let mut file = MissionFile::parse(&text).map_err(|e| BadInput(format!("{name}: {e}")))?;
-    if let Some(seed) = args.seed {
-        file.radio.seed = seed;
-    }
-    let mut office = file
-        .office()
-        .map_err(|e| BadInput(format!("{name}: {e}")))?;
-    if office.name.is_empty() {
-        office.name.clone_from(&name);
-    }
+    let office =
+        Office::read(&text, &name, args.seed).map_err(|e| BadInput(format!("{name}: {e}")))?;
     Ok((office, name))
 }
 
@@ -219,20 +195,24 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         ))
     })?;
     // The same default time limit as camp plan's (the mission's own file may be hard).
-    let coordinator = RrtCoordinator {
-        settings: Settings {
-            seed: args.plan_seed,
-            time_limit: Some(Duration::from_secs_f64(DEFAULT_TIME_LIMIT_S)),
-            ..RrtCoordinator::default().settings
+    let patrol = Patrol {
+        office,
+        controllers: kinds,
+        coordinator: RrtCoordinator {
+            settings: Settings {
+                seed: args.plan_seed,
+                time_limit: Some(Duration::from_secs_f64(DEFAULT_TIME_LIMIT_S)),
+                ..RrtCoordinator::default().settings
+            },
         },
     };
-    let started = Instant::now();
-    let mission =
-        Mission::plan(office, &FileRoutes, &coordinator).map_err(|e| mission_error(&name, e))?;
-    let planning_s = started.elapsed().as_secs_f64();
     let bar = crate::progress::bar(Some(runs), "{bar:30} {pos}/{len} {msg}");
-    let measured = mission
-        .evaluate(&kinds, |kind, bound_only| {
+    let Patrolled {
+        mission,
+        measured,
+        report,
+    } = patrol
+        .run(|kind, bound_only| {
             bar.inc(1);
             bar.set_message(if bound_only {
                 format!("{kind}, guarding the bound only")
@@ -245,7 +225,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     let outcomes: Vec<&Outcome> = measured.iter().map(|m| &m.outcome).collect();
     write_outputs(&files, &mission, &outcomes)?;
     let outputs = files.all().into_iter().map(Path::to_path_buf).collect();
-    let summary = summarize(args, &mission, planning_s, &measured, outputs);
+    let summary = Summary { report, outputs };
     write_output(
         Some(&files.summary),
         (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
@@ -253,30 +233,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     if args.json {
         print_json(&summary)
     } else {
-        print_table(&summary, &args.out)
-    }
-}
-
-fn summarize(
-    args: &DemoArgs,
-    mission: &Mission,
-    planning_s: f64,
-    measured: &[Measured],
-    outputs: Vec<PathBuf>,
-) -> Summary {
-    let office = &mission.office;
-    Summary {
-        mission: office.name.clone(),
-        robots: office.speeds.len(),
-        base_robot: office.base_robot,
-        tracking_bound_m: office.tracking_bound_m,
-        radio_seed: office.radio.seed,
-        plan_seed: args.plan_seed,
-        plan_duration_s: mission.reference.duration(),
-        planning_s,
-        mean_snr_db: mission.mean_snr_db(),
-        evaluation: mission.summarize(measured),
-        outputs,
+        print_table(&summary.report, &args.out)
     }
 }
 
@@ -426,7 +383,7 @@ fn office_figure(figures: &[PathBuf], mission: &Mission, outcomes: &[&Outcome]) 
     Ok(())
 }
 
-fn print_table(s: &Summary, out: &Path) -> Result<()> {
+fn print_table(s: &Report, out: &Path) -> Result<()> {
     let mut text = format!(
         "camp demo: {} — {} robots; robot {} talks to the base station (mean SNR {:.1} dB along \
          its path) and may stray {} m from its reference.\n\
