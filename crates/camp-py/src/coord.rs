@@ -99,10 +99,11 @@ impl Scenario {
         Scenario::checked(file, Some(source))
     }
 
-    /// Reads a scenario from text in `format`, `"toml"` or `"json"`.
+    /// Reads a scenario from text in `format`, `"toml"` or `"json"`; complaints name
+    /// `source` (e.g. the file it came from) when given.
     #[staticmethod]
-    #[pyo3(signature = (text, format = "toml"))]
-    fn parse(text: &str, format: &str) -> PyResult<Self> {
+    #[pyo3(signature = (text, format = "toml", source = None))]
+    fn parse(text: &str, format: &str, source: Option<String>) -> PyResult<Self> {
         let format = match format {
             "toml" => Format::Toml,
             "json" => Format::Json,
@@ -112,7 +113,18 @@ impl Scenario {
                 )));
             }
         };
-        Scenario::checked(ScenarioFile::parse(text, format).map_err(input)?, None)
+        let file = ScenarioFile::parse(text, format).map_err(|e| input_in(source.as_deref(), e))?;
+        Scenario::checked(file, source)
+    }
+
+    /// Pickles as its TOML text, so that scenarios travel to other processes and Dask
+    /// workers.
+    fn __reduce__(
+        slf: &Bound<'_, Self>,
+    ) -> PyResult<(Py<PyAny>, (String, &'static str, Option<String>))> {
+        let s = slf.get();
+        let parse = slf.get_type().getattr("parse")?.unbind();
+        Ok((parse, (s.file.to_toml(), "toml", s.source.clone())))
     }
 
     /// The scenario as a TOML file's text.
@@ -296,6 +308,18 @@ impl Plan {
             file.stats.seconds = None;
         }
         Ok(serde_json::to_string_pretty(&file).map_err(failure)? + "\n")
+    }
+
+    /// The plan file as a dict, with the proof as data beside the reason: what a sweep
+    /// tabulates of a plan.
+    #[pyo3(signature = (timing = true))]
+    fn to_dict(&self, py: Python<'_>, timing: bool) -> PyResult<Py<PyAny>> {
+        let mut value = serde_json::to_value(&self.file).map_err(failure)?;
+        if !timing && let Some(stats) = value.get_mut("stats").and_then(|s| s.as_object_mut()) {
+            stats.remove("seconds");
+        }
+        value["proof"] = serde_json::to_value(&self.proof).map_err(failure)?;
+        to_python(py, &value)
     }
 
     /// The plan timed at the robots' top `speeds` (one per robot, or one for all), m/s.

@@ -15,8 +15,12 @@ fn submodule(
     fill: impl FnOnce(&Bound<'_, PyModule>) -> PyResult<()>,
 ) -> PyResult<()> {
     let m = PyModule::new(parent.py(), name)?;
+    // Functions take their `__module__` from this name: the full one lets pickle find them
+    // (the package registers the submodule in `sys.modules` under it), so they can be sent to
+    // other processes and Dask workers.
+    m.setattr("__name__", format!("camp._camp.{name}"))?;
     fill(&m)?;
-    parent.add_submodule(&m)
+    parent.add(name, m)
 }
 
 /// The native module `camp._camp`.

@@ -9,7 +9,8 @@ package is the Python face of the camp toolkit (written in Rust):
 - :mod:`camp.radio`, :mod:`camp.stopping`, :mod:`camp.timed` and :mod:`camp.hybrid`: the radio
   channel and chapters 3-5, where a robot stops where the signal is strong;
 - :mod:`camp.mission`: the layered stack end to end (the office patrol of ``camp demo``);
-- :mod:`camp.sweep`: grids of parameter sets run in processes or on a Dask cluster.
+- :func:`sweep` (:mod:`camp.sweeps`): grids of parameter sets run in processes or on a Dask
+  cluster.
 
 Results carry the field names and units of the CLI's ``--json``; arrays are numpy arrays.
 Bad input raises :class:`InputError` with the CLI's message.
@@ -21,14 +22,24 @@ Bad input raises :class:`InputError` with the CLI's message.
 'solved'
 """
 
+import sys as _sys
+
+from camp import _camp
 from camp._camp import CampError, InputError, __version__
 from camp._camp import coord as _coord
+
+# The native submodules under their full names, where pickle finds their functions.
+for _name in ("coord", "radio", "stopping", "timed", "hybrid", "mission"):
+    if hasattr(_camp, _name):
+        _sys.modules[f"camp._camp.{_name}"] = getattr(_camp, _name)
 
 Scenario = _coord.Scenario
 Plan = _coord.Plan
 TimedPlan = _coord.TimedPlan
 plan = _coord.plan
 verify = _coord.verify
+
+from camp.sweeps import run as sweep  # noqa: E402
 
 __all__ = [
     "CampError",
@@ -38,5 +49,6 @@ __all__ = [
     "TimedPlan",
     "__version__",
     "plan",
+    "sweep",
     "verify",
 ]
