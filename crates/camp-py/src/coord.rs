@@ -171,6 +171,16 @@ impl Scenario {
         Ok(array2(py, &self.world.positions(&x)))
     }
 
+    /// The open lines of sight at configuration `x`: the pairs `(i, j)`, `i < j`, that no
+    /// obstacle's interior blocks.
+    fn links(&self, x: Vec<f64>) -> PyResult<Vec<(usize, usize)>> {
+        let links = self.world.links(&self.configuration(x)?);
+        Ok(camp_coord::connectivity::pairs(self.robots())
+            .filter(|&[i, j]| links.has(i, j))
+            .map(|[i, j]| (i, j))
+            .collect())
+    }
+
     /// Whether the group is connected at configuration `x` under `connectivity`, `"general"`
     /// (any connected graph) or `"local"` (parallel paths, Definition 6.4.1).
     #[pyo3(signature = (x, connectivity = "general"))]

@@ -35,6 +35,15 @@ def test_scenarios_load_from_files_text_and_arrays(scenarios):
     assert np.allclose(loaded.lengths, lengths)
     assert loaded.positions(np.zeros(3)).tolist() == [p[0].tolist() for p in loaded.paths]
     assert loaded.connected(np.zeros(3))
+    # The open lines of sight at the start join every robot to robot 0.
+    reached = {0}
+    for _ in range(3):
+        reached |= {j for i, j in loaded.links(np.zeros(3)) if i in reached}
+        reached |= {i for i, j in loaded.links(np.zeros(3)) if j in reached}
+    assert reached == {0, 1, 2}
+    dash = camp.Scenario(**WALLED)
+    assert dash.links([4.5, 4.5]) == [] and not dash.connected([4.5, 4.5])
+    assert dash.links([0, 0]) == [(0, 1)]
 
 
 @pytest.mark.parametrize(
