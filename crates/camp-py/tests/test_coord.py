@@ -148,25 +148,29 @@ def test_bad_input_raises_with_the_cli_message(cli, scenarios, tmp_path):
 
 def test_planning_releases_the_gil():
     scenario = camp.Scenario(**WALLED)
-    done = threading.Event()
+    searching, done = threading.Event(), threading.Event()
     answers = []
 
     def search():
+        searching.set()
         answers.append(camp.plan(scenario, time_limit=1.0, max_nodes=100_000_000))
         done.set()
 
     worker = threading.Thread(target=search)
-    started = time.perf_counter()
     worker.start()
+    searching.wait()
+    started = time.perf_counter()
     spins = 0
     while not done.is_set():
         spins += 1
+    elapsed = time.perf_counter() - started
     worker.join()
-    # While the search ran for its second, this thread kept running Python: with the GIL held
-    # by the search it could not have run a single bytecode until the search returned.
+    # This thread ran Python all through the search's second. Had the search held the GIL, it
+    # could not have run a bytecode from the search's start to its end: `done` would already
+    # be set when it got the GIL back, after a handful of spins at most.
     assert answers[0].status == "gave_up" and answers[0].budget == "time"
-    assert time.perf_counter() - started >= 1.0
-    assert spins > 10_000
+    assert elapsed >= 0.9
+    assert spins > 100_000
 
 
 def test_threads_plan_at_once_and_get_the_serial_plans(scenarios):
