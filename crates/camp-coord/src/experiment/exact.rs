@@ -3,9 +3,9 @@
 
 use std::time::Duration;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-use super::{Generator, TrialError, mean, quantile};
+use super::{Generator, Job, Shard, TrialError, mean, quantile};
 use crate::cells;
 use crate::connectivity::Connectivity;
 use crate::planner::{self, Request, Status};
@@ -28,8 +28,35 @@ pub struct ExactSuite {
     pub crosscheck: Option<usize>,
 }
 
+/// How an exact trial ended; rows show it as `"solved"`, `"infeasible"` or `"gave_up"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ExactStatus {
+    /// A plan.
+    Solved,
+    /// A proof that there is none.
+    Infeasible,
+    /// Out of time.
+    GaveUp,
+}
+
+/// The cross-checking RRT's answer; rows show it as `"solved"`, `"gave_up"`, or `""` without
+/// a cross-check.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum RrtAnswer {
+    /// No cross-check.
+    #[serde(rename = "")]
+    NotRun,
+    /// A plan.
+    #[serde(rename = "solved")]
+    Solved,
+    /// Out of nodes.
+    #[serde(rename = "gave_up")]
+    GaveUp,
+}
+
 /// One exact trial.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ExactTrial {
     /// Robots.
     pub paths: usize,
@@ -38,7 +65,7 @@ pub struct ExactTrial {
     /// The trial's number.
     pub trial: u64,
     /// `"solved"`, `"infeasible"` or `"gave_up"`.
-    pub status: &'static str,
+    pub status: ExactStatus,
     /// The search's wall time, s.
     pub seconds: f64,
     /// Cells expanded.
@@ -52,7 +79,7 @@ pub struct ExactTrial {
     /// Cells on the plan.
     pub cells_on_path: usize,
     /// With a cross-check, `"solved"` or `"gave_up"`: the RRT's answer (empty without).
-    pub rrt: &'static str,
+    pub rrt: RrtAnswer,
 }
 
 /// The statistics of one combination's trials.
@@ -95,19 +122,52 @@ impl ExactSuite {
     /// each (skipped or not); with each combination's summary.
     pub fn run(
         &self,
-        mut observe: impl FnMut(usize, usize),
+        observe: impl FnMut(usize, usize),
     ) -> Result<(Vec<ExactSummary>, Vec<ExactTrial>), TrialError> {
+        let jobs = self.run_shard(Shard::WHOLE, observe)?;
+        Ok(self.summarize(jobs.into_iter().map(|job| job.result).collect()))
+    }
+
+    /// The experiment's jobs: one per trial of each combination. Job `j` is trial
+    /// `j % trials` of combination `j / trials`.
+    pub fn jobs(&self) -> u64 {
+        self.combinations.len() as u64 * self.trials
+    }
+
+    /// The jobs of `shard` in order, each with its number and its trial (`None` when
+    /// skipped), calling `observe(paths, obstacles)` after each; a job gives the same trial in
+    /// any shard as in the whole.
+    pub fn run_shard(
+        &self,
+        shard: Shard,
+        mut observe: impl FnMut(usize, usize),
+    ) -> Result<Vec<Job<Option<ExactTrial>>>, TrialError> {
+        let mut jobs = Vec::new();
+        for job in shard.jobs(self.jobs()) {
+            let (paths, obstacles, generator) = &self.combinations[(job / self.trials) as usize];
+            let result = self.trial(generator, (*paths, *obstacles), job % self.trials)?;
+            observe(*paths, *obstacles);
+            jobs.push(Job { job, result });
+        }
+        Ok(jobs)
+    }
+
+    /// Each combination's summary and the rows of the trials run, from every job's result in
+    /// order (as [`ExactSuite::run_shard`] gives them for [`Shard::WHOLE`], or
+    /// [`super::merge`] of all shards); results beyond [`ExactSuite::jobs`] are ignored.
+    pub fn summarize(
+        &self,
+        results: Vec<Option<ExactTrial>>,
+    ) -> (Vec<ExactSummary>, Vec<ExactTrial>) {
+        let mut results = results.into_iter();
         let mut rows = Vec::new();
         let mut summaries = Vec::new();
-        for (paths, obstacles, generator) in &self.combinations {
+        for (paths, obstacles, _) in &self.combinations {
             let first = rows.len();
-            for t in 0..self.trials {
-                rows.extend(self.trial(generator, (*paths, *obstacles), t)?);
-                observe(*paths, *obstacles);
-            }
+            rows.extend(results.by_ref().take(self.trials as usize).flatten());
             summaries.push(self.summary(*paths, *obstacles, &rows[first..]));
         }
-        Ok((summaries, rows))
+        (summaries, rows)
     }
 
     /// Trial `t`, or `None` when its start or goal is not locally connected.
@@ -128,7 +188,7 @@ impl ExactSuite {
         });
         let answer = planner::solve(&world, &request, |_| {})?;
         let rrt = match self.crosscheck {
-            None => "",
+            None => RrtAnswer::NotRun,
             Some(max_nodes) => {
                 let request = Request::Rrt {
                     settings: rrt::Settings {
@@ -140,8 +200,8 @@ impl ExactSuite {
                     connectivity: Connectivity::Local,
                 };
                 match planner::solve(&world, &request, |_| {})?.status {
-                    Status::Solved(_) => "solved",
-                    _ => "gave_up",
+                    Status::Solved(_) => RrtAnswer::Solved,
+                    _ => RrtAnswer::GaveUp,
                 }
             }
         };
@@ -154,9 +214,9 @@ impl ExactSuite {
             obstacles,
             trial: t,
             status: match answer.status {
-                Status::Solved(_) => "solved",
-                Status::Infeasible(_) => "infeasible",
-                Status::GaveUp { .. } => "gave_up",
+                Status::Solved(_) => ExactStatus::Solved,
+                Status::Infeasible(_) => ExactStatus::Infeasible,
+                Status::GaveUp { .. } => ExactStatus::GaveUp,
             },
             seconds: s.seconds,
             cells_explored: s.cells_explored,
@@ -169,14 +229,14 @@ impl ExactSuite {
     }
 
     fn summary(&self, paths: usize, obstacles: usize, these: &[ExactTrial]) -> ExactSummary {
-        let count = |status: &str| these.iter().filter(|r| r.status == status).count();
+        let count = |status| these.iter().filter(|r| r.status == status).count();
         let mut seconds: Vec<f64> = these.iter().map(|r| r.seconds).collect();
         seconds.sort_by(f64::total_cmp);
         let mean_of =
             |f: &dyn Fn(&ExactTrial) -> f64| mean(&these.iter().map(f).collect::<Vec<_>>());
         let solved_paths: Vec<f64> = these
             .iter()
-            .filter(|r| r.status == "solved")
+            .filter(|r| r.status == ExactStatus::Solved)
             .map(|r| r.cells_on_path as f64)
             .collect();
         let crosschecked = |f: &dyn Fn(&ExactTrial) -> bool| {
@@ -187,9 +247,9 @@ impl ExactSuite {
             paths,
             obstacles,
             trials: these.len() as u64,
-            solved: count("solved"),
-            infeasible: count("infeasible"),
-            gave_up: count("gave_up"),
+            solved: count(ExactStatus::Solved),
+            infeasible: count(ExactStatus::Infeasible),
+            gave_up: count(ExactStatus::GaveUp),
             median_seconds: quantile(&seconds, 0.5),
             mean_seconds: mean(&seconds),
             max_seconds: seconds.last().copied().unwrap_or(f64::NAN),
@@ -197,16 +257,59 @@ impl ExactSuite {
             mean_nearest_cells: mean_of(&|r| r.nearest_cells as f64),
             max_nearest_cells: these.iter().map(|r| r.nearest_cells).max().unwrap_or(0),
             mean_cells_on_path: mean(&solved_paths),
-            rrt_solved: crosschecked(&|r| r.rrt == "solved"),
-            contradictions: crosschecked(&|r| r.rrt == "solved" && r.status != "solved"),
+            rrt_solved: crosschecked(&|r| r.rrt == RrtAnswer::Solved),
+            contradictions: crosschecked(&|r| {
+                r.rrt == RrtAnswer::Solved && r.status != ExactStatus::Solved
+            }),
         }
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::super::corridors;
+    use super::super::tests::shard_files;
+    use super::super::{corridors, merge};
     use super::*;
+
+    #[test]
+    fn shards_of_the_exact_suite_merge_into_the_whole_run() {
+        let suite = ExactSuite {
+            combinations: vec![(3, 2, corridors(3, 2, 0.5)), (3, 4, corridors(3, 4, 0.7))],
+            trials: 5,
+            seed: 1,
+            time_limit: None,
+            crosscheck: Some(500),
+        };
+        let (summaries, rows) = suite.run(|_, _| {}).expect("trials run");
+        let files = shard_files(3, |shard| {
+            suite.run_shard(shard, |_, _| {}).expect("trials run")
+        });
+        let (_, results) = merge(suite.jobs(), files).expect("merges");
+        assert_eq!(results.len() as u64, suite.jobs());
+        let (merged_summaries, merged_rows) = suite.summarize(results);
+        let untimed_row = |r: &ExactTrial| ExactTrial {
+            seconds: 0.0,
+            ..r.clone()
+        };
+        let untimed = |s: &ExactSummary| {
+            let timing = 0.0;
+            format!(
+                "{:?}",
+                ExactSummary {
+                    median_seconds: timing,
+                    mean_seconds: timing,
+                    max_seconds: timing,
+                    ..s.clone()
+                }
+            )
+        };
+        assert_eq!(rows.len(), merged_rows.len());
+        for (a, b) in rows.iter().zip(&merged_rows) {
+            assert_eq!(untimed_row(a), untimed_row(b));
+        }
+        let texts = |s: &[ExactSummary]| s.iter().map(untimed).collect::<Vec<_>>();
+        assert_eq!(texts(&summaries), texts(&merged_summaries));
+    }
 
     #[test]
     fn the_exact_suite_agrees_with_the_rrt_it_is_crosschecked_with() {

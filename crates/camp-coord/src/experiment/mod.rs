@@ -8,7 +8,7 @@ use std::time::Instant;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::connectivity::Connectivity;
 use crate::outage::{Counts, ExactDetector, OutageDetector, Reach};
@@ -16,11 +16,16 @@ use crate::planner::{self, Budget, Request, Status};
 use crate::rrt;
 use crate::scenario::{CorridorError, Corridors, Field, FieldError, Scenario, ScenarioError};
 
+use crate::world::World;
+
 #[cfg(feature = "exact")]
 mod exact;
-use crate::world::World;
+mod histogram;
+mod shard;
 #[cfg(feature = "exact")]
-pub use exact::{ExactSuite, ExactSummary, ExactTrial};
+pub use exact::{ExactStatus, ExactSuite, ExactSummary, ExactTrial, RrtAnswer};
+pub use histogram::{BINS_PER_OCTAVE, HistogramError, LogHistogram};
+pub use shard::{Job, MergeError, Shard, ShardError, ShardFile, merge};
 
 /// Random scenarios of one kind and size, checked when made, so that every draw ends (each
 /// generator tries a bounded number of times).
@@ -113,8 +118,23 @@ pub struct RrtSuite {
     pub connectivity: Connectivity,
 }
 
+/// Which budget ended an RRT trial; rows show it as `""`, `"nodes"` or `"time"`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Exhausted {
+    /// None: the trial was solved.
+    #[default]
+    #[serde(rename = "")]
+    Neither,
+    /// The node budget (or the cell budget).
+    #[serde(rename = "nodes")]
+    Nodes,
+    /// The time limit.
+    #[serde(rename = "time")]
+    Time,
+}
+
 /// One RRT trial.
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct RrtTrial {
     /// Robots.
     pub paths: usize,
@@ -127,7 +147,7 @@ pub struct RrtTrial {
     /// Whether it found a plan (verified).
     pub solved: bool,
     /// `"nodes"` or `"time"` when a budget ended the trial, empty when solved.
-    pub exhausted: &'static str,
+    pub exhausted: Exhausted,
     /// The search's wall time (the whole budget when the time ran out while verifying), s.
     pub seconds: f64,
     /// Vertices in the trees.
@@ -144,19 +164,21 @@ pub struct RrtTrial {
     pub waypoints: usize,
 }
 
-/// A trial with each of its outage queries' wall time, µs.
-#[derive(Debug, Clone, PartialEq)]
+/// A trial with the wall times of its outage queries, µs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RrtRun {
     /// The trial.
     pub trial: RrtTrial,
-    /// Each query's time, µs.
-    pub query_micros: Vec<f32>,
+    /// Its outage queries' times, µs, in log bins 1.09 % wide (a median taken from them is
+    /// within 0.54 % of the exact one).
+    pub query_micros: LogHistogram,
 }
 
 /// An outage detector that times every query of the one it wraps.
 struct Timed<D> {
     inner: D,
-    micros: Vec<f32>,
+    micros: LogHistogram,
+    seconds: f64,
 }
 
 impl<D: OutageDetector> OutageDetector for Timed<D> {
@@ -167,8 +189,9 @@ impl<D: OutageDetector> OutageDetector for Timed<D> {
     fn reach(&mut self, x: &[f64], y: &[f64]) -> Reach {
         let started = Instant::now();
         let reach = self.inner.reach(x, y);
-        self.micros
-            .push((started.elapsed().as_secs_f64() * 1e6) as f32);
+        let seconds = started.elapsed().as_secs_f64();
+        self.micros.record(seconds * 1e6);
+        self.seconds += seconds;
         reach
     }
 
@@ -186,14 +209,30 @@ impl RrtSuite {
     /// times depends on the pool), calling `progress` after each; in the order of
     /// `generators`, then trials.
     pub fn run(&self, progress: impl Fn() + Sync) -> Result<Vec<RrtRun>, TrialError> {
-        let jobs: Vec<(usize, u64)> = (0..self.generators.len())
-            .flat_map(|k| (0..self.trials).map(move |t| (k, t)))
-            .collect();
+        let jobs = self.run_shard(Shard::WHOLE, progress)?;
+        Ok(jobs.into_iter().map(|job| job.result).collect())
+    }
+
+    /// The experiment's jobs: one per trial of each team size. Job `j` is trial `j % trials`
+    /// of team size `j / trials`.
+    pub fn jobs(&self) -> u64 {
+        self.generators.len() as u64 * self.trials
+    }
+
+    /// The jobs of `shard` as [`RrtSuite::run`] runs them all, each with its number; a job
+    /// gives the same trial (seeds and all) in any shard as in the whole.
+    pub fn run_shard(
+        &self,
+        shard: Shard,
+        progress: impl Fn() + Sync,
+    ) -> Result<Vec<Job<RrtRun>>, TrialError> {
+        let jobs: Vec<u64> = shard.jobs(self.jobs()).collect();
         jobs.par_iter()
-            .map(|&(k, t)| {
-                let run = self.trial(k, t);
+            .map(|&job| {
+                let k = (job / self.trials) as usize;
+                let run = self.trial(k, job % self.trials);
                 progress();
-                run
+                run.map(|result| Job { job, result })
             })
             .collect()
     }
@@ -220,7 +259,8 @@ impl RrtSuite {
         };
         let mut detector = Timed {
             inner: ExactDetector::new(&world, self.connectivity),
-            micros: Vec::new(),
+            micros: LogHistogram::default(),
+            seconds: 0.0,
         };
         let answer = planner::solve_with(&world, &request, &mut detector, |_| {})?;
         let s = *answer
@@ -232,8 +272,8 @@ impl RrtSuite {
             Status::Solved(plan) => (row.solved, row.waypoints) = (true, plan.waypoints.len()),
             Status::GaveUp { budget, unverified } => {
                 row.exhausted = match budget {
-                    Budget::Time => "time",
-                    Budget::Nodes | Budget::Cells => "nodes",
+                    Budget::Time => Exhausted::Time,
+                    Budget::Nodes | Budget::Cells => Exhausted::Nodes,
                 };
                 // The time ran out while verifying a plan: the trial used its whole budget.
                 if let (Some(_), Some(limit)) = (unverified, self.settings.time_limit) {
@@ -244,7 +284,7 @@ impl RrtSuite {
         }
         let counts = detector.counts();
         (row.outage_queries, row.outage_links) = (counts.queries, counts.links);
-        row.outage_seconds = detector.micros.iter().map(|&m| f64::from(m)).sum::<f64>() * 1e-6;
+        row.outage_seconds = detector.seconds;
         Ok(RrtRun {
             trial: row,
             query_micros: detector.micros,
@@ -279,7 +319,9 @@ pub struct RrtStatistics {
     pub outage_queries_per_second: f64,
     /// The cost of one outage query over every trial's queries, µs.
     pub mean_query_us: f64,
-    /// The cost of one outage query over every trial's queries, µs.
+    /// The cost of one outage query over every trial's queries, µs: the median of their
+    /// [`RrtRun::query_micros`] histograms, so within 0.54 % of the exact median (the bins are
+    /// 1.09 % wide).
     pub median_query_us: f64,
     /// Links the detector followed per query.
     pub links_per_query: f64,
@@ -299,11 +341,8 @@ impl RrtStatistics {
         };
         let seconds = solved(|t| t.seconds);
         let nodes = solved(|t| t.nodes as f64);
-        let mut micros: Vec<f64> = runs
-            .iter()
-            .flat_map(|r| r.query_micros.iter().map(|&m| f64::from(m)))
-            .collect();
-        micros.sort_by(f64::total_cmp);
+        let mut micros = LogHistogram::default();
+        runs.iter().for_each(|r| micros.add(&r.query_micros));
         let sum = |f: fn(&RrtTrial) -> f64| runs.iter().map(|r| f(&r.trial)).sum::<f64>();
         let queries = sum(|t| t.outage_queries as f64);
         RrtStatistics {
@@ -319,7 +358,7 @@ impl RrtStatistics {
             outage_queries: queries as u64,
             outage_queries_per_second: queries / sum(|t| t.seconds),
             mean_query_us: 1e6 * sum(|t| t.outage_seconds) / queries,
-            median_query_us: quantile(&micros, 0.5),
+            median_query_us: micros.quantile(0.5),
             links_per_query: sum(|t| t.outage_links as f64) / queries,
         }
     }
@@ -388,19 +427,102 @@ mod tests {
             let (k, t) = (i / 3, i as u64 % 3);
             let alone = suite.trial(k, t).expect("a trial");
             // Everything but the times.
-            let strip = |r: &RrtTrial| RrtTrial {
-                seconds: 0.0,
-                outage_seconds: 0.0,
-                ..r.clone()
-            };
-            assert_eq!(strip(&alone.trial), strip(&run.trial));
+            assert_eq!(untimed(&alone.trial), untimed(&run.trial));
             assert_eq!((run.trial.paths, run.trial.rrt_seed), ([3, 4][k], 5 + t));
-            assert_eq!(run.query_micros.len() as u64, run.trial.outage_queries);
+            assert_eq!(run.query_micros.count(), run.trial.outage_queries);
         }
         let stats = RrtStatistics::of(&runs.iter().collect::<Vec<_>>());
         let solved = runs.iter().filter(|r| r.trial.solved).count() as u64;
         assert_eq!((stats.trials, stats.solved), (6, solved));
         assert!(stats.median_seconds <= stats.p95_seconds || solved == 0);
+    }
+
+    /// A trial without its times, which alone differ between runs.
+    fn untimed(r: &RrtTrial) -> RrtTrial {
+        RrtTrial {
+            seconds: 0.0,
+            outage_seconds: 0.0,
+            ..r.clone()
+        }
+    }
+
+    /// Statistics without their times, as text (so that NaNs compare equal).
+    fn untimed_statistics(s: RrtStatistics) -> String {
+        let timing = 0.0;
+        format!(
+            "{:?}",
+            RrtStatistics {
+                median_seconds: timing,
+                mean_seconds: timing,
+                p95_seconds: timing,
+                outage_queries_per_second: timing,
+                mean_query_us: timing,
+                median_query_us: timing,
+                ..s
+            }
+        )
+    }
+
+    /// `parts` shards of `run`'s jobs, through JSON and back as `camp bench` writes and reads
+    /// them, with their file names.
+    pub(super) fn shard_files<R: Serialize + serde::de::DeserializeOwned>(
+        parts: u64,
+        run: impl Fn(Shard) -> Vec<Job<R>>,
+    ) -> Vec<(String, ShardFile<u8, R>)> {
+        // Out of order, as a shell's glob may list them.
+        (1..=parts)
+            .rev()
+            .map(|index| {
+                let shard = Shard::new(index, parts).expect("a shard");
+                let file = ShardFile {
+                    shard,
+                    settings: 7,
+                    jobs: run(shard),
+                };
+                let text = serde_json::to_string(&file).expect("serializes");
+                let read = serde_json::from_str(&text).expect("reads back");
+                (format!("shard-{index}.json"), read)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn shards_of_the_rrt_suite_merge_into_the_whole_run() {
+        let suite = RrtSuite {
+            generators: vec![corridors(3, 4, 0.2), corridors(4, 6, 0.5)],
+            trials: 4,
+            same_scenario: false,
+            seed: 3,
+            settings: rrt::Settings::default(),
+            connectivity: Connectivity::General,
+        };
+        let whole = suite.run(|| {}).expect("trials run");
+        let files = shard_files(3, |shard| {
+            suite.run_shard(shard, || {}).expect("trials run")
+        });
+        let mut numbers: Vec<u64> = files
+            .iter()
+            .flat_map(|(_, f)| f.jobs.iter().map(|j| j.job))
+            .collect();
+        numbers.sort_unstable();
+        assert_eq!(
+            numbers,
+            (0..suite.jobs()).collect::<Vec<_>>(),
+            "a partition"
+        );
+        let (settings, merged) = merge(suite.jobs(), files).expect("merges");
+        assert_eq!((settings, merged.len(), suite.jobs()), (7, whole.len(), 8));
+        for (a, b) in whole.iter().zip(&merged) {
+            assert_eq!(untimed(&a.trial), untimed(&b.trial));
+            assert_eq!(a.query_micros.count(), b.query_micros.count());
+        }
+        for paths in [3, 4] {
+            let of = |runs: &[RrtRun]| {
+                let these: Vec<&RrtRun> = runs.iter().filter(|r| r.trial.paths == paths).collect();
+                untimed_statistics(RrtStatistics::of(&these))
+            };
+            assert_eq!(of(&whole), of(&merged));
+        }
     }
 
     #[test]

@@ -34,7 +34,7 @@ pub enum Variant {
 }
 
 /// How to search, and for how long.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Settings {
     /// The tree search.
     pub variant: Variant,
