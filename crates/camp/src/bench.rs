@@ -2,22 +2,26 @@
 //! of Figs 6.8-6.11: the RRT on 100 random corridor scenarios (or one scenario 100 times), and
 //! over team sizes the cost of its outage queries.
 //! `camp bench exact` measures the exact planner of Section 6.4 against the number of robots and
-//! obstacles.
+//! obstacles. With `--shard I/N` either runs only its share of the trials and prints a shard
+//! file; `camp bench merge` checks and reassembles the shards and prints what the whole run
+//! prints.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use anyhow::{Context, Result};
+use camp_coord::connectivity::Connectivity;
 use camp_coord::experiment::{
-    ExactSuite, ExactSummary, ExactTrial, Generator, RrtRun, RrtStatistics, RrtSuite, RrtTrial,
-    TrialError,
+    self, ExactSuite, ExactSummary, ExactTrial, Generator, RrtRun, RrtStatistics, RrtSuite,
+    RrtTrial, Shard, ShardFile, TrialError,
 };
+use camp_coord::rrt;
 use clap::{Args, Subcommand, ValueEnum};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::coord::{
-    CorridorArgs, DEFAULT_TIME_LIMIT_S, FieldArgs, MAX_TIME_LIMIT_S, RrtArgs, VariantArg,
-    draw_error, planner_error,
+    CorridorArgs, DEFAULT_TIME_LIMIT_S, FieldArgs, MAX_TIME_LIMIT_S, RrtArgs, draw_error,
+    planner_error,
 };
 use crate::plot::{PALETTE, Panel, Series, Style, figure_file, histogram, loglog};
 use crate::{BadInput, check_outputs, csv_of, emit, flags, print_json, write_output};
@@ -31,6 +35,32 @@ pub enum BenchCommand {
     /// cells explored against the number of robots and obstacles, optionally cross-checked
     /// against the RRT under local connectivity.
     Exact(ExactBenchArgs),
+    /// Merge the shard files of one `camp bench plan` or `camp bench exact` run with `--shard`
+    /// and print what the command prints without it (--plot, --cost-plot: plan shards).
+    Merge(MergeArgs),
+}
+
+/// `camp bench merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shard files (JSON), shards 1 to N of one command each once, in any order.
+    #[arg(required = true, value_name = "SHARD.json")]
+    pub shards: Vec<PathBuf>,
+    /// Plots (shards of `camp bench plan` only).
+    #[command(flatten)]
+    pub plots: PlotArgs,
+    #[command(flatten)]
+    pub out: OutputArgs,
+}
+
+/// Which share of the trials to run.
+#[derive(Debug, Args)]
+pub struct ShardArgs {
+    /// Run only shard I of N (1 <= I <= N): job j, counting trials within each team size or
+    /// combination in turn, when j % N = I - 1; print a shard file (JSON) for `camp bench
+    /// merge` [default: every trial].
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<Shard>,
 }
 
 /// `camp bench exact`.
@@ -65,11 +95,27 @@ pub struct ExactBenchArgs {
     #[arg(long, value_parser = flags::count(2..=crate::coord::MAX_NODES))]
     pub crosscheck: Option<usize>,
     #[command(flatten)]
+    pub shard: ShardArgs,
+    #[command(flatten)]
     pub out: OutputArgs,
 }
 
 /// The most trials of an experiment.
 const MAX_TRIALS: usize = 1_000_000;
+
+/// What determines the results of `camp bench exact`: its flags but the outputs. Shard files
+/// carry it, so that `camp bench merge` refuses shards of different commands.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct ExactSettings {
+    paths: Vec<usize>,
+    obstacles: Vec<usize>,
+    base: f64,
+    length: f64,
+    trials: u64,
+    seed: u64,
+    time_limit: Duration,
+    crosscheck: Option<usize>,
+}
 
 #[derive(Debug, Serialize)]
 struct ExactReport {
@@ -78,7 +124,8 @@ struct ExactReport {
 }
 
 /// The two obstacle sizes of the thesis' experiment.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Suite {
     /// Triangles of side 20 % of the path spacing (Fig 6.8: 100 % solved, mean 6.3 s).
     Small,
@@ -87,7 +134,8 @@ pub enum Suite {
 }
 
 /// The random scenarios of `camp bench plan`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Family {
     /// Parallel paths with triangles between them (`camp scenario corridors`, Figs 6.8-6.11).
     Corridors,
@@ -126,6 +174,17 @@ pub struct PlanBenchArgs {
     /// what a --time-limit cuts short).
     #[arg(long, value_parser = flags::count(1..=MAX_THREADS))]
     pub threads: Option<usize>,
+    #[command(flatten)]
+    pub plots: PlotArgs,
+    #[command(flatten)]
+    pub shard: ShardArgs,
+    #[command(flatten)]
+    pub out: OutputArgs,
+}
+
+/// The figures of `camp bench plan`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
     /// Write a histogram of the solution times here (.svg or .png; repeat for more files; one
     /// team size).
     #[arg(long, value_parser = figure_file)]
@@ -134,8 +193,34 @@ pub struct PlanBenchArgs {
     /// size here (.svg or .png; repeat for more files).
     #[arg(long, value_parser = figure_file)]
     pub cost_plot: Vec<PathBuf>,
-    #[command(flatten)]
-    pub out: OutputArgs,
+}
+
+/// What determines the results of `camp bench plan`: its flags but `--threads` and the
+/// outputs, resolved (the search's settings as the library takes them). Shard files carry it,
+/// so that `camp bench merge` refuses shards of different commands.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct PlanSettings {
+    scenario: Family,
+    suite: Suite,
+    paths: Vec<usize>,
+    length: f64,
+    margin: f64,
+    trials: u64,
+    same_scenario: bool,
+    /// The search; its seed is the scenarios' too.
+    rrt: rrt::Settings,
+    connectivity: Connectivity,
+}
+
+/// A shard file: the command it is a shard of, the shard, the command's settings and the
+/// shard's jobs with their results.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(tag = "command")]
+enum AnyShard {
+    #[serde(rename = "bench plan")]
+    Plan(ShardFile<PlanSettings, RrtRun>),
+    #[serde(rename = "bench exact")]
+    Exact(ShardFile<ExactSettings, Option<ExactTrial>>),
 }
 
 /// The most `--threads`.
@@ -170,15 +255,75 @@ struct Report {
 }
 
 fn plan(args: &PlanBenchArgs) -> Result<()> {
-    let outputs: Vec<(&str, &std::path::Path)> = args
+    let settings = PlanSettings::of(args);
+    match args.shard.shard {
+        Some(_) => whole_only(&[
+            ("--json", args.out.json),
+            ("--csv", args.out.csv.is_some()),
+            ("--plot", !args.plots.plot.is_empty()),
+            ("--cost-plot", !args.plots.cost_plot.is_empty()),
+        ])?,
+        None => plan_outputs(&[], &settings, &args.plots, &args.out)?,
+    }
+    let suite = settings.suite()?;
+    let shard = args.shard.shard.unwrap_or(Shard::WHOLE);
+    let bar = crate::progress::bar(
+        Some(shard.size(suite.jobs())),
+        "{bar:30} {pos}/{len} trials [{elapsed}]",
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0))
+        .build()
+        .context("starting the trials' threads")?;
+    let jobs = pool
+        .install(|| suite.run_shard(shard, || bar.inc(1)))
+        .map_err(trial_error)?;
+    bar.finish_and_clear();
+    if args.shard.shard.is_some() {
+        return print_shard(&AnyShard::Plan(ShardFile {
+            shard,
+            settings,
+            jobs,
+        }));
+    }
+    let runs = jobs.into_iter().map(|job| job.result).collect();
+    plan_report(&settings, runs, &args.plots, &args.out)
+}
+
+/// Refuses, in a shard run, each output flag given (`(flag, given)`) that needs the whole
+/// experiment.
+fn whole_only(flags: &[(&str, bool)]) -> Result<(), BadInput> {
+    match flags.iter().find(|(_, given)| *given) {
+        Some((flag, _)) => Err(BadInput(format!(
+            "{flag} needs the whole experiment, and a --shard run prints only its shard file: \
+             give {flag} to `camp bench merge`"
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// Prints a shard file on stdout (one line of JSON).
+fn print_shard(shard: &AnyShard) -> Result<()> {
+    emit(&(serde_json::to_string(shard)? + "\n"))
+}
+
+/// Checks `camp bench plan`'s outputs before anything runs: none is one of `inputs` or
+/// written twice, and `--plot` is for one team size.
+fn plan_outputs(
+    inputs: &[(&str, &Path)],
+    settings: &PlanSettings,
+    plots: &PlotArgs,
+    out: &OutputArgs,
+) -> Result<()> {
+    let outputs: Vec<(&str, &Path)> = plots
         .plot
         .iter()
         .map(|p| ("--plot", p.as_path()))
-        .chain(args.cost_plot.iter().map(|p| ("--cost-plot", p.as_path())))
-        .chain(args.out.csv.iter().map(|p| ("--csv", p.as_path())))
+        .chain(plots.cost_plot.iter().map(|p| ("--cost-plot", p.as_path())))
+        .chain(out.csv.iter().map(|p| ("--csv", p.as_path())))
         .collect();
-    check_outputs(&[], &outputs)?;
-    if !args.plot.is_empty() && args.paths.len() > 1 {
+    check_outputs(inputs, &outputs)?;
+    if !plots.plot.is_empty() && settings.paths.len() > 1 {
         return Err(BadInput(
             "--plot draws the solution times of one team size: give one --paths, or use \
              --cost-plot for a sweep"
@@ -186,70 +331,95 @@ fn plan(args: &PlanBenchArgs) -> Result<()> {
         )
         .into());
     }
-    let trials = args.trials as u64;
-    let base = match args.suite {
-        Suite::Small => 0.2,
-        Suite::Large => 0.5,
-    };
-    let generators = generators(args, base)?;
-    let suite = RrtSuite {
-        generators,
-        trials,
-        same_scenario: args.same_scenario,
-        seed: args.rrt.seed,
-        settings: args.rrt.settings(),
-        connectivity: args.rrt.notion(),
-    };
-    let bar = crate::progress::bar(
-        Some(trials * suite.generators.len() as u64),
-        "{bar:30} {pos}/{len} trials [{elapsed}]",
-    );
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()
-        .context("starting the trials' threads")?;
-    let results = pool
-        .install(|| suite.run(|| bar.inc(1)))
-        .map_err(trial_error)?;
-    bar.finish_and_clear();
-    let summaries: Vec<Summary> = args
+    Ok(())
+}
+
+/// What `camp bench plan` prints and writes of its runs (all jobs, in order): the summaries,
+/// the figures, the rows.
+fn plan_report(
+    settings: &PlanSettings,
+    runs: Vec<RrtRun>,
+    plots: &PlotArgs,
+    out: &OutputArgs,
+) -> Result<()> {
+    let summaries: Vec<Summary> = settings
         .paths
         .iter()
         .map(|&paths| {
-            let of_size: Vec<&RrtRun> = results.iter().filter(|r| r.trial.paths == paths).collect();
-            summarize(args, paths, &of_size)
+            let of_size: Vec<&RrtRun> = runs.iter().filter(|r| r.trial.paths == paths).collect();
+            summarize(settings, paths, &of_size)
         })
         .collect();
-    let rows: Vec<RrtTrial> = results.into_iter().map(|r| r.trial).collect();
-    for path in &args.plot {
-        times_histogram(args, path, &summaries[0], &rows)?;
+    let rows: Vec<RrtTrial> = runs.into_iter().map(|r| r.trial).collect();
+    if let Some(first) = summaries.first() {
+        for path in &plots.plot {
+            times_histogram(settings, path, first, &rows)?;
+        }
+        for path in &plots.cost_plot {
+            cost_plot(path, first, &summaries)?;
+        }
     }
-    for path in &args.cost_plot {
-        cost_plot(path, &summaries)?;
-    }
-    if let Some(path) = &args.out.csv {
+    if let Some(path) = &out.csv {
         write_output(Some(path), &csv_of(&rows)?)?;
     }
-    if args.out.json {
+    if out.json {
         return print_json(&Report { summaries, rows });
     }
     emit(&plan_text(&summaries))
 }
 
-/// One generator per team size of `camp bench plan`, triangles of side `base` for corridors.
-fn generators(args: &PlanBenchArgs, base: f64) -> Result<Vec<Generator>> {
-    args.paths
+impl PlanSettings {
+    /// The settings of `args`.
+    fn of(args: &PlanBenchArgs) -> Self {
+        PlanSettings {
+            scenario: args.scenario,
+            suite: args.suite,
+            paths: args.paths.clone(),
+            length: args.length,
+            margin: args.margin,
+            trials: args.trials as u64,
+            same_scenario: args.same_scenario,
+            rrt: args.rrt.settings(),
+            connectivity: args.rrt.notion(),
+        }
+    }
+
+    /// The experiment they describe.
+    fn suite(&self) -> Result<RrtSuite> {
+        if self.paths.is_empty() || self.trials == 0 {
+            return Err(BadInput("the settings hold no team size or no trial".into()).into());
+        }
+        Ok(RrtSuite {
+            generators: generators(self)?,
+            trials: self.trials,
+            same_scenario: self.same_scenario,
+            seed: self.rrt.seed,
+            settings: self.rrt.clone(),
+            connectivity: self.connectivity,
+        })
+    }
+}
+
+/// One generator per team size of `camp bench plan`, triangles of the suite's size for
+/// corridors.
+fn generators(settings: &PlanSettings) -> Result<Vec<Generator>> {
+    let base = match settings.suite {
+        Suite::Small => 0.2,
+        Suite::Large => 0.5,
+    };
+    settings
+        .paths
         .iter()
-        .map(|&paths| match args.scenario {
+        .map(|&paths| match settings.scenario {
             Family::Corridors => CorridorArgs {
                 paths,
                 spacing: 1.0,
-                length: args.length,
+                length: settings.length,
                 triangles: 2,
                 obstacles: None,
                 base,
-                margin: args.margin,
-                seed: args.rrt.seed,
+                margin: settings.margin,
+                seed: settings.rrt.seed,
                 output: None,
             }
             .generator(),
@@ -257,12 +427,12 @@ fn generators(args: &PlanBenchArgs, base: f64) -> Result<Vec<Generator>> {
                 let defaults = camp_coord::scenario::Field::default();
                 FieldArgs {
                     paths,
-                    length: args.length,
+                    length: settings.length,
                     spacing: defaults.spacing_m,
                     density: defaults.density_per_m2,
                     size: defaults.size_m,
                     margin: defaults.margin_m,
-                    seed: args.rrt.seed,
+                    seed: settings.rrt.seed,
                     output: None,
                 }
                 .generator()
@@ -315,14 +485,14 @@ impl Summary {
     }
 }
 
-fn summarize(args: &PlanBenchArgs, paths: usize, runs: &[&RrtRun]) -> Summary {
+fn summarize(settings: &PlanSettings, paths: usize, runs: &[&RrtRun]) -> Summary {
     Summary {
         paths,
-        scenario: format!("{:?}", args.scenario).to_lowercase(),
-        suite: format!("{:?}", args.suite).to_lowercase(),
-        variant: format!("{:?}", args.rrt.variant).to_lowercase(),
+        scenario: format!("{:?}", settings.scenario).to_lowercase(),
+        suite: format!("{:?}", settings.suite).to_lowercase(),
+        variant: format!("{:?}", settings.rrt.variant).to_lowercase(),
         statistics: RrtStatistics::of(runs),
-        max_nodes: args.rrt.max_nodes,
+        max_nodes: settings.rrt.max_nodes,
     }
 }
 
@@ -337,12 +507,12 @@ fn trial_error(error: TrialError) -> anyhow::Error {
 /// The histogram of the solved trials' times, titled with what the thesis reports for the
 /// same experiment (Figs 6.8-6.11) when the thesis' variant ran.
 fn times_histogram(
-    args: &PlanBenchArgs,
-    path: &std::path::Path,
+    settings: &PlanSettings,
+    path: &Path,
     summary: &Summary,
     rows: &[RrtTrial],
 ) -> Result<()> {
-    let thesis = match (args.suite, args.same_scenario) {
+    let thesis = match (settings.suite, settings.same_scenario) {
         (Suite::Small, false) => "; thesis: 100 % solved, mean 6.3 s",
         (Suite::Large, false) => "; thesis: 89 % solved, mean 78 s",
         (Suite::Small, true) => "; thesis: 97 % solved",
@@ -355,7 +525,7 @@ fn times_histogram(
         summary.statistics.solved,
         summary.statistics.trials,
         summary.statistics.mean_seconds,
-        if args.rrt.variant == VariantArg::Thesis {
+        if settings.rrt.variant == rrt::Variant::Thesis {
             thesis
         } else {
             ""
@@ -369,8 +539,9 @@ fn times_histogram(
     histogram(path, &title, "solution time (s)", &seconds, 20)
 }
 
-/// Log-log plots against the team size: the outage query's cost, and the solution time.
-fn cost_plot(path: &std::path::Path, summaries: &[Summary]) -> Result<()> {
+/// Log-log plots against the team size: the outage query's cost, and the solution time; titled
+/// by the `first` summary's search and scenario.
+fn cost_plot(path: &Path, first: &Summary, summaries: &[Summary]) -> Result<()> {
     let series = |label: &str, color, f: fn(&Summary) -> f64| Series {
         label: label.into(),
         points: summaries
@@ -397,69 +568,108 @@ fn cost_plot(path: &std::path::Path, summaries: &[Summary]) -> Result<()> {
             ],
         },
     ];
-    let s = &summaries[0];
     let title = format!(
         "{} RRT on {}: cost against the team size",
-        s.variant,
-        s.scenario()
+        first.variant,
+        first.scenario()
     );
     loglog(path, &title, "robots", &panels)
 }
 
 fn exact(args: &ExactBenchArgs) -> Result<()> {
-    let outputs: Vec<(&str, &std::path::Path)> = args
-        .out
-        .csv
-        .iter()
-        .map(|p| ("--csv", p.as_path()))
-        .collect();
-    check_outputs(&[], &outputs)?;
-    let trials = args.trials as u64;
-    let combinations: Vec<(usize, usize)> = args
-        .paths
-        .iter()
-        .flat_map(|&n| args.obstacles.iter().map(move |&m| (n, m)))
-        .collect();
-    let mut suite = ExactSuite {
-        combinations: Vec::new(),
-        trials,
-        seed: args.seed,
-        time_limit: Some(Duration::from_secs_f64(args.time_limit)),
-        crosscheck: args.crosscheck,
-    };
-    for &(paths, obstacles) in &combinations {
-        let corridors = CorridorArgs {
-            paths,
-            spacing: 1.0,
-            length: args.length,
-            triangles: 2,
-            obstacles: Some(obstacles),
-            base: args.base,
-            margin: 1.0,
-            seed: args.seed,
-            output: None,
-        }
-        .generator()?;
-        suite.combinations.push((paths, obstacles, corridors));
+    let settings = ExactSettings::of(args);
+    match args.shard.shard {
+        Some(_) => whole_only(&[("--json", args.out.json), ("--csv", args.out.csv.is_some())])?,
+        None => exact_outputs(&[], &args.out)?,
     }
+    let suite = settings.suite()?;
+    let shard = args.shard.shard.unwrap_or(Shard::WHOLE);
     let bar = crate::progress::bar(
-        Some(trials * combinations.len() as u64),
+        Some(shard.size(suite.jobs())),
         "{bar:30} {pos}/{len} trials, {msg} [{elapsed}]",
     );
-    let (summaries, rows) = suite
-        .run(|paths, obstacles| {
+    let jobs = suite
+        .run_shard(shard, |paths, obstacles| {
             bar.inc(1);
             bar.set_message(format!("N = {paths}, M = {obstacles}"));
         })
         .map_err(trial_error)?;
     bar.finish_and_clear();
-    if let Some(path) = &args.out.csv {
+    if args.shard.shard.is_some() {
+        return print_shard(&AnyShard::Exact(ShardFile {
+            shard,
+            settings,
+            jobs,
+        }));
+    }
+    let results = jobs.into_iter().map(|job| job.result).collect();
+    exact_report(&settings, suite.summarize(results), &args.out)
+}
+
+/// Checks `camp bench exact`'s outputs before anything runs: none is one of `inputs`.
+fn exact_outputs(inputs: &[(&str, &Path)], out: &OutputArgs) -> Result<()> {
+    let outputs: Vec<(&str, &Path)> = out.csv.iter().map(|p| ("--csv", p.as_path())).collect();
+    Ok(check_outputs(inputs, &outputs)?)
+}
+
+/// What `camp bench exact` prints and writes: the summaries, the rows.
+fn exact_report(
+    settings: &ExactSettings,
+    (summaries, rows): (Vec<ExactSummary>, Vec<ExactTrial>),
+    out: &OutputArgs,
+) -> Result<()> {
+    if let Some(path) = &out.csv {
         write_output(Some(path), &csv_of(&rows)?)?;
     }
-    if args.out.json {
+    if out.json {
         return print_json(&ExactReport { summaries, rows });
     }
-    emit(&exact_text(&summaries, args.crosscheck))
+    emit(&exact_text(&summaries, settings.crosscheck))
+}
+
+impl ExactSettings {
+    /// The settings of `args`.
+    fn of(args: &ExactBenchArgs) -> Self {
+        ExactSettings {
+            paths: args.paths.clone(),
+            obstacles: args.obstacles.clone(),
+            base: args.base,
+            length: args.length,
+            trials: args.trials as u64,
+            seed: args.seed,
+            time_limit: Duration::from_secs_f64(args.time_limit),
+            crosscheck: args.crosscheck,
+        }
+    }
+
+    /// The experiment they describe: a generator per combination of paths and obstacles.
+    fn suite(&self) -> Result<ExactSuite> {
+        let mut suite = ExactSuite {
+            combinations: Vec::new(),
+            trials: self.trials,
+            seed: self.seed,
+            time_limit: Some(self.time_limit),
+            crosscheck: self.crosscheck,
+        };
+        for &paths in &self.paths {
+            for &obstacles in &self.obstacles {
+                let corridors = CorridorArgs {
+                    paths,
+                    spacing: 1.0,
+                    length: self.length,
+                    triangles: 2,
+                    obstacles: Some(obstacles),
+                    base: self.base,
+                    margin: 1.0,
+                    seed: self.seed,
+                    output: None,
+                }
+                .generator()?;
+                suite.combinations.push((paths, obstacles, corridors));
+            }
+        }
+        Ok(suite)
+    }
 }
 
 /// What `camp bench exact` prints of its summaries, with the RRT's node budget if it
@@ -501,10 +711,94 @@ fn exact_text(summaries: &[ExactSummary], crosscheck: Option<usize>) -> String {
     text
 }
 
+/// `camp bench merge`: the shard files checked, their jobs in the unsharded order, and what
+/// the unsharded command prints and writes of them.
+fn merge(args: &MergeArgs) -> Result<()> {
+    let mut plans = Vec::new();
+    let mut exacts = Vec::new();
+    for path in &args.shards {
+        match read_shard(path)? {
+            AnyShard::Plan(file) => plans.push((path.display().to_string(), file)),
+            AnyShard::Exact(file) => exacts.push((path.display().to_string(), file)),
+        }
+    }
+    let inputs: Vec<(&str, &Path)> = args
+        .shards
+        .iter()
+        .map(|p| ("a shard file", p.as_path()))
+        .collect();
+    match (plans.first(), exacts.first()) {
+        (Some((plan, _)), Some((exact, _))) => Err(BadInput(format!(
+            "{plan} is a shard of `camp bench plan`, {exact} of `camp bench exact`: merge the \
+             shards of one command"
+        ))
+        .into()),
+        (Some((first, file)), None) => {
+            let total = file
+                .settings
+                .suite()
+                .map_err(|e| settings_error(first, e))?
+                .jobs();
+            let (settings, runs) = experiment::merge(total, plans).map_err(merge_error)?;
+            plan_outputs(&inputs, &settings, &args.plots, &args.out)?;
+            plan_report(&settings, runs, &args.plots, &args.out)
+        }
+        (None, _) => {
+            let plots = [
+                ("--plot", &args.plots.plot),
+                ("--cost-plot", &args.plots.cost_plot),
+            ];
+            if let Some((flag, _)) = plots.iter().find(|(_, files)| !files.is_empty()) {
+                return Err(BadInput(format!(
+                    "{flag} draws `camp bench plan`'s results; these are shards of `camp bench \
+                     exact`"
+                ))
+                .into());
+            }
+            let (first, file) = exacts.first().context("no shard files (a bug in camp)")?;
+            let suite = file
+                .settings
+                .suite()
+                .map_err(|e| settings_error(first, e))?;
+            let (settings, results) =
+                experiment::merge(suite.jobs(), exacts).map_err(merge_error)?;
+            exact_outputs(&inputs, &args.out)?;
+            exact_report(&settings, suite.summarize(results), &args.out)
+        }
+    }
+}
+
+/// The shard file at `path`; one that cannot be read or is not a shard file is bad input.
+fn read_shard(path: &Path) -> Result<AnyShard> {
+    let shown = path.display();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| BadInput(format!("{shown}: cannot read: {e}")))?;
+    serde_json::from_str(&text).map_err(|e| {
+        BadInput(format!(
+            "{shown}: not a shard file of `camp bench plan` or `camp bench exact` (--shard): {e}"
+        ))
+        .into()
+    })
+}
+
+/// Settings in shard file `file` that make no experiment (a file edited by hand).
+fn settings_error(file: &str, error: anyhow::Error) -> anyhow::Error {
+    BadInput(format!(
+        "{file}: its settings make no experiment: {error:#}"
+    ))
+    .into()
+}
+
+/// Shards that do not make one experiment: bad input, naming the file.
+fn merge_error(error: experiment::MergeError) -> anyhow::Error {
+    BadInput(error.to_string()).into()
+}
+
 /// Runs a `camp bench` command.
 pub fn run(command: &BenchCommand) -> Result<()> {
     match command {
         BenchCommand::Plan(args) => plan(args),
         BenchCommand::Exact(args) => exact(args),
+        BenchCommand::Merge(args) => merge(args),
     }
 }

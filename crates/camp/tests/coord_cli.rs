@@ -1210,3 +1210,259 @@ fn the_time_limit_counts_the_verification_of_the_plan() {
         assert_eq!(plan["status"], "gave_up");
     }
 }
+
+/// A `camp bench` JSON report without the times, which alone differ between two runs.
+fn untimed(report: &Value) -> Value {
+    let mut report = report.clone();
+    let timings = [
+        "seconds",
+        "outage_seconds",
+        "median_seconds",
+        "mean_seconds",
+        "p95_seconds",
+        "max_seconds",
+        "outage_queries_per_second",
+        "mean_query_us",
+        "median_query_us",
+    ];
+    for part in ["rows", "summaries"] {
+        for item in report[part].as_array_mut().expect("rows and summaries") {
+            let item = item.as_object_mut().expect("an object");
+            let fields = item.len();
+            item.retain(|key, _| !timings.contains(&key.as_str()));
+            assert!(item.len() < fields, "times in {item:?}");
+        }
+    }
+    report
+}
+
+/// Runs `camp args --shard I/4` for I = 1..4 in `dir`, writing `shard-I.json`; their names, out
+/// of order.
+fn four_shards(args: &[&str], dir: &Path) -> Vec<String> {
+    let mut names = Vec::new();
+    for i in [3, 1, 4, 2] {
+        let shard = format!("{i}/4");
+        let mut sharded = args.to_vec();
+        sharded.extend(["--shard", &shard]);
+        let out = camp(&sharded, dir);
+        assert!(out.status.success(), "{shard}: {}", stderr(&out));
+        let name = format!("shard-{i}.json");
+        std::fs::write(dir.join(&name), &out.stdout).expect("writable");
+        names.push(name);
+    }
+    names
+}
+
+/// `files` as arguments.
+fn files_of(files: &[String]) -> Vec<&str> {
+    files.iter().map(String::as_str).collect()
+}
+
+/// `camp bench merge` of `files` with `extra` flags.
+fn merge(files: &[String], extra: &[&str], dir: &Path) -> std::process::Output {
+    camp(
+        &[&["bench", "merge"], &files_of(files)[..], extra].concat(),
+        dir,
+    )
+}
+
+#[test]
+fn bench_plan_shards_merge_into_what_the_whole_run_prints() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let args = [
+        "bench",
+        "plan",
+        "--suite",
+        "large",
+        "--paths",
+        "3,4",
+        "--trials",
+        "3",
+        "--max-nodes",
+        "3000",
+        "--quiet",
+    ];
+    let with = |extra: &[&'static str]| [&args[..], extra].concat();
+    let whole = json(&camp(&with(&["--json", "--csv", "whole.csv"]), dir.path()));
+    let files = four_shards(&args, dir.path());
+    let merged = json(&merge(
+        &files,
+        &["--json", "--csv", "merged.csv", "--cost-plot", "cost.svg"],
+        dir.path(),
+    ));
+    assert_eq!(untimed(&merged), untimed(&whole));
+    assert_eq!(merged["rows"].as_array().expect("rows").len(), 6);
+    assert!(dir.path().join("cost.svg").exists());
+    // The CSV's columns but the two times (seconds, outage_seconds).
+    let csv = |name: &str| -> Vec<String> {
+        let text = std::fs::read_to_string(dir.path().join(name)).expect("written");
+        text.lines()
+            .map(|l| {
+                let cells: Vec<&str> = l.split(',').collect();
+                [&cells[..6], &cells[7..11], &cells[12..]]
+                    .concat()
+                    .join(",")
+            })
+            .collect()
+    };
+    assert_eq!(csv("merged.csv"), csv("whole.csv"));
+    // The text: each team size's first line (trials solved) is free of times.
+    let text = |out: std::process::Output| -> Vec<String> {
+        assert!(out.status.success(), "{}", stderr(&out));
+        let text = String::from_utf8_lossy(&out.stdout).into_owned();
+        text.lines().step_by(3).map(String::from).collect()
+    };
+    let firsts = text(merge(&files, &[], dir.path()));
+    assert_eq!(firsts, text(camp(&args, dir.path())));
+    assert_eq!(firsts.len(), 2);
+    // What the whole run refuses, the merge refuses too; a shard run refuses the whole's
+    // outputs.
+    let refused = merge(&files, &["--plot", "h.svg"], dir.path());
+    assert_eq!(refused.status.code(), Some(2), "{}", stderr(&refused));
+    assert!(stderr(&refused).contains("--cost-plot for a sweep"));
+    assert_bad_input(
+        dir.path(),
+        &[
+            (
+                &with(&["--shard", "1/4", "--csv", "r.csv"]),
+                "give --csv to `camp bench merge`",
+            ),
+            (&with(&["--shard", "5/4"]), "for '--shard <I/N>'"),
+            (&with(&["--shard", "0/4"]), "within 1..=4"),
+            (&with(&["--shard", "x"]), "expected I/N"),
+            (
+                &[
+                    &["bench", "merge"],
+                    &files_of(&files)[..],
+                    &["--csv", "shard-1.json"],
+                ]
+                .concat(),
+                "is a shard file, which this command reads",
+            ),
+        ],
+    );
+}
+
+#[test]
+fn bench_exact_shards_merge_into_what_the_whole_run_prints() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let args = [
+        "bench",
+        "exact",
+        "--paths",
+        "3",
+        "--obstacles",
+        "2,4",
+        "--base",
+        "0.7",
+        "--trials",
+        "3",
+        "--crosscheck",
+        "500",
+        "--quiet",
+    ];
+    let whole = json(&camp(&[&args[..], &["--json"]].concat(), dir.path()));
+    let files = four_shards(&args, dir.path());
+    let merged = json(&merge(&files, &["--json"], dir.path()));
+    assert_eq!(untimed(&merged), untimed(&whole));
+    assert_eq!(merged["summaries"].as_array().expect("summaries").len(), 2);
+    // The text: the header and the cross-checks' lines are free of times.
+    let text = |out: std::process::Output| -> Vec<String> {
+        assert!(out.status.success(), "{}", stderr(&out));
+        let text = String::from_utf8_lossy(&out.stdout).into_owned();
+        text.lines()
+            .filter(|l| l.starts_with("paths") || l.contains("RRT"))
+            .map(String::from)
+            .collect()
+    };
+    let lines = text(merge(&files, &[], dir.path()));
+    assert_eq!(lines, text(camp(&args, dir.path())));
+    assert_eq!(lines.len(), 3);
+    assert_bad_input(
+        dir.path(),
+        &[
+            (
+                &["bench", "merge", &files[0], "--plot", "h.svg"],
+                "--plot draws `camp bench plan`'s results",
+            ),
+            (
+                &[&args[..], &["--shard", "2/3", "--json"]].concat(),
+                "give --json to `camp bench merge`",
+            ),
+        ],
+    );
+}
+
+#[test]
+fn bad_merges_exit_2_naming_the_file_and_what_is_wrong() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let args = ["bench", "plan", "--paths", "3", "--trials", "2", "--quiet"];
+    four_shards(&args, dir.path());
+    let other = camp(
+        &[&args[..], &["--seed", "1", "--shard", "2/4"]].concat(),
+        dir.path(),
+    );
+    std::fs::write(dir.path().join("seed-1.json"), &other.stdout).expect("writable");
+    std::fs::copy(
+        dir.path().join("shard-2.json"),
+        dir.path().join("again.json"),
+    )
+    .expect("copy");
+    std::fs::write(
+        dir.path().join("garbage.json"),
+        "{\"command\": \"bench plan\"",
+    )
+    .expect("w");
+    let exact_shard = camp(
+        &[
+            "bench",
+            "exact",
+            "--paths",
+            "3",
+            "--obstacles",
+            "2",
+            "--trials",
+            "1",
+            "--shard",
+            "1/1",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    std::fs::write(dir.path().join("exact.json"), &exact_shard.stdout).expect("writable");
+    let [one, two, three, four] = [
+        "shard-1.json",
+        "shard-2.json",
+        "shard-3.json",
+        "shard-4.json",
+    ];
+    assert_bad_input(
+        dir.path(),
+        &[
+            (
+                &["bench", "merge", one, two, four],
+                "shard 3/4 missing: 3 of 4 given",
+            ),
+            (
+                &["bench", "merge", one, two, three, four, "again.json"],
+                "again.json is shard 2/4, and so is shard-2.json",
+            ),
+            (
+                &["bench", "merge", one, "seed-1.json", three, four],
+                "seed-1.json is a shard of another experiment than shard-1.json",
+            ),
+            (
+                &["bench", "merge", one, "garbage.json"],
+                "garbage.json: not a shard file",
+            ),
+            (
+                &["bench", "merge", "absent.json"],
+                "absent.json: cannot read",
+            ),
+            (
+                &["bench", "merge", one, "exact.json"],
+                "exact.json of `camp bench exact`",
+            ),
+        ],
+    );
+}

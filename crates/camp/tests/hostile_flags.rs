@@ -58,6 +58,7 @@ fn base(path: &str) -> Option<Vec<&'static str>> {
         "scenario corridors" | "scenario field" => &[],
         "bench plan" => &["--trials", "1"],
         "bench exact" => &["--trials", "1", "--paths", "3", "--obstacles", "2"],
+        "bench merge" => &["shard.json"],
         "reproduce" => &["--out", "report"],
         "demo" => &["--controller", "channel", "--out", "demo"],
         "completions" => &["bash"],
@@ -157,6 +158,12 @@ fn every_numeric_flag_refuses_or_survives_hostile_values() {
         let out = camp(setup, dir.path());
         assert!(out.status.success(), "{setup:?}: {}", stderr(&out));
     }
+    let shard = camp(
+        &["bench", "plan", "--trials", "1", "--shard", "1/1"],
+        dir.path(),
+    );
+    assert!(shard.status.success(), "a shard: {}", stderr(&shard));
+    std::fs::write(dir.path().join("shard.json"), &shard.stdout).expect("a shard file");
     let mut runs = Vec::new();
     for path in leaves(dir.path()) {
         let base = base(&path).unwrap_or_else(|| {

@@ -131,7 +131,7 @@ impl ExactSuite {
     /// The experiment's jobs: one per trial of each combination. Job `j` is trial
     /// `j % trials` of combination `j / trials`.
     pub fn jobs(&self) -> u64 {
-        self.combinations.len() as u64 * self.trials
+        (self.combinations.len() as u64).saturating_mul(self.trials)
     }
 
     /// The jobs of `shard` in order, each with its number and its trial (`None` when

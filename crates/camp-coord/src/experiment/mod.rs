@@ -216,7 +216,7 @@ impl RrtSuite {
     /// The experiment's jobs: one per trial of each team size. Job `j` is trial `j % trials`
     /// of team size `j / trials`.
     pub fn jobs(&self) -> u64 {
-        self.generators.len() as u64 * self.trials
+        (self.generators.len() as u64).saturating_mul(self.trials)
     }
 
     /// The jobs of `shard` as [`RrtSuite::run`] runs them all, each with its number; a job
