@@ -145,7 +145,10 @@ pub enum MergeError {
     #[error("no shard files given")]
     Empty,
     /// Shards of experiments split differently.
-    #[error("{file} is shard {shard}, but {first} is shard {first_shard}: all must be of {}", first_shard.count)]
+    #[error(
+        "{file} is shard {shard}, but {first} is shard {first_shard}: the shards of one run \
+         all count the same N"
+    )]
     Count {
         /// The file.
         file: String,
@@ -390,7 +393,10 @@ mod tests {
             "s1.json is shard 1/2, and so is s1.json: give each shard once"
         );
         assert!(e(vec![part(1, 2, 10, 0), part(2, 2, 10, 1)], 10).contains("settings differ"));
-        assert!(e(vec![part(1, 2, 10, 0), part(2, 3, 10, 0)], 10).contains("all must be of 2"));
+        assert!(
+            e(vec![part(1, 2, 10, 0), part(2, 3, 10, 0)], 10)
+                .contains("is shard 2/3, but s1.json is shard 1/2")
+        );
         assert!(e(vec![part(1, 2, 10, 0), part(2, 2, 10, 0)], 12).contains("s1.json"));
         assert!(
             e(vec![part(1, 1, 9, 0)], 10).contains("holds 9 jobs where it should hold 10 jobs")
