@@ -1,4 +1,4 @@
-use rand::Rng;
+use rand::{Rng, SeedableRng};
 use rand_distr::{Distribution, Gamma};
 use statrs::function::gamma::ln_gamma;
 
@@ -116,6 +116,13 @@ impl Nakagami {
         }
         let x = self.m * snr / self.omega;
         (self.m / self.omega).ln() - ln_gamma(self.m) + (self.m - 1.0) * x.ln() - x
+    }
+
+    /// `n` samples drawn from ChaCha8 seeded with `seed`, the generator camp's commands draw
+    /// with: the same seed gives the same samples on every machine.
+    pub fn samples(&self, n: usize, seed: u64) -> Vec<f64> {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        (0..n).map(|_| self.sampler.sample(&mut rng)).collect()
     }
 
     /// The `p`-quantile: the SNR below which the probability is `p`.

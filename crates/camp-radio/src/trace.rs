@@ -13,12 +13,13 @@
 use std::io::{Read, Write};
 use std::path::Path;
 
-use rand::Rng;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use thiserror::Error;
 
 use crate::error::RadioError;
-use crate::field::Field;
+use crate::field::{Field, RadioMap};
 use crate::nakagami::Nakagami;
 use crate::special::gamma_p;
 use crate::{stats, units};
@@ -510,6 +511,14 @@ impl RssTrace {
             });
         }
         stops
+    }
+
+    /// Draws `map` along the path from ChaCha8 seeded with `seed`, then records `sim` over it
+    /// from the same generator (what `camp radio field` writes).
+    pub fn record(map: &RadioMap, sim: &Simulation, seed: u64) -> Result<Self, RadioError> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let field = map.draw_path(&mut rng)?;
+        RssTrace::simulate(&field, sim, &mut rng)
     }
 
     /// Simulates a trace over `field` (an SNR field along the path, linear), see [`Simulation`].

@@ -6,12 +6,10 @@ use std::time::Instant;
 use anyhow::Result;
 use camp_motion::hybrid::{
     BufferRobot, Candidate, Controller, Health, Impulse, Law, MAX_HORIZON, MAX_SWITCHES, Mode,
-    Plant, Problem, PruneCounts, PruneMethod, Pruning, RecedingHorizon, Relaxation,
-    RelaxationCheck, RelaxedDp, Rule, Simulation, SinePath, State, Trajectory,
+    Plant, Problem, PruneCounts, PruneMethod, Pruning, RecedingHorizon, Relaxation, RelaxedDp,
+    Rule, Run, Simulation, SinePath, Solve, SolveReport, Solved, State, Trajectory,
 };
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use crate::plot::{Heatmap, INK, PALETTE, Panel, Series, Style, heatmap, plane, stacked};
@@ -223,19 +221,6 @@ struct SizeRow {
     undecided: usize,
 }
 
-#[derive(Debug, Serialize)]
-struct SolveOut {
-    iterations: usize,
-    shipped_iteration: usize,
-    candidates: usize,
-    sizes: Vec<usize>,
-    stopped_growing_at: Option<usize>,
-    undecided_tests: usize,
-    relaxation_check: RelaxationCheck,
-    health: Health,
-    elapsed_s: f64,
-}
-
 /// Relaxed DP with a progress bar, keeping every iteration's table.
 fn iterate(dp: &RelaxedDp, iterations: usize) -> (Vec<Vec<Candidate>>, Vec<PruneCounts>) {
     let bar = crate::progress::bar(
@@ -252,37 +237,15 @@ fn iterate(dp: &RelaxedDp, iterations: usize) -> (Vec<Vec<Candidate>>, Vec<Prune
 
 /// The table that ships, or why none does.
 fn ship(dp: &RelaxedDp, rule: Rule, tables: &[Vec<Candidate>]) -> Result<(Controller, Health)> {
-    dp.ship(rule, tables)?.ok_or_else(|| {
-        anyhow::anyhow!(
-            "no iteration gave a controller that settles into a regular stop-and-go cycle; try \
-             another --tolerance, --rule or more --iterations"
-        )
-    })
+    dp.ship(rule, tables)?.ok_or_else(unshipped)
 }
 
-/// The first iteration at which N_k reaches 90 % of its largest value: where the growth stops.
-fn stopped_growing(sizes: &[usize]) -> Option<usize> {
-    let last_max = *sizes.iter().max()?;
-    sizes
-        .iter()
-        .position(|&n| n as f64 >= 0.9 * last_max as f64)
-        .map(|i| i + 1)
-}
-
-/// States in the region the closed loop visits, with the constant 1.
-fn sample_states(n: usize, seed: u64) -> Vec<State> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    (0..n)
-        .map(|_| {
-            State::from([
-                rng.random_range(-3.0..3.0),
-                rng.random_range(0.0..3.0),
-                rng.random_range(-3.0..3.0),
-                rng.random_range(0.0..4.0),
-                1.0,
-            ])
-        })
-        .collect()
+/// Why no table shipped.
+fn unshipped() -> anyhow::Error {
+    anyhow::anyhow!(
+        "no iteration gave a controller that settles into a regular stop-and-go cycle; try \
+         another --tolerance, --rule or more --iterations"
+    )
 }
 
 /// Each file flag as `(flag, path)`: the given `(flag, one path)` and `(flag, many)`.
@@ -307,21 +270,33 @@ fn solve(args: &SolveArgs) -> Result<()> {
             &[("--plot", &args.plot)],
         ),
     )?;
-    let dp = args.solver.relaxed_dp(args.model.problem()?)?;
-    let started = Instant::now();
-    let (tables, counts) = iterate(&dp, args.solver.iterations);
-    let elapsed_s = started.elapsed().as_secs_f64();
-    let (controller, health) = ship(&dp, args.solver.rule.into(), &tables)?;
-    let relaxation_check = dp.check(
-        controller.candidates(),
-        &sample_states(args.check_states, args.seed),
+    let solve = Solve {
+        dp: args.solver.relaxed_dp(args.model.problem()?)?,
+        iterations: args.solver.iterations,
+        rule: args.solver.rule.into(),
+        check_states: args.check_states,
+        seed: args.seed,
+    };
+    let bar = crate::progress::bar(
+        Some(solve.iterations as u64),
+        "{bar:30} {pos}/{len} {msg} [{elapsed}]",
     );
-    let sizes: Vec<usize> = tables.iter().map(Vec::len).collect();
+    let solved = solve.run(|k, candidates| {
+        bar.set_position(k as u64);
+        bar.set_message(format!("N_k = {}", candidates.len()));
+    })?;
+    bar.finish_and_clear();
+    let Solved {
+        controller,
+        report: out,
+        counts,
+    } = solved.ok_or_else(unshipped)?;
     if let Some(path) = &args.output {
         let text = serde_json::to_string_pretty(&controller)?;
         write_output(Some(path), text.as_bytes())?;
     }
-    let rows: Vec<SizeRow> = sizes
+    let rows: Vec<SizeRow> = out
+        .sizes
         .iter()
         .zip(&counts)
         .enumerate()
@@ -342,17 +317,6 @@ fn solve(args: &SolveArgs) -> Result<()> {
     for path in &args.plot {
         plot_sizes(path, &rows, (args.solver.alpha, args.model.eta), thesis)?;
     }
-    let out = SolveOut {
-        iterations: args.solver.iterations,
-        shipped_iteration: controller.iterations(),
-        candidates: controller.candidates().len(),
-        stopped_growing_at: stopped_growing(&sizes),
-        undecided_tests: counts.iter().map(|c| c.undecided).sum(),
-        sizes,
-        relaxation_check,
-        health,
-        elapsed_s,
-    };
     if args.json {
         return print_json(&out);
     }
@@ -360,7 +324,7 @@ fn solve(args: &SolveArgs) -> Result<()> {
 }
 
 /// What `camp hybrid solve` prints of its result, the shipped table read by `rule`.
-fn solve_text(out: &SolveOut, rule: Rule) -> String {
+fn solve_text(out: &SolveReport, rule: Rule) -> String {
     let cycle = out.health.cycle.map_or("none".to_string(), |c| {
         format!(
             "period {:.1} s, stop fraction {:.2}",
@@ -578,23 +542,6 @@ fn parse_impulse(text: &str) -> Result<Impulse, String> {
 }
 
 #[derive(Debug, Serialize)]
-struct SimulateOut {
-    period_s: Option<f64>,
-    stop_fraction: Option<f64>,
-    cycles: usize,
-    period_range_s: Option<(f64, f64)>,
-    max_abs_delta_m: f64,
-    max_buffer: f64,
-    longest_stop_s: f64,
-    /// (5.1) from the initial state, summed at the controller's samples.
-    discounted_cost: f64,
-    /// (5.1)'s stage cost per second over the limit cycle's whole cycles.
-    mean_stage_cost_per_s: Option<f64>,
-    controller_iterations: usize,
-    rule: Rule,
-}
-
-#[derive(Debug, Serialize)]
 struct SampleRow {
     time_s: f64,
     delta_m: f64,
@@ -618,21 +565,14 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
     let x0 = args.run.x0()?;
     let path = sine_flag(args)?;
     let controller = args.source.load(args.rule)?;
-    let plant = Plant {
-        robot: *controller.problem().robot(),
+    let experiment = Run {
+        simulation: args.run.simulation(args.seed),
         stand_noise_std: args.stand_noise_std,
         impulses: args.impulse.clone(),
+        x0,
+        settle_s: args.run.settle,
     };
-    let run = args
-        .run
-        .simulation(args.seed)
-        .run(&controller, &plant, x0)?;
-    let until = args
-        .impulse
-        .iter()
-        .map(|i| i.time_s)
-        .fold(args.run.duration, f64::min);
-    let cycle = run.limit_cycle(args.run.settle, until);
+    let (run, out) = experiment.run(&controller)?;
     let v_ref = controller.problem().robot().v_ref;
     let sine = path
         .map(|(a, w)| {
@@ -652,29 +592,19 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
             plot_plane(p, &rows, sine)?;
         }
     }
-    let out = SimulateOut {
-        period_s: cycle.map(|c| c.period_s),
-        stop_fraction: cycle.map(|c| c.stop_fraction),
-        cycles: cycle.map_or(0, |c| c.cycles),
-        period_range_s: cycle.map(|c| c.period_range_s),
-        max_abs_delta_m: run.max_abs_delta(),
-        max_buffer: run.max_buffer(),
-        longest_stop_s: run.longest_stop_s(),
-        discounted_cost: run.discounted_cost(controller.problem()),
-        mean_stage_cost_per_s: cycle.map(|c| run.mean_stage_cost_per_s(controller.problem(), &c)),
-        controller_iterations: controller.iterations(),
-        rule: controller.rule(),
-    };
     if args.json {
         return print_json(&out);
     }
     emit(&format!(
         "limit cycle: {}; max |Delta| {:.2} m, max buffer {:.2}, longest stop {:.1} s; \
              cost (5.1) from the start {:.2}\n",
-        cycle.map_or("none".into(), |c| format!(
-            "period {:.2} s ({} cycles), stop fraction {:.3}",
-            c.period_s, c.cycles, c.stop_fraction
-        )),
+        match (out.period_s, out.stop_fraction) {
+            (Some(period), Some(fraction)) => format!(
+                "period {period:.2} s ({} cycles), stop fraction {fraction:.3}",
+                out.cycles
+            ),
+            _ => "none".into(),
+        },
         out.max_abs_delta_m,
         out.max_buffer,
         out.longest_stop_s,
@@ -1208,10 +1138,5 @@ mod tests {
         );
         assert!(parse_impulse("40").unwrap_err().contains("TIME:DATA"));
         assert!(parse_impulse("x:5").unwrap_err().contains("not a number"));
-    }
-
-    #[test]
-    fn growth_stops_where_the_sizes_reach_their_plateau() {
-        assert_eq!(stopped_growing(&[1, 2, 4, 8, 95, 100, 97, 99]), Some(5));
     }
 }

@@ -4,17 +4,12 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use camp_radio::field::{
-    Composite, DEFAULT_SCATTERERS, Field, IidField, NakagamiField, Shadowing, ZhengXiao,
-};
-use camp_radio::link::{LinkBudget, Transceiver};
+use camp_radio::Nakagami;
+use camp_radio::field::{DEFAULT_SCATTERERS, Fading, RadioMap};
 use camp_radio::trace::{
     Column, FitOptions, Layout, Positions, RssTrace, Simulation, TraceError, TraceFit,
 };
-use camp_radio::{Nakagami, units};
 use clap::{Args, Subcommand, ValueEnum};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 
 use crate::channel::in_flags;
 use crate::length::{CarrierArgs, within};
@@ -405,38 +400,24 @@ fn draw(args: &FieldArgs) -> Result<RssTrace> {
     let lambda = args.carrier.wavelength();
     let lengths = args.lengths(lambda)?;
     args.check_size(&lengths)?;
-    let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
-    let composite = args.path_loss || args.shadowing_db != 0.0;
-    // With path loss or shadowing on top, the fading has unit mean.
-    let omega = if composite {
-        1.0
-    } else {
-        units::from_db(args.omega_db)
-    };
-    let nakagami = Nakagami::new(args.m, omega)?;
-    let fading: Box<dyn Field<f64> + Sync> = match args.kind {
-        FadingKind::Iid => Box::new(IidField::draw(nakagami, lengths.spacing, &mut rng)?),
-        FadingKind::Sos => Box::new(ZhengXiao::draw(omega, lambda, args.scatterers(), &mut rng)?),
-        FadingKind::Nakagami => {
-            let rayleigh = ZhengXiao::draw(1.0, lambda, args.scatterers(), &mut rng)?;
-            Box::new(NakagamiField::new(rayleigh, 1.0, nakagami)?)
-        }
-    };
-    let field: Box<dyn Field<f64> + Sync> = if composite {
-        let exponent = if args.path_loss {
-            args.path_loss_exponent.unwrap_or(3.0)
-        } else {
-            0.0
-        };
-        let mut budget = LinkBudget::new(&Transceiver::TMOTE_SKY, exponent)?;
-        budget.min_distance_m = lengths.start.min(budget.min_distance_m);
-        budget.noise_floor_dbm = args.noise_floor_dbm;
-        // Set the transmit power so that the mean SNR at the start is --omega-db.
-        budget.tx_power_dbm += args.omega_db - budget.snr_db(lengths.start);
-        let shadowing = Shadowing::draw(args.shadowing_db, lengths.decorrelation, &mut rng)?;
-        Box::new(Composite::new(budget, -lengths.start, shadowing, fading))
-    } else {
-        fading
+    let map = RadioMap {
+        fading: match args.kind {
+            FadingKind::Iid => Fading::Iid,
+            FadingKind::Sos => Fading::SumOfSinusoids,
+            FadingKind::Nakagami => Fading::Nakagami,
+        },
+        m: args.m,
+        omega_db: args.omega_db,
+        wavelength_m: lambda,
+        spacing_m: lengths.spacing,
+        scatterers: args.scatterers(),
+        path_loss_exponent: args
+            .path_loss
+            .then(|| args.path_loss_exponent.unwrap_or(3.0)),
+        start_distance_m: lengths.start,
+        shadowing_db: args.shadowing_db,
+        shadowing_decorrelation_m: lengths.decorrelation,
+        noise_floor_dbm: args.noise_floor_dbm,
     };
     let sim = Simulation {
         length_m: lengths.path,
@@ -448,5 +429,5 @@ fn draw(args: &FieldArgs) -> Result<RssTrace> {
         stop_samples: args.stop_samples.unwrap_or(500),
         detection_threshold_dbm: args.detection_threshold_dbm,
     };
-    Ok(RssTrace::simulate(&field, &sim, &mut rng)?)
+    Ok(RssTrace::record(&map, &sim, args.seed)?)
 }

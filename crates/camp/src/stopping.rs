@@ -4,13 +4,12 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use camp_motion::stopping::{
-    Case, DenseAnalysis, DenseField, MonteCarlo, Scenario, Step, run_path,
+    Case, Curve, CurveRow, DENSE_SAMPLE_COST, DenseAnalysis, DenseField, MonteCarlo, Scenario,
+    Step, THESIS_BOUNDS, ThresholdCurve,
 };
-use camp_radio::utility::Utility;
+use camp_radio::utility::LinkUtility;
 use camp_radio::{SnrDistribution, units};
 use clap::{Args, Subcommand, ValueEnum};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use crate::channel::{ChannelArgs, OmegaSweep, in_flags};
@@ -30,17 +29,10 @@ pub const MAX_LENGTH_M: f64 = 1e3;
 /// the sum of sinusoids, and as many rows of CSV.
 pub const MAX_TRAJECTORY_SAMPLES: f64 = 2e6;
 
-/// What a dense case's simulated sample costs in sparse ones: it is drawn from the sum of
-/// sinusoids (measured: 2 us against 0.1 us on two cores).
-const DENSE_SAMPLE_COST: f64 = 20.0;
-
 /// The most `stopping curve` may simulate, in sparse samples (trials x samples x points, a
 /// dense point counting [`DENSE_SAMPLE_COST`] times): about a minute on two cores, three times
 /// the default run (1.8e8).
 pub const MAX_SIMULATION_COST: f64 = 6e8;
-
-/// The bounds of Figs 3.10 and 3.11, wavelengths: `stopping curve` without --bounds.
-const THESIS_BOUNDS: [f64; 7] = [0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0];
 
 /// The chapter 3 libraries' parameter names and the flags that set them; `bound` is the flag
 /// the tracking bound came from.
@@ -129,38 +121,26 @@ impl WindowArgs {
 
     /// The scenario for `case` with this window over `channel`'s fading, with the tracking
     /// bound of `--delta-max`, or `bound` (m) given by the flag `flag`.
-    fn scenario(
-        &self,
-        case: Case,
-        channel: &ChannelArgs,
-        bound: Option<(f64, &'static str)>,
-    ) -> Result<Scenario> {
+    fn scenario(&self, case: Case, channel: &ChannelArgs) -> Result<Scenario> {
+        let scenario = self.template(channel.fading()?, self.delta_max()?)?;
+        scenario
+            .validate(case)
+            .map_err(|e| in_flags(e.into(), &names("--delta-max")))?;
+        Ok(scenario)
+    }
+
+    /// The scenario of these flags over `fading` with the bound `delta_max` (m), unchecked:
+    /// `--delta` sets the spacing of sparse and dense cases alike.
+    fn template(&self, fading: camp_radio::Nakagami, delta_max: f64) -> Result<Scenario> {
         let lambda = self.carrier.wavelength();
-        let fading = channel.fading()?;
-        let (delta_max, flag) = match bound {
-            Some(given) => given,
-            None => (self.delta_max()?, "--delta-max"),
-        };
         let mut scenario = Scenario::thesis(fading, lambda, delta_max);
         if let Some(delta) = self.delta {
             let spacing = within(delta, "delta", lambda, 0.0, MAX_LENGTH_M)?;
-            if case.dense() {
-                scenario.dense_spacing = spacing;
-            } else {
-                scenario.sparse_spacing = spacing;
-            }
+            scenario.dense_spacing = spacing;
+            scenario.sparse_spacing = spacing;
         }
         scenario.v_ref = self.v_ref;
         scenario.v_max = self.v_max;
-        // Validates the bound against the spacing and the speeds, and the dense chain.
-        let checked = scenario.window(case).and_then(|_| {
-            if case.dense() {
-                scenario.chain().map(|_| ())
-            } else {
-                Ok(())
-            }
-        });
-        checked.map_err(|e| in_flags(e.into(), &names(flag)))?;
         Ok(scenario)
     }
 }
@@ -194,41 +174,24 @@ fn parse_partial_case(text: &str) -> Result<Case, String> {
 struct ThresholdsOut {
     case: Case,
     utility: crate::channel::UtilityKind,
-    /// The most samples ahead the robot can reach without stopping (at the window's rear
-    /// edge): floor(2 Delta_max / q).
-    n_max: usize,
-    delta_max_m: f64,
-    spacing_m: f64,
-    wavelength_m: f64,
-    v_ref: f64,
-    v_max: f64,
-    /// The change of the tracking error per slot, q = delta (1 - v_ref / v_max), m.
-    quantum_m: f64,
-    /// gamma_bar(1), ..., gamma_bar(N_max) in dB (the last is infinite: null).
-    thresholds_db: Vec<f64>,
+    #[serde(flatten)]
+    curve: ThresholdCurve,
 }
 
 fn thresholds(args: &ThresholdsArgs) -> Result<()> {
-    let scenario = args.window.scenario(args.case, &args.channel, None)?;
+    let scenario = args.window.scenario(args.case, &args.channel)?;
     let utility = args.channel.utility(&scenario.fading)?;
-    let t = scenario
-        .thresholds(args.case, &utility)?
+    let curve = scenario
+        .threshold_curve(args.case, &utility)?
         .context("a partially informed case")?;
-    let window = scenario.window(args.case)?;
     let out = ThresholdsOut {
         case: args.case,
         utility: args.channel.utility,
-        n_max: t.n_max(),
-        delta_max_m: scenario.delta_max,
-        spacing_m: scenario.spacing(args.case),
-        wavelength_m: scenario.wavelength,
-        v_ref: scenario.v_ref,
-        v_max: scenario.v_max,
-        quantum_m: window.quantum(),
-        thresholds_db: t.as_slice()[1..].iter().map(|&g| units::to_db(g)).collect(),
+        curve,
     };
     for path in &args.plot {
         let finite = out
+            .curve
             .thresholds_db
             .iter()
             .enumerate()
@@ -264,15 +227,15 @@ fn thresholds(args: &ThresholdsArgs) -> Result<()> {
          thresholds depend on --v-ref and --v-max only through N_max.\n   N  gamma_bar(N) (dB)\n",
         out.case,
         out.utility,
-        out.delta_max_m,
-        out.spacing_m,
-        out.wavelength_m,
-        out.v_ref,
-        out.v_max,
-        out.n_max,
-        out.quantum_m
+        out.curve.delta_max_m,
+        out.curve.spacing_m,
+        out.curve.wavelength_m,
+        out.curve.v_ref,
+        out.curve.v_max,
+        out.curve.n_max,
+        out.curve.quantum_m
     );
-    for (n, db) in out.thresholds_db.iter().enumerate() {
+    for (n, db) in out.curve.thresholds_db.iter().enumerate() {
         text += &format!("{:>4}  {:>8.3}\n", n + 1, db);
     }
     crate::emit(&text)
@@ -332,18 +295,6 @@ pub struct CurveArgs {
 }
 
 #[derive(Debug, Serialize)]
-struct CurveRow {
-    case: Case,
-    omega_db: f64,
-    delta_max_over_lambda: f64,
-    n_max: usize,
-    analytic: f64,
-    simulated: Option<f64>,
-    simulated_stderr: Option<f64>,
-    max_abs_delta_over_delta_max: Option<f64>,
-}
-
-#[derive(Debug, Serialize)]
 struct CurveOut {
     utility: crate::channel::UtilityKind,
     omega_db: f64,
@@ -371,18 +322,10 @@ fn bounds(args: &CurveArgs) -> Result<(Vec<f64>, &'static str)> {
 
 fn curve(args: &CurveArgs) -> Result<()> {
     let (bounds, bound_flag) = bounds(args)?;
-    let mc = MonteCarlo {
-        trials: args.trials,
-        samples_per_trial: args.samples,
-        warmup: args.warmup,
-        seed: args.seed,
-    };
-    let omegas = args.sweep.values(&args.channel);
-    let points = bounds.len() * args.cases.len() * omegas.len();
-    let dense = args.cases.iter().filter(|c| c.dense()).count() * bounds.len() * omegas.len();
-    let weight = (points - dense) as f64 + DENSE_SAMPLE_COST * dense as f64;
-    let cost = args.trials as f64 * args.samples as f64 * weight;
+    let experiment = curve_experiment(args, bounds)?;
+    let cost = experiment.simulation_cost();
     if cost > MAX_SIMULATION_COST {
+        let (points, dense) = experiment.points();
         return Err(BadInput(format!(
             "--trials {} x --samples {} over {} sparse and {dense} dense points (cases x bounds x \
              Omegas; a dense sample costs {DENSE_SAMPLE_COST} sparse ones) is {cost:.3e} \
@@ -393,7 +336,8 @@ fn curve(args: &CurveArgs) -> Result<()> {
         ))
         .into());
     }
-    if !args.plot.is_empty() && bounds.len() > 1 && omegas.len() > 1 {
+    let omegas = experiment.channels.len();
+    if !args.plot.is_empty() && experiment.bounds_m.len() > 1 && omegas > 1 {
         return Err(BadInput(
             "--plot draws against the bound or against Omega: give one of them a single value"
                 .into(),
@@ -401,22 +345,33 @@ fn curve(args: &CurveArgs) -> Result<()> {
         .into());
     }
     let bar = crate::progress::bar(
-        Some(points as u64),
+        Some(experiment.points().0 as u64),
         "{bar:30} {pos}/{len} {msg} [{elapsed}]",
     );
-    let rows = curve_rows(args, &bounds, bound_flag, &omegas, &mc, &bar)?;
+    let lambda = experiment.scenario.wavelength;
+    let mut done = 0;
+    let rows = experiment
+        .run(|case, omega_db, bound| {
+            bar.set_position(done);
+            bar.set_message(format!(
+                "case {case}, Delta_max = {:.3} lambda, Omega = {omega_db} dB",
+                bound / lambda
+            ));
+            done += 1;
+        })
+        .map_err(|e| in_flags(e.into(), &names(bound_flag)))?;
     bar.finish_and_clear();
     if let Some(path) = &args.output {
         crate::write_output(Some(path), &crate::csv_of(&rows)?)?;
     }
-    let thesis = thesis_marks(&args.channel, omegas.len() > 1);
+    let thesis = thesis_marks(&args.channel, omegas > 1);
     for path in &args.plot {
         plot_curve(
             path,
             args.channel.utility,
             &args.cases,
             &rows,
-            omegas.len() > 1,
+            omegas > 1,
             &thesis,
         )?;
     }
@@ -432,58 +387,45 @@ fn curve(args: &CurveArgs) -> Result<()> {
     crate::emit(&curve_text(&out))
 }
 
-/// Every point of the curve: each case at each mean SNR and bound, analysed and simulated.
-fn curve_rows(
-    args: &CurveArgs,
-    bounds: &[f64],
-    bound_flag: &'static str,
-    omegas: &[f64],
-    mc: &MonteCarlo,
-    bar: &indicatif::ProgressBar,
-) -> Result<Vec<CurveRow>> {
-    let lambda = args.window.carrier.wavelength();
-    let mut rows = Vec::new();
-    for &case in &args.cases {
-        for &omega_db in omegas {
+/// The experiment `stopping curve` runs: each case at each mean SNR and bound (m).
+fn curve_experiment(args: &CurveArgs, bounds: Vec<f64>) -> Result<Curve<LinkUtility>> {
+    let channels = args
+        .sweep
+        .values(&args.channel)
+        .into_iter()
+        .map(|omega_db| {
             let channel = args.channel.at(omega_db);
-            for &bound in bounds {
-                bar.set_message(format!(
-                    "case {case}, Delta_max = {:.3} lambda, Omega = {omega_db} dB",
-                    bound / lambda
-                ));
-                let mut scenario =
-                    args.window
-                        .scenario(case, &channel, Some((bound, bound_flag)))?;
-                scenario.dense_field = match args.dense_field {
-                    DenseFieldArg::Sos => DenseField::SumOfSinusoids,
-                    DenseFieldArg::Markov => DenseField::MarkovChain,
-                };
-                scenario.dense_analysis = match args.dense_analysis {
-                    DenseAnalysisArg::Thesis => DenseAnalysis::Thesis,
-                    DenseAnalysisArg::Exact => DenseAnalysis::ExactChain,
-                };
-                let utility = channel.utility(&scenario.fading)?;
-                // The simulation first: it refuses bad counts before the analysis is paid for.
-                let sim = (args.trials > 0)
-                    .then(|| scenario.simulated(case, &utility, mc))
-                    .transpose()
-                    .map_err(|e| in_flags(e.into(), &names(bound_flag)))?;
-                let analytic = scenario.analytic(case, &utility)?;
-                rows.push(CurveRow {
-                    case,
-                    omega_db,
-                    delta_max_over_lambda: bound / lambda,
-                    n_max: scenario.window(case)?.n_max(),
-                    analytic,
-                    simulated: sim.as_ref().map(|s| s.utilities[0].mean),
-                    simulated_stderr: sim.as_ref().map(|s| s.utilities[0].stderr),
-                    max_abs_delta_over_delta_max: sim.as_ref().map(|s| s.max_abs_delta_m / bound),
-                });
-                bar.inc(1);
-            }
-        }
-    }
-    Ok(rows)
+            let fading = channel.fading()?;
+            Ok((omega_db, fading, channel.utility(&fading)?))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let fading = channels
+        .first()
+        .map(|c| c.1)
+        .context("at least one Omega")?;
+    let mut scenario = args
+        .window
+        .template(fading, bounds.first().copied().unwrap_or(1.0))?;
+    scenario.dense_field = match args.dense_field {
+        DenseFieldArg::Sos => DenseField::SumOfSinusoids,
+        DenseFieldArg::Markov => DenseField::MarkovChain,
+    };
+    scenario.dense_analysis = match args.dense_analysis {
+        DenseAnalysisArg::Thesis => DenseAnalysis::Thesis,
+        DenseAnalysisArg::Exact => DenseAnalysis::ExactChain,
+    };
+    Ok(Curve {
+        cases: args.cases.clone(),
+        bounds_m: bounds,
+        channels,
+        scenario,
+        monte_carlo: (args.trials > 0).then_some(MonteCarlo {
+            trials: args.trials,
+            samples_per_trial: args.samples,
+            warmup: args.warmup,
+            seed: args.seed,
+        }),
+    })
 }
 
 /// What `camp stopping curve` prints of its rows.
@@ -633,14 +575,11 @@ struct StepRow {
 }
 
 fn simulate(args: &SimulateArgs) -> Result<()> {
-    let scenario = args.window.scenario(args.case, &args.channel, None)?;
+    let scenario = args.window.scenario(args.case, &args.channel)?;
     let utility = args.channel.utility(&scenario.fading)?;
     let window = scenario.window(args.case)?;
-    let mut controller = scenario.controller(args.case, &utility)?;
     // The robot covers duration * v_ref of path; draw that many samples and its window more.
-    let count = (args.duration * window.v_ref() / window.spacing()).ceil()
-        + 2.0 * window.n_max() as f64
-        + 4.0;
+    let count = scenario.trajectory_samples(args.case, args.duration)?;
     if count > MAX_TRAJECTORY_SAMPLES {
         return Err(BadInput(format!(
             "--duration {} s at --v-ref {} m/s past samples {:.3e} m apart (--delta) needs \
@@ -651,20 +590,7 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
         ))
         .into());
     }
-    let count = count as usize;
-    let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
-    let samples = scenario.sampler(args.case)?(&mut rng, count);
-    let mut steps: Vec<Step> = Vec::new();
-    let utilities: [&dyn Utility; 1] = [&utility];
-    run_path(
-        &mut controller,
-        &samples,
-        &utilities,
-        0,
-        args.case.full(),
-        Some(&mut steps),
-    );
-    steps.retain(|s| s.time_s <= args.duration);
+    let steps = scenario.trajectory(args.case, &utility, args.duration, args.seed)?;
     let rows: Vec<StepRow> = steps
         .iter()
         .map(|s| StepRow {
@@ -771,7 +697,7 @@ pub struct PdfArgs {
 fn pdf(args: &PdfArgs) -> Result<()> {
     let mut columns = Vec::new();
     for &case in &args.cases {
-        let scenario = args.window.scenario(case, &args.channel, None)?;
+        let scenario = args.window.scenario(case, &args.channel)?;
         let utility = args.channel.utility(&scenario.fading)?;
         columns.push((
             case,

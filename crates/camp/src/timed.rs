@@ -5,14 +5,11 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use camp_motion::timed::{
-    ClosedLoop, MAX_ESTIMATOR_WINDOW, PolicyComparison, StopBudget, Table, TableResult,
-    TrackingLoop,
+    ClosedLoop, LoopSettings, MAX_ESTIMATOR_WINDOW, PolicyComparison, StopBudget, THESIS_OMEGAS_DB,
+    Table, TableResult,
 };
-use camp_radio::field::IidField;
 use camp_radio::units;
 use clap::{Args, Subcommand};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 
 use crate::channel::{ChannelArgs, OmegaSweep, in_flags, omega_values};
 use crate::length::CarrierArgs;
@@ -35,9 +32,6 @@ const MAX_START_M: f64 = 1e6;
 /// The most field samples `timed table` may draw in all its runs: a few seconds (the default
 /// table draws 1.6e6).
 const MAX_TABLE_SAMPLES: f64 = 5e6;
-
-/// Table 4.1's mean SNRs, dB: `timed table` without --omega-db or --omegas-db.
-const TABLE_OMEGAS_DB: [f64; 4] = [0.0, 3.0, 6.0, 10.0];
 
 /// The chapter 4 libraries' parameter names and the flags that set them; `pole` is the flag
 /// the closed-loop pole came from.
@@ -109,39 +103,17 @@ impl LoopArgs {
         a: f64,
         pole: &'static str,
     ) -> Result<ClosedLoop> {
-        let build = || -> Result<ClosedLoop, camp_motion::MotionError> {
-            let closed = ClosedLoop {
-                budget: StopBudget::new(tau_d, sigma2)?,
-                tracking: TrackingLoop::new(
-                    tau_d,
-                    self.v_ref,
-                    self.v_d,
-                    sigma2 / (tau_d * tau_d) + 1.0,
-                    a,
-                )?,
-                estimator_window: self.estimator_window,
-                estimator_spacing: self.carrier.wavelength() / 2.0,
-                detection_snr: self.detection_db.map(units::from_db),
-                initial_offset_db: self.initial_offset_db,
-            };
-            closed.validate()?;
-            Ok(closed)
+        let settings = LoopSettings {
+            v_ref: self.v_ref,
+            v_drive: self.v_d,
+            estimator_window: self.estimator_window,
+            estimator_spacing: self.carrier.wavelength() / 2.0,
+            detection_snr: self.detection_db.map(units::from_db),
+            initial_offset_db: self.initial_offset_db,
         };
-        build().map_err(|e| in_flags(e.into(), &names(pole)))
-    }
-
-    /// `closed` run over `field` for `distance` m from `start`, with errors in flags.
-    fn run(
-        &self,
-        closed: &ClosedLoop,
-        field: &IidField,
-        utility: &impl camp_radio::utility::Utility,
-        (distance, start, record): (f64, f64, bool),
-        rng: &mut ChaCha8Rng,
-    ) -> Result<camp_motion::timed::LoopRun> {
-        closed
-            .run(field, utility, distance, start, record, rng)
-            .map_err(|e| in_flags(e.into(), &names("--a")))
+        StopBudget::new(tau_d, sigma2)
+            .and_then(|budget| ClosedLoop::new(budget, a, &settings))
+            .map_err(|e| in_flags(e.into(), &names(pole)))
     }
 }
 
@@ -186,7 +158,7 @@ pub struct TableArgs {
 }
 
 fn table(args: &TableArgs) -> Result<()> {
-    let omegas = omega_values(&args.omegas_db, &args.channel, &TABLE_OMEGAS_DB);
+    let omegas = omega_values(&args.omegas_db, &args.channel, &THESIS_OMEGAS_DB);
     // Every pole's loop first, so that a bad one is refused before any run.
     let loops = args
         .poles
@@ -322,15 +294,16 @@ fn step(args: &StepArgs) -> Result<()> {
         .closed_loop(args.tau_d, args.sigma2, args.a, "--a")?;
     let fading = args.channel.fading()?;
     let utility = args.channel.utility(&fading)?;
-    let mut rng = ChaCha8Rng::seed_from_u64(args.run.seed);
-    let field = IidField::draw(fading, closed.estimator_spacing, &mut rng)?;
-    let run = args.run.run(
-        &closed,
-        &field,
-        &utility,
-        (args.distance, args.start, true),
-        &mut rng,
-    )?;
+    let run = closed
+        .run_seeded(
+            fading,
+            &utility,
+            args.distance,
+            args.start,
+            true,
+            args.run.seed,
+        )
+        .map_err(|e| in_flags(e.into(), &names("--a")))?;
     crate::write_output(args.output.as_deref(), &crate::csv_of(&run.trace)?)?;
     for path in &args.plot {
         let delta = run.trace.iter().map(|c| (c.time_s, c.delta_m)).collect();

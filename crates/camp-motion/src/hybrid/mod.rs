@@ -13,8 +13,11 @@
 //!   enumerates switching sequences with the buffer modelled exactly. Both are a [`Law`].
 //! - [`Simulation`]: the continuous plant with the buffer floor, throughput noise and buffer
 //!   impulses; [`Trajectory::limit_cycle`] measures what it settles into.
+//! - [`Solve`] and [`Run`]: the two as experiments, relaxed DP to a shipped and checked
+//!   controller, and a controller's closed loop measured.
 
 mod controller;
+mod experiment;
 mod game;
 mod horizon;
 mod model;
@@ -26,6 +29,7 @@ mod riccati;
 mod simulate;
 
 pub use controller::{Controller, Decision, Law, Rule};
+pub use experiment::{Run, RunReport, Solve, SolveReport, Solved};
 pub use horizon::{MAX_HORIZON, MAX_SWITCHES, RecedingHorizon};
 pub use model::{BufferRobot, Matrix, Mode, STATE, State};
 pub use path::SinePath;

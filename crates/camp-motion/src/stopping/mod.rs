@@ -6,9 +6,11 @@
 //! beats the [`Thresholds`] of an optimal stopping rule. A [`StopAndGo`] controller runs any
 //! [`Strategy`], on a robot or in the event-driven simulator ([`run_path`], [`monte_carlo`]).
 //! [`ResultingSnr`] is the analysis: the SNR distribution each strategy produces. A
-//! [`Scenario`] puts them together for the five [`Case`]s of Table 3.1.
+//! [`Scenario`] puts them together for the five [`Case`]s of Table 3.1; [`Curve`] runs them
+//! against the tracking bound and the mean SNR (Figs 3.10, 3.11, 3.20).
 
 mod analysis;
+mod curve;
 mod experiment;
 mod kink;
 mod online;
@@ -18,6 +20,7 @@ mod thresholds;
 mod window;
 
 pub use analysis::ResultingSnr;
+pub use curve::{Curve, CurveRow, DENSE_SAMPLE_COST, THESIS_BOUNDS, ThresholdCurve};
 pub use experiment::{
     Case, CaseStrategy, DenseAnalysis, DenseField, MAX_DENSE_HORIZON, MAX_NEIGHBOUR_CORRELATION,
     Scenario,

@@ -1,9 +1,11 @@
 use std::collections::VecDeque;
 
-use camp_radio::field::Field;
+use camp_radio::Nakagami;
+use camp_radio::field::{Field, IidField};
 use camp_radio::units;
 use camp_radio::utility::Utility;
-use rand::{Rng, RngExt};
+use rand::{Rng, RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use super::{StopBudget, TrackingLoop};
@@ -78,7 +80,51 @@ pub struct LoopRun {
     pub trace: Vec<Cycle>,
 }
 
+/// What a [`ClosedLoop`] needs beside its stop budget and pole (the thesis' Table 4.1 uses
+/// `v_ref = 0.1`, `v_d = 0.2` m/s, `M_E = 100` samples half a wavelength apart).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LoopSettings {
+    /// The reference speed, m/s.
+    pub v_ref: f64,
+    /// The driving speed `v_d`, m/s.
+    pub v_drive: f64,
+    /// The estimator's window `M_E`, samples.
+    pub estimator_window: usize,
+    /// The distance between estimator samples, m.
+    pub estimator_spacing: f64,
+    /// The receiver's detection threshold (linear SNR), if packets can be lost.
+    pub detection_snr: Option<f64>,
+    /// The controller's initial offset `u[0]`, dB.
+    pub initial_offset_db: f64,
+}
+
 impl ClosedLoop {
+    /// The loop of the threshold policy of `budget` with closed-loop pole `pole`: its tracking
+    /// loop's `alpha` is the policy's `sigma^2 / tau_d^2 + 1`. Checked.
+    pub fn new(
+        budget: StopBudget,
+        pole: f64,
+        settings: &LoopSettings,
+    ) -> Result<Self, MotionError> {
+        let (tau_d, sigma2) = (budget.drive_s, budget.variance_s2);
+        let closed = ClosedLoop {
+            budget,
+            tracking: TrackingLoop::new(
+                tau_d,
+                settings.v_ref,
+                settings.v_drive,
+                sigma2 / (tau_d * tau_d) + 1.0,
+                pole,
+            )?,
+            estimator_window: settings.estimator_window,
+            estimator_spacing: settings.estimator_spacing,
+            detection_snr: settings.detection_snr,
+            initial_offset_db: settings.initial_offset_db,
+        };
+        closed.validate()?;
+        Ok(closed)
+    }
+
     /// Checks the parameters' consistency.
     pub fn validate(&self) -> Result<(), MotionError> {
         let alpha = self.budget.variance_s2 / (self.budget.drive_s * self.budget.drive_s) + 1.0;
@@ -158,6 +204,23 @@ impl ClosedLoop {
     /// The field samples a run of `distance_m` takes: its cycles times the samples per drive.
     pub fn samples(&self, distance_m: f64) -> f64 {
         (distance_m / self.drive_m()).ceil() * self.samples_per_drive()
+    }
+
+    /// A run of `distance_m` from `start_delta_m` over independent fading `fading`, one
+    /// sample per estimator spacing, drawn with ChaCha8 seeded with `seed` (the field first,
+    /// then the run's packet losses): what every row of Table 4.1 and `camp timed step` run.
+    pub fn run_seeded(
+        &self,
+        fading: Nakagami,
+        utility: &impl Utility,
+        distance_m: f64,
+        start_delta_m: f64,
+        record: bool,
+        seed: u64,
+    ) -> Result<LoopRun, MotionError> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let field = IidField::draw(fading, self.estimator_spacing, &mut rng)?;
+        self.run(&field, utility, distance_m, start_delta_m, record, &mut rng)
     }
 
     /// Runs the robot over `field` for `distance_m` of path, starting `start_delta_m` from its

@@ -13,13 +13,13 @@ mod table;
 mod tracking;
 
 pub use closed_loop::{
-    ClosedLoop, Cycle, LoopRun, MAX_ESTIMATOR_WINDOW, MAX_RUN_SAMPLES, MAX_START_M, StopDecision,
-    Stopper,
+    ClosedLoop, Cycle, LoopRun, LoopSettings, MAX_ESTIMATOR_WINDOW, MAX_RUN_SAMPLES, MAX_START_M,
+    StopDecision, Stopper,
 };
 pub use compare::{PolicyComparison, PolicyPoint};
 pub use policy::{
     AffinePolicy, BIN_DB, BIN_RANGE_DB, FINE_BIN_DB, OptimalPolicy, PolicyPerformance, SnrBins,
     StopBudget, ThresholdPolicy, driving_utility,
 };
-pub use table::{Table, TableResult, TableRow};
+pub use table::{THESIS_OMEGAS_DB, Table, TableResult, TableRow};
 pub use tracking::{CircleCheck, TrackingLoop};

@@ -6,14 +6,14 @@
 use std::collections::BTreeMap;
 
 use camp_radio::Nakagami;
-use camp_radio::field::IidField;
 use camp_radio::utility::Utility;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use super::{ClosedLoop, StopBudget, ThresholdPolicy, driving_utility};
 use crate::MotionError;
+
+/// Table 4.1's mean SNRs, dB.
+pub const THESIS_OMEGAS_DB: [f64; 4] = [0.0, 3.0, 6.0, 10.0];
 
 /// The experiment.
 #[derive(Debug, Clone, PartialEq)]
@@ -81,9 +81,8 @@ impl<U: Utility> Table<U> {
             let mut improvement = BTreeMap::new();
             let mut rms = 0.0;
             for (omega_db, fading, utility) in &self.channels {
-                let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
-                let field = IidField::draw(*fading, closed.estimator_spacing, &mut rng)?;
-                let run = closed.run(&field, utility, self.distance_m, 0.0, false, &mut rng)?;
+                let run =
+                    closed.run_seeded(*fading, utility, self.distance_m, 0.0, false, self.seed)?;
                 let gain = run.average_utility / run.driving_utility - 1.0;
                 improvement.insert(key(*omega_db), gain * 100.0);
                 rms = run.rms_position_error_m;

@@ -12,15 +12,18 @@
 //! - [`NakagamiField`]: any Rayleigh field mapped to Nakagami-m, sample by sample,
 //! - [`Shadowing`]: spatially correlated lognormal shadowing (Gudmundson's exponential model),
 //! - [`Composite`]: path loss + shadowing + fading, the radio map of the mission simulator.
+//! - [`RadioMap`]: which of them to draw, as a recipe (what `camp radio field` records).
 
 mod composite;
 mod iid;
+mod map;
 mod nakagami;
 mod shadowing;
 mod sinusoids;
 
 pub use composite::Composite;
 pub use iid::IidField;
+pub use map::{Fading, RadioMap};
 pub use nakagami::NakagamiField;
 pub use shadowing::Shadowing;
 pub use sinusoids::{DEFAULT_SCATTERERS, PlaneWaves, ZhengXiao};
