@@ -4,7 +4,11 @@
 
 mod coord;
 mod errors;
+mod hybrid;
 mod mission;
+mod radio;
+mod stopping;
+mod timed;
 
 use pyo3::prelude::*;
 
@@ -30,5 +34,9 @@ fn _camp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     submodule(m, "coord", coord::fill)?;
     submodule(m, "mission", mission::fill)?;
+    submodule(m, "radio", radio::fill)?;
+    submodule(m, "stopping", stopping::fill)?;
+    submodule(m, "timed", timed::fill)?;
+    submodule(m, "hybrid", hybrid::fill)?;
     Ok(())
 }
