@@ -1,13 +1,13 @@
 //! `camp.hybrid`: state-triggered stopping by hybrid optimal control and relaxed dynamic
-//! programming (chapter 5), as `camp hybrid solve` and `simulate` compute it: `Solve::run`
-//! and `Run::run`, the same numbers and the same controller files.
+//! programming (chapter 5), as `camp hybrid solve`, `simulate` and `spread` compute it:
+//! `Solve::run`, `Run::run` and `Spread::run`, the same numbers and the same controller files.
 
 use std::sync::OnceLock;
 
 use camp_motion::MotionError;
 use camp_motion::hybrid::{
     BufferRobot, Controller as Table, Impulse, Mode, Problem, PruneMethod, Pruning, Relaxation,
-    RelaxedDp, Rule, Run, Simulation, Solve, State,
+    RelaxedDp, Rule, Run, Simulation, Solve, Spread, State,
 };
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
@@ -264,6 +264,12 @@ fn unshipped() -> PyErr {
     rule = "lookahead", check_states = 2000, seed = 1
 ))]
 #[allow(clippy::too_many_arguments)]
+#[pyo3(
+    text_signature = "(*, k_v=100.0, v_ref=1.0, inflow=2.0, stand_throughput=3.0, drive_throughput=1.0, \
+    tau=0.1, q=(1.0, 0.0, 1.0, 5.0, 0.0), r=1.0, eta=0.9, alpha=2.0, alpha_lo=None, \
+    iterations=100, tolerance=1e-9, method='cutting_planes', rule='lookahead', \
+    check_states=2000, seed=1)"
+)]
 fn solve<'py>(
     py: Python<'py>,
     k_v: f64,
@@ -394,6 +400,10 @@ fn impulses(given: &[Bound<'_, PyAny>]) -> PyResult<Vec<Impulse>> {
     seed = 1, samples = false
 ))]
 #[allow(clippy::too_many_arguments)]
+#[pyo3(
+    text_signature = "(controller=None, *, rule=None, duration=60.0, substeps=20, x0=(0.0, 0.0, 0.0, \
+    0.0), settle=20.0, impulse=(), stand_noise_std=0.0, seed=1, samples=False)"
+)]
 fn simulate<'py>(
     py: Python<'py>,
     controller: Option<Bound<'py, PyAny>>,
@@ -464,10 +474,93 @@ fn simulate<'py>(
     Ok(out)
 }
 
+/// How the closed loop varies with the iteration and the pruning tolerance (`camp hybrid
+/// spread`): the controller of every iteration from `from_` to `to`, for each tolerance, read
+/// by every rule and checked over 120 s. A dict: "summary", the list `camp hybrid spread
+/// --json` prints (per tolerance and rule: controllers, healthy, healthy_period_range_s,
+/// healthy_median_cost), and "rows", one dict per controller (the CSV of `-o`). Releases the
+/// GIL; the defaults take minutes.
+///
+/// The model and cost are `solve`'s; alpha: alpha_hi > 1, alpha_lo = 1 / alpha [2]; from_:
+/// the first iteration, 1 to 10 000 [60] (`--from`); to: the last, at least from_ [100];
+/// tolerances: the pruning tolerances, each 0 to 0.1 [1e-6, 1e-9, 1e-12].
+#[pyfunction]
+#[pyo3(signature = (
+    *, k_v = 100.0, v_ref = 1.0, inflow = 2.0, stand_throughput = 3.0, drive_throughput = 1.0,
+    tau = 0.1, q = vec![1.0, 0.0, 1.0, 5.0, 0.0], r = 1.0, eta = 0.9, alpha = 2.0, from_ = 60,
+    to = 100, tolerances = vec![1e-6, 1e-9, 1e-12]
+))]
+#[pyo3(
+    text_signature = "(*, k_v=100.0, v_ref=1.0, inflow=2.0, stand_throughput=3.0, \
+    drive_throughput=1.0, tau=0.1, q=(1.0, 0.0, 1.0, 5.0, 0.0), r=1.0, eta=0.9, alpha=2.0, \
+    from_=60, to=100, tolerances=(1e-06, 1e-09, 1e-12))"
+)]
+#[allow(clippy::too_many_arguments)]
+fn spread<'py>(
+    py: Python<'py>,
+    k_v: f64,
+    v_ref: f64,
+    inflow: f64,
+    stand_throughput: f64,
+    drive_throughput: f64,
+    tau: f64,
+    q: Vec<f64>,
+    r: f64,
+    eta: f64,
+    alpha: f64,
+    from_: i64,
+    to: i64,
+    tolerances: Vec<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let problem = problem(
+        k_v,
+        v_ref,
+        inflow,
+        stand_throughput,
+        drive_throughput,
+        tau,
+        &q,
+        r,
+        eta,
+    )?;
+    above("alpha", alpha, 1.0, 1e3)?;
+    let (from, to) = (
+        count("from_", from_, 1..=10_000)?,
+        count("to", to, 1..=10_000)?,
+    );
+    if from > to {
+        return Err(errors::input(format!(
+            "from_ must not exceed to, got {from} and {to}"
+        )));
+    }
+    for &t in &tolerances {
+        real("tolerances", t, 0.0, 0.1)?;
+    }
+    let experiment = Spread {
+        problem,
+        relaxation: Relaxation::new(1.0 / alpha, alpha).map_err(|e| named(&e))?,
+        pruning: Pruning::default(),
+        from,
+        to,
+        tolerances,
+    };
+    let rows = py
+        .detach(|| experiment.run(|_, _, _| {}))
+        .map_err(|e| named(&e))?;
+    let out = PyDict::new(py);
+    out.set_item(
+        "summary",
+        errors::to_python(py, &experiment.summary(&rows))?,
+    )?;
+    out.set_item("rows", errors::to_python(py, &rows)?)?;
+    Ok(out)
+}
+
 /// Adds `camp.hybrid`'s functions and classes to `m`.
 pub fn fill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Controller>()?;
     m.add_function(wrap_pyfunction!(solve, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(spread, m)?)?;
     Ok(())
 }

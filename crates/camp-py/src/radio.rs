@@ -659,6 +659,12 @@ const MAP_NAMES: [(&str, &str); 4] = [
     frequency_hz = None, wavelength = None
 ))]
 #[allow(clippy::too_many_arguments)]
+#[pyo3(
+    text_signature = "(xs, ys=None, *, kind='nakagami', m=1.0, omega_db=10.0, spacing='lambda/12', \
+    seed=1, path_loss=False, path_loss_exponent=None, start_distance=None, \
+    shadowing_db=0.0, shadowing_decorrelation=None, noise_floor_dbm=-96.0, \
+    scatterers=None, frequency_hz=None, wavelength=None)"
+)]
 fn field(
     py: Python<'_>,
     xs: PyArrayLikeDyn<'_, f64, AllowTypeChange>,
@@ -758,6 +764,14 @@ fn broadcast_shape(a: &[usize], b: &[usize]) -> PyResult<Vec<usize>> {
     frequency_hz = None, wavelength = None
 ))]
 #[allow(clippy::too_many_arguments)]
+#[pyo3(
+    text_signature = "(*, kind='nakagami', m=1.0, omega_db=10.0, length=100.0, spacing='lambda/12', \
+    seed=1, path_loss=False, path_loss_exponent=None, start_distance=None, \
+    shadowing_db=0.0, shadowing_decorrelation=None, stops=0, stop_samples=None, \
+    measurement_noise_db=0.0, speed=0.125, noise_floor_dbm=-96.0, \
+    detection_threshold_dbm=None, scatterers=None, frequency_hz=None, \
+    wavelength=None)"
+)]
 fn simulate<'py>(
     py: Python<'py>,
     kind: &str,
@@ -971,6 +985,10 @@ fn samples_of(
     window = LengthArg(Length::Metres(1.0)), speed = None, frequency_hz = None, wavelength = None
 ))]
 #[allow(clippy::too_many_arguments)]
+#[pyo3(
+    text_signature = "(rss_dbm, position_m=None, time_s=None, moving=None, *, window=1.0, speed=None, \
+    frequency_hz=None, wavelength=None)"
+)]
 fn fit(
     py: Python<'_>,
     rss_dbm: PyArrayLikeDyn<'_, f64, AllowTypeChange>,
@@ -1028,6 +1046,10 @@ fn fit(
     antenna_gains_db = 0.0, min_distance_m = 1.0, frequency_hz = None, wavelength = None
 ))]
 #[allow(clippy::too_many_arguments)]
+#[pyo3(
+    text_signature = "(distance_m, *, path_loss_exponent=3.0, tx_power_dbm=0.0, noise_floor_dbm=-96.0, \
+    antenna_gains_db=0.0, min_distance_m=1.0, frequency_hz=None, wavelength=None)"
+)]
 fn link_budget<'py>(
     py: Python<'py>,
     distance_m: PyArrayLikeDyn<'_, f64, AllowTypeChange>,

@@ -178,6 +178,13 @@ impl Loop {
     sigma2 = 75.0
 ))]
 #[allow(clippy::too_many_arguments)]
+#[pyo3(
+    text_signature = "(*, poles=(0.99, 0.95, 0.9, 0.8, 0.5), omegas_db=None, distance=5000.0, \
+    omega_db=None, m=1.0, utility='capacity', packet_bytes=None, packet_rate=None, \
+    ber_scale=None, v_ref=0.1, v_d=0.2, estimator_window=100, detection_db=None, \
+    initial_offset_db=0.0, seed=1, frequency_hz=None, wavelength=None, tau_d=5.0, \
+    sigma2=75.0)"
+)]
 fn table(
     py: Python<'_>,
     poles: Vec<f64>,
@@ -267,6 +274,12 @@ fn table(
     initial_offset_db = 0.0, seed = 1, frequency_hz = None, wavelength = None
 ))]
 #[allow(clippy::too_many_arguments)]
+#[pyo3(
+    text_signature = "(*, a=0.9, start=-30.0, distance=300.0, tau_d=3.0, sigma2=27.0, omega_db=None, \
+    m=1.0, utility='capacity', packet_bytes=None, packet_rate=None, ber_scale=None, \
+    v_ref=0.1, v_d=0.2, estimator_window=100, detection_db=None, \
+    initial_offset_db=0.0, seed=1, frequency_hz=None, wavelength=None)"
+)]
 fn step<'py>(
     py: Python<'py>,
     a: f64,

@@ -2,6 +2,7 @@
 `simulate` (the same controller file, the same numbers), the CLI's messages for bad input, and
 solving that lets other threads run."""
 
+import csv
 import threading
 import time
 
@@ -74,6 +75,23 @@ def test_controllers_load_decide_and_sample(solved, controller_file, tmp_path):
     s = run["samples"]
     assert len(s["time_s"]) == 10 * 10 * 2 + 1 and s["stand"].dtype == bool
     assert np.max(np.abs(s["delta_m"])) == pytest.approx(run["max_abs_delta_m"])
+
+
+def test_spreads_are_the_clis(cli, tmp_path):
+    out = tmp_path / "spread.csv"
+    args = ["--from", "28", "--to", "30", "--tolerances", "1e-9,1e-6", "--alpha", "3"]
+    want = cli.json("hybrid", "spread", *args)
+    cli.run("hybrid", "spread", *args, "-o", out)
+    got = hybrid.spread(from_=28, to=30, tolerances=[1e-9, 1e-6], alpha=3.0)
+    assert got["summary"] == want
+    rows = list(csv.DictReader(out.read_text().splitlines()))
+    assert len(got["rows"]) == len(rows) == 2 * 3 * 3
+    for mine, theirs in zip(got["rows"], rows):
+        assert mine["rule"] == theirs["rule"] and mine["iteration"] == int(theirs["iteration"])
+        assert mine["healthy"] == (theirs["healthy"] == "true")
+        assert mine["discounted_cost"] == float(theirs["discounted_cost"])
+    with pytest.raises(camp.InputError, match="from_ must not exceed to, got 31 and 30"):
+        hybrid.spread(from_=31, to=30)
 
 
 def test_bad_input_is_refused_with_the_clis_messages(cli, tmp_path):

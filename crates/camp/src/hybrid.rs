@@ -7,7 +7,8 @@ use anyhow::Result;
 use camp_motion::hybrid::{
     BufferRobot, Candidate, Controller, Health, Impulse, Law, MAX_HORIZON, MAX_SWITCHES, Mode,
     Plant, Problem, PruneCounts, PruneMethod, Pruning, RecedingHorizon, Relaxation, RelaxedDp,
-    Rule, Run, Simulation, SinePath, Solve, SolveReport, Solved, State, Trajectory,
+    Rule, Run, Simulation, SinePath, Solve, SolveReport, Solved, Spread, SpreadSummary, State,
+    Trajectory,
 };
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
@@ -858,31 +859,6 @@ pub struct SpreadArgs {
     pub json: bool,
 }
 
-#[derive(Debug, Serialize)]
-struct SpreadRow {
-    tolerance: f64,
-    iteration: usize,
-    candidates: usize,
-    rule: Rule,
-    healthy: bool,
-    period_s: Option<f64>,
-    stop_fraction: Option<f64>,
-    longest_stop_s: f64,
-    max_abs_delta_m: f64,
-    discounted_cost: f64,
-}
-
-#[derive(Debug, Serialize)]
-struct SpreadSummary {
-    tolerance: f64,
-    rule: Rule,
-    controllers: usize,
-    healthy: usize,
-    healthy_period_range_s: Option<(f64, f64)>,
-    /// The median over the healthy tables of the cost (5.1) from rest with an empty buffer.
-    healthy_median_cost: Option<f64>,
-}
-
 fn spread(args: &SpreadArgs) -> Result<()> {
     check_outputs(&[], &outputs(&[("--output", &args.output)], &[]))?;
     if args.from > args.to {
@@ -892,83 +868,34 @@ fn spread(args: &SpreadArgs) -> Result<()> {
         ))
         .into());
     }
-    let problem = args.model.problem()?;
-    let mut rows = Vec::new();
-    for &tolerance in &args.tolerances {
-        let solver = SolverArgs {
-            alpha: args.alpha,
-            iterations: args.to,
-            tolerance,
-            ..Defaults::parse_from(["camp"]).solver
-        };
-        let dp = solver.relaxed_dp(problem.clone())?;
-        let (tables, _) = iterate(&dp, args.to);
-        for (i, table) in tables.iter().enumerate().skip(args.from - 1) {
-            for rule in Rule::ALL {
-                let c = Controller::new(problem.clone(), dp.relaxation(), i + 1, table.clone())?
-                    .with_rule(rule);
-                let h = Health::assess(&c, camp_motion::hybrid::HEALTH_RUN_S)?;
-                rows.push(SpreadRow {
-                    tolerance,
-                    iteration: i + 1,
-                    candidates: table.len(),
-                    rule,
-                    healthy: h.healthy,
-                    period_s: h.cycle.map(|c| c.period_s),
-                    stop_fraction: h.cycle.map(|c| c.stop_fraction),
-                    longest_stop_s: h.longest_stop_s,
-                    max_abs_delta_m: h.max_abs_delta_m,
-                    discounted_cost: h.discounted_cost,
-                });
-            }
-        }
-    }
+    let experiment = Spread {
+        problem: args.model.problem()?,
+        relaxation: Relaxation::new(1.0 / args.alpha, args.alpha)?,
+        pruning: Pruning::default(),
+        from: args.from,
+        to: args.to,
+        tolerances: args.tolerances.clone(),
+    };
+    let bar = crate::progress::bar(
+        Some(args.to as u64),
+        "{bar:30} {pos}/{len} {msg} [{elapsed}]",
+    );
+    let rows = experiment.run(|tolerance, k, candidates| {
+        bar.set_position(k as u64);
+        bar.set_message(format!(
+            "tolerance {tolerance:e}: N_k = {}",
+            candidates.len()
+        ));
+    })?;
+    bar.finish_and_clear();
     if let Some(path) = &args.output {
         write_output(Some(path), &csv_of(&rows)?)?;
     }
-    let summary = spread_summary(&args.tolerances, &rows);
+    let summary = experiment.summary(&rows);
     if args.json {
         return print_json(&summary);
     }
     emit(&spread_text(&summary))
-}
-
-/// Per tolerance and rule: how many controllers are healthy, their periods and median cost.
-fn spread_summary(tolerances: &[f64], rows: &[SpreadRow]) -> Vec<SpreadSummary> {
-    let mut summary = Vec::new();
-    for &tolerance in tolerances {
-        for rule in Rule::ALL {
-            let mine: Vec<&SpreadRow> = rows
-                .iter()
-                .filter(|r| r.tolerance == tolerance && r.rule == rule)
-                .collect();
-            let periods: Vec<f64> = mine
-                .iter()
-                .filter(|r| r.healthy)
-                .filter_map(|r| r.period_s)
-                .collect();
-            let mut costs: Vec<f64> = mine
-                .iter()
-                .filter(|r| r.healthy)
-                .map(|r| r.discounted_cost)
-                .collect();
-            costs.sort_by(f64::total_cmp);
-            summary.push(SpreadSummary {
-                tolerance,
-                rule,
-                healthy_median_cost: costs.get(costs.len() / 2).copied(),
-                controllers: mine.len(),
-                healthy: mine.iter().filter(|r| r.healthy).count(),
-                healthy_period_range_s: (!periods.is_empty()).then(|| {
-                    (
-                        periods.iter().copied().fold(f64::INFINITY, f64::min),
-                        periods.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-                    )
-                }),
-            });
-        }
-    }
-    summary
 }
 
 /// What `camp hybrid spread` prints of its summary.

@@ -1,6 +1,7 @@
 //! The chapter 5 experiments as library calls: relaxed DP solved to a shipped controller with
 //! its checks (Fig 5.2, `camp hybrid solve`), and a controller's closed loop measured (Figs
-//! 5.4-5.6, `camp hybrid simulate`).
+//! 5.4-5.6, `camp hybrid simulate`), and how the loop varies with the iteration and the pruning
+//! tolerance (`camp hybrid spread`).
 
 use std::time::Instant;
 
@@ -9,8 +10,8 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use super::{
-    Candidate, Controller, Health, Impulse, Plant, PruneCounts, RelaxationCheck, RelaxedDp, Rule,
-    Simulation, State, Trajectory,
+    Candidate, Controller, HEALTH_RUN_S, Health, Impulse, Plant, Problem, PruneCounts, Pruning,
+    Relaxation, RelaxationCheck, RelaxedDp, Rule, Simulation, State, Trajectory,
 };
 use crate::MotionError;
 
@@ -200,10 +201,158 @@ impl Run {
     }
 }
 
+/// How the closed loop varies with the iteration and the pruning tolerance: the controller of
+/// every iteration in `from..=to`, for each tolerance, read by every rule and checked by
+/// [`Health::assess`] (`camp hybrid spread`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spread {
+    /// The problem.
+    pub problem: Problem,
+    /// The relaxation.
+    pub relaxation: Relaxation,
+    /// The pruning test; its tolerance is each of `tolerances` in turn.
+    pub pruning: Pruning,
+    /// The first iteration checked (from 1).
+    pub from: usize,
+    /// The last iteration checked, at least `from`.
+    pub to: usize,
+    /// The pruning tolerances.
+    pub tolerances: Vec<f64>,
+}
+
+/// One controller of a [`Spread`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpreadRow {
+    /// The pruning tolerance.
+    pub tolerance: f64,
+    /// The iteration.
+    pub iteration: usize,
+    /// Its table's matrices.
+    pub candidates: usize,
+    /// How the table is read.
+    pub rule: Rule,
+    /// Whether the closed loop is healthy.
+    pub healthy: bool,
+    /// The limit cycle's period, s.
+    pub period_s: Option<f64>,
+    /// Its stop fraction.
+    pub stop_fraction: Option<f64>,
+    /// The longest stop, s.
+    pub longest_stop_s: f64,
+    /// `max |Delta|` over the check's second half, m.
+    pub max_abs_delta_m: f64,
+    /// The cost (5.1) from rest with an empty buffer.
+    pub discounted_cost: f64,
+}
+
+/// Per tolerance and rule: how many controllers are healthy, their periods and median cost.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpreadSummary {
+    /// The pruning tolerance.
+    pub tolerance: f64,
+    /// The rule.
+    pub rule: Rule,
+    /// Controllers checked.
+    pub controllers: usize,
+    /// Healthy ones.
+    pub healthy: usize,
+    /// The shortest and longest period of the healthy ones, s.
+    pub healthy_period_range_s: Option<(f64, f64)>,
+    /// The median over the healthy tables of the cost (5.1) from rest with an empty buffer.
+    pub healthy_median_cost: Option<f64>,
+}
+
+impl Spread {
+    /// Every controller, calling `observe(tolerance, k, Pi_k)` after each iteration.
+    pub fn run(
+        &self,
+        mut observe: impl FnMut(f64, usize, &[Candidate]),
+    ) -> Result<Vec<SpreadRow>, MotionError> {
+        MotionError::check(
+            (1..=self.to).contains(&self.from),
+            "from",
+            self.from as f64,
+            format!("an iteration from 1 to to = {}", self.to),
+        )?;
+        let mut rows = Vec::new();
+        for &tolerance in &self.tolerances {
+            let pruning = Pruning {
+                tolerance,
+                ..self.pruning
+            };
+            let dp = RelaxedDp::new(self.problem.clone(), self.relaxation, pruning)?;
+            let (tables, _) = dp.tables(self.to, |k, c| observe(tolerance, k, c));
+            for (i, table) in tables.iter().enumerate().skip(self.from - 1) {
+                for rule in Rule::ALL {
+                    let c = Controller::new(
+                        self.problem.clone(),
+                        self.relaxation,
+                        i + 1,
+                        table.clone(),
+                    )?
+                    .with_rule(rule);
+                    let h = Health::assess(&c, HEALTH_RUN_S)?;
+                    rows.push(SpreadRow {
+                        tolerance,
+                        iteration: i + 1,
+                        candidates: table.len(),
+                        rule,
+                        healthy: h.healthy,
+                        period_s: h.cycle.map(|c| c.period_s),
+                        stop_fraction: h.cycle.map(|c| c.stop_fraction),
+                        longest_stop_s: h.longest_stop_s,
+                        max_abs_delta_m: h.max_abs_delta_m,
+                        discounted_cost: h.discounted_cost,
+                    });
+                }
+            }
+        }
+        Ok(rows)
+    }
+
+    /// The rows summarised per tolerance and rule.
+    pub fn summary(&self, rows: &[SpreadRow]) -> Vec<SpreadSummary> {
+        let mut summary = Vec::new();
+        for &tolerance in &self.tolerances {
+            for rule in Rule::ALL {
+                let mine: Vec<&SpreadRow> = rows
+                    .iter()
+                    .filter(|r| r.tolerance == tolerance && r.rule == rule)
+                    .collect();
+                let periods: Vec<f64> = mine
+                    .iter()
+                    .filter(|r| r.healthy)
+                    .filter_map(|r| r.period_s)
+                    .collect();
+                let mut costs: Vec<f64> = mine
+                    .iter()
+                    .filter(|r| r.healthy)
+                    .map(|r| r.discounted_cost)
+                    .collect();
+                costs.sort_by(f64::total_cmp);
+                summary.push(SpreadSummary {
+                    tolerance,
+                    rule,
+                    healthy_median_cost: costs.get(costs.len() / 2).copied(),
+                    controllers: mine.len(),
+                    healthy: mine.iter().filter(|r| r.healthy).count(),
+                    healthy_period_range_s: (!periods.is_empty()).then(|| {
+                        (
+                            periods.iter().copied().fold(f64::INFINITY, f64::min),
+                            periods.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                        )
+                    }),
+                });
+            }
+        }
+        summary
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::hybrid::{BufferRobot, Problem, Pruning, Relaxation};
+    use crate::hybrid::BufferRobot;
 
     #[test]
     fn growth_stops_where_the_sizes_reach_their_plateau() {

@@ -29,7 +29,9 @@ mod riccati;
 mod simulate;
 
 pub use controller::{Controller, Decision, Law, Rule};
-pub use experiment::{Run, RunReport, Solve, SolveReport, Solved};
+pub use experiment::{
+    Run, RunReport, Solve, SolveReport, Solved, Spread, SpreadRow, SpreadSummary,
+};
 pub use horizon::{MAX_HORIZON, MAX_SWITCHES, RecedingHorizon};
 pub use model::{BufferRobot, Matrix, Mode, STATE, State};
 pub use path::SinePath;

@@ -9,8 +9,11 @@ matrices, the :class:`Controller`.
   (plus the controller itself).
 - :func:`simulate`: a controller's closed loop with impulses and noise (Figs 5.4-5.6), as
   ``camp hybrid simulate --json``.
+- :func:`spread`: how the closed loop varies with the iteration and the pruning tolerance, as
+  ``camp hybrid spread --json`` (and its ``-o`` rows).
 
-Arguments are the CLI's flags in snake_case, with its defaults and units.
+Arguments are the CLI's flags in snake_case, with its defaults and units (``--from`` is
+``from_``: ``from`` is Python's).
 
 >>> from camp import hybrid
 >>> solved = hybrid.solve(iterations=30, check_states=50)
@@ -24,5 +27,6 @@ from camp._camp import hybrid as _native
 Controller = _native.Controller
 solve = _native.solve
 simulate = _native.simulate
+spread = _native.spread
 
-__all__ = ["Controller", "simulate", "solve"]
+__all__ = ["Controller", "simulate", "solve", "spread"]

@@ -60,4 +60,21 @@ def simulate(
     samples: bool = False,
 ) -> dict[str, Any]: ...
 
+def spread(
+    *,
+    k_v: float = 100.0,
+    v_ref: float = 1.0,
+    inflow: float = 2.0,
+    stand_throughput: float = 3.0,
+    drive_throughput: float = 1.0,
+    tau: float = 0.1,
+    q: Sequence[float] = (1.0, 0.0, 1.0, 5.0, 0.0),
+    r: float = 1.0,
+    eta: float = 0.9,
+    alpha: float = 2.0,
+    from_: int = 60,
+    to: int = 100,
+    tolerances: Sequence[float] = (1e-6, 1e-9, 1e-12),
+) -> dict[str, list[dict[str, Any]]]: ...
+
 __all__: list[str]
