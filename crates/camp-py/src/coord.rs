@@ -1,8 +1,6 @@
 //! Chapter 6 for Python: scenarios, the planning facade (`plan`), the independent verifier
 //! (`verify`) and timed plans sampled into numpy arrays.
 
-use std::time::Duration;
-
 use camp_coord::connectivity::Connectivity;
 use camp_coord::geometry::Point;
 use camp_coord::movie::{Movie, plan_movie};
@@ -15,10 +13,17 @@ use camp_coord::{cells, rrt};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
 
+use crate::args::{self, count, real};
 use crate::errors::{failure, input, input_in, to_python};
+
+/// The largest node and cell budgets (the CLI's `--max-nodes` and `--max-cells`).
+const MAX_COUNT: usize = 100_000_000;
 
 /// The slowest and fastest top speeds a robot may have, m/s (the CLI's `--speed` range).
 const SPEEDS: (f64, f64) = (1e-3, 1e3);
+
+/// What `Scenario.parse` takes back when a pickled scenario is loaded: text, format, source.
+type ParseArgs = (String, &'static str, Option<String>);
 
 /// Robots on paths among obstacles, checked: valid paths and polygons, paths clear of the
 /// obstacles, start and goal connected.
@@ -119,9 +124,7 @@ impl Scenario {
 
     /// Pickles as its TOML text, so that scenarios travel to other processes and Dask
     /// workers.
-    fn __reduce__(
-        slf: &Bound<'_, Self>,
-    ) -> PyResult<(Py<PyAny>, (String, &'static str, Option<String>))> {
+    fn __reduce__(slf: &Bound<'_, Self>) -> PyResult<(Py<PyAny>, ParseArgs)> {
         let s = slf.get();
         let parse = slf.get_type().getattr("parse")?.unbind();
         Ok((parse, (s.file.to_toml(), "toml", s.source.clone())))
@@ -209,28 +212,6 @@ fn notion(name: &str) -> PyResult<Connectivity> {
         "local" => Ok(Connectivity::Local),
         other => Err(input(format!(
             "connectivity: expected \"general\" or \"local\", got {other:?}"
-        ))),
-    }
-}
-
-/// A count in `lo..=hi`, named `name` in the complaint.
-fn count(name: &str, v: usize, lo: usize, hi: usize) -> PyResult<usize> {
-    if (lo..=hi).contains(&v) {
-        Ok(v)
-    } else {
-        Err(input(format!(
-            "{name}: expected a whole number in {lo}..={hi}, got {v}"
-        )))
-    }
-}
-
-/// A time limit in `(0, 1e6]` s (the CLI's `--time-limit`).
-fn limit(seconds: Option<f64>) -> PyResult<Option<Duration>> {
-    match seconds {
-        None => Ok(None),
-        Some(s) if s > 0.0 && s <= 1e6 => Ok(Some(Duration::from_secs_f64(s))),
-        Some(s) => Err(input(format!(
-            "time_limit: expected a number in (0, 1000000], got {s}"
         ))),
     }
 }
@@ -383,12 +364,10 @@ impl Speeds {
             }
         };
         let (lo, hi) = SPEEDS;
-        match speeds.iter().find(|v| !(lo..=hi).contains(*v)) {
-            Some(v) => Err(input(format!(
-                "speeds: expected a number in [{lo}, {hi}] m/s, got {v}"
-            ))),
-            None => Ok(speeds),
-        }
+        speeds
+            .into_iter()
+            .map(|v| real("speeds", v, lo, hi))
+            .collect()
     }
 }
 
@@ -397,17 +376,17 @@ struct Search {
     method: String,
     variant: String,
     seed: u64,
-    max_nodes: usize,
+    max_nodes: i64,
     time_limit: Option<f64>,
     connectivity: Option<String>,
     shortcut: Option<bool>,
     partial: Option<f64>,
-    max_cells: Option<usize>,
+    max_cells: Option<i64>,
 }
 
 impl Search {
     fn request(&self) -> PyResult<Request> {
-        let time_limit = limit(self.time_limit)?;
+        let time_limit = args::time_limit(self.time_limit)?;
         match self.method.as_str() {
             "rrt" => {
                 if self.max_cells.is_some() {
@@ -424,15 +403,11 @@ impl Search {
                 };
                 let preset = rrt::Settings::of(variant);
                 let partial = match self.partial {
-                    Some(p) if !(0.0..=1.0).contains(&p) => {
-                        return Err(input(format!(
-                            "partial: expected a number in [0, 1], got {p}"
-                        )));
-                    }
-                    p => p.unwrap_or(preset.partial),
+                    Some(p) => real("partial", p, 0.0, 1.0)?,
+                    None => preset.partial,
                 };
                 let settings = rrt::Settings {
-                    max_nodes: count("max_nodes", self.max_nodes, 2, 100_000_000)?,
+                    max_nodes: count("max_nodes", self.max_nodes, 2..=MAX_COUNT)?,
                     time_limit,
                     seed: self.seed,
                     shortcut: self.shortcut.unwrap_or(preset.shortcut),
@@ -451,7 +426,7 @@ impl Search {
                 }
                 let max_cells = self
                     .max_cells
-                    .map(|c| count("max_cells", c, 1, 100_000_000))
+                    .map(|c| count("max_cells", c, 1..=MAX_COUNT))
                     .transpose()?;
                 Ok(Request::Exact(cells::Settings {
                     time_limit,
@@ -489,12 +464,12 @@ fn plan(
     method: String,
     variant: String,
     seed: u64,
-    max_nodes: usize,
+    max_nodes: i64,
     time_limit: Option<f64>,
     connectivity: Option<String>,
     shortcut: Option<bool>,
     partial: Option<f64>,
-    max_cells: Option<usize>,
+    max_cells: Option<i64>,
 ) -> PyResult<Plan> {
     let request = Search {
         method,

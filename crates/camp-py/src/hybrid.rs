@@ -13,8 +13,8 @@ use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::args::{self, above, count, open, real};
 use crate::errors;
-use crate::radio::args::{self, above, count, open, real};
 
 /// The library's parameter names and the arguments that set them.
 const NAMES: [(&str, &str); 3] = [("Q", "q"), ("R", "r"), ("alpha_hi", "alpha")];

@@ -2,6 +2,7 @@
 //! submodule that a Python module of the same name re-exports with its stubs: `coord` (the
 //! planning facade), `radio`, `stopping`, `timed`, `hybrid` and `mission`.
 
+mod args;
 mod coord;
 mod errors;
 mod hybrid;

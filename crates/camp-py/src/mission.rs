@@ -1,7 +1,6 @@
 //! The layered stack for Python: the office patrol of `camp demo`, end to end.
 
 use std::path::PathBuf;
-use std::time::Duration;
 
 use camp_coord::rrt::Settings;
 use camp_mission::evaluate::Patrol;
@@ -10,6 +9,7 @@ use camp_mission::mission::{BaseController, MissionRunError};
 use camp_mission::office::{OFFICE, Office};
 use pyo3::prelude::*;
 
+use crate::args;
 use crate::errors::{failure, input, to_python};
 
 fn controller(name: &str) -> PyResult<BaseController> {
@@ -70,11 +70,6 @@ fn run(
             .map(|n| controller(n))
             .collect::<PyResult<_>>()?,
     };
-    if !(time_limit > 0.0 && time_limit <= 1e6) {
-        return Err(input(format!(
-            "time_limit: expected a number in (0, 1000000], got {time_limit}"
-        )));
-    }
     let office = Office::read(&text, &name, seed).map_err(|e| input(format!("{name}: {e}")))?;
     let patrol = Patrol {
         office,
@@ -82,7 +77,7 @@ fn run(
         coordinator: RrtCoordinator {
             settings: Settings {
                 seed: plan_seed,
-                time_limit: Some(Duration::from_secs_f64(time_limit)),
+                time_limit: args::time_limit(Some(time_limit))?,
                 ..RrtCoordinator::default().settings
             },
         },

@@ -16,8 +16,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde::Serialize;
 
+use crate::args::{self, Channel, LengthArg, above, count, metres};
 use crate::errors;
-use crate::radio::args::{self, Channel, LengthArg, above, count, metres};
 
 /// The longest tracking bound or sample spacing the CLI takes, m.
 const MAX_LENGTH_M: f64 = 1e3;

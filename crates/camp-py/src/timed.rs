@@ -11,8 +11,8 @@ use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::args::{self, Channel, above, count, open, real};
 use crate::errors;
-use crate::radio::args::{self, Channel, above, count, open, real};
 
 /// The CLI's limits: drive time, s; stop-length variance, s^2; run length and start, m;
 /// speeds, m/s; the field samples of a whole table.
