@@ -82,15 +82,16 @@ def run(
     (a pandas DataFrame, also written to ``parquet`` when given).
 
     ``workers`` is the LocalCluster's or process pool's size (default: one per core);
-    ``batch`` how many tasks travel to a worker at once (default: about 8 batches per worker,
-    which keeps the scheduler's overhead small against short tasks). ``progress`` writes the
+    ``batch`` how many tasks travel to a worker at once (default: about 32 batches per worker,
+    enough to share uneven tasks out evenly, few enough that the scheduler's overhead stays
+    small against short tasks). ``progress`` writes the
     tasks done to stderr."""
     import pandas as pd
 
     accepts_seed = _accepts(function, "seed")
     todo = tasks(grid, sets=sets, trials=trials, seed=seed, seeded=accepts_seed)
     calls = [{k: v for k, v in t.items() if k != "trial"} for t in todo]
-    size = batch or max(1, math.ceil(len(calls) / (8 * (workers or _cores()))))
+    size = batch or max(1, math.ceil(len(calls) / (32 * (workers or _cores()))))
     batches = [calls[i : i + size] for i in range(0, len(calls), size)]
     shown = _Progress(len(calls), progress)
     rows = _execute(function, batches, scheduler, workers, shown)
