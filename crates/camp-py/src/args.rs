@@ -270,36 +270,8 @@ pub fn motion_error(error: &MotionError, names: &[(&str, &str)]) -> PyErr {
 }
 
 /// `name = value is invalid: expected`, with the library's names of `names` replaced by
-/// the Python arguments that set them (the CLI's `channel::in_flags` does it for flags).
+/// the Python arguments that set them, as the CLI says them with its flags.
 fn invalid(name: &str, value: f64, expected: &str, names: &[(&str, &str)]) -> PyErr {
-    let argument = names
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map_or(name, |(_, a)| *a);
-    let expected = names
-        .iter()
-        .filter(|(n, a)| n.len() > 1 && n != a)
-        .fold(expected.to_string(), |text, (n, a)| {
-            replace_word(&text, n, a)
-        });
+    let (argument, expected) = camp_radio::renamed(name, expected, names);
     errors::input(format!("{argument} = {value} is invalid: {expected}"))
-}
-
-/// `text` with every whole-word `word` (not inside a longer identifier) replaced by `with`.
-fn replace_word(text: &str, word: &str, with: &str) -> String {
-    let is_ident = |c: char| c.is_alphanumeric() || c == '_';
-    let mut out = String::with_capacity(text.len());
-    let mut rest = text;
-    while let Some(at) = rest.find(word) {
-        let before = rest[..at].chars().last().or_else(|| out.chars().last());
-        let after = rest[at + word.len()..].chars().next();
-        out += &rest[..at];
-        if before.is_some_and(is_ident) || after.is_some_and(is_ident) {
-            out += word;
-        } else {
-            out += with;
-        }
-        rest = &rest[at + word.len()..];
-    }
-    out + rest
 }

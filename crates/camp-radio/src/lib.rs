@@ -49,5 +49,5 @@ pub mod units;
 pub mod utility;
 
 pub use distribution::{SnrDistribution, expectation, expectation_split};
-pub use error::RadioError;
+pub use error::{RadioError, renamed};
 pub use nakagami::Nakagami;

@@ -168,14 +168,7 @@ pub fn in_flags(error: anyhow::Error, names: &[(&str, &str)]) -> anyhow::Error {
     let Some((name, value, expected)) = invalid_parameter(&error) else {
         return error;
     };
-    let flag = names
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map_or(name, |(_, f)| *f);
-    let expected = names
-        .iter()
-        .filter(|(n, _)| n.len() > 1)
-        .fold(expected, |text, (n, f)| replace_word(&text, n, f));
+    let (flag, expected) = camp_radio::renamed(name, &expected, names);
     BadInput(format!("{flag} {value} is invalid: {expected}")).into()
 }
 
@@ -203,25 +196,6 @@ fn invalid_parameter(error: &anyhow::Error) -> Option<(&'static str, f64, String
     }
 }
 
-/// `text` with every whole-word `word` (not inside a longer identifier) replaced by `with`.
-fn replace_word(text: &str, word: &str, with: &str) -> String {
-    let is_ident = |c: char| c.is_alphanumeric() || c == '_';
-    let mut out = String::with_capacity(text.len());
-    let mut rest = text;
-    while let Some(at) = rest.find(word) {
-        let before = rest[..at].chars().last().or_else(|| out.chars().last());
-        let after = rest[at + word.len()..].chars().next();
-        out += &rest[..at];
-        if before.is_some_and(is_ident) || after.is_some_and(is_ident) {
-            out += word;
-        } else {
-            out += with;
-        }
-        rest = &rest[at + word.len()..];
-    }
-    out + rest
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -241,14 +215,5 @@ mod tests {
         assert!(said.downcast_ref::<BadInput>().is_some());
         let other = in_flags(anyhow::anyhow!("disk full"), &[("a", "--a")]);
         assert_eq!(other.to_string(), "disk full");
-    }
-
-    #[test]
-    fn whole_words_only() {
-        assert_eq!(
-            replace_word("delta_max, delta", "delta", "--delta"),
-            "delta_max, --delta"
-        );
-        assert_eq!(replace_word("(tau_d)", "tau_d", "--tau-d"), "(--tau-d)");
     }
 }
