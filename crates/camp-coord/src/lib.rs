@@ -4,12 +4,13 @@
 //! The pieces, bottom up: exact planar geometry ([`geometry`]), the connectivity graph with
 //! both notions of connectedness ([`connectivity`]), the world of paths and obstacles
 //! ([`world`]) and its file format ([`scenario`]), the exact outage detector FIRST_OUTAGE of
-//! Algorithm 6.2 ([`outage`]), an independent verifier of plans ([`verify`]), the RRT of
-//! Algorithm 6.1 with its variants ([`rrt`]), the exact cell-decomposition planner of Section
-//! 6.4 ([`cells`]), which proves infeasibility, and [`planner`], the one entry point to both
-//! that verifies what they find. Plans, their files and timed trajectories are in [`plan`],
-//! what a viewer animates of them in [`movie`], and the experiments of Figs 6.8-6.11 and Section
-//! 6.4 in [`experiment`]. The crate knows nothing of radio.
+//! Algorithm 6.2 ([`outage`]), an independent verifier of plans ([`verify`]) and the exact
+//! measure of every outage of a timed plan ([`outages`]), the RRT of Algorithm 6.1 with its
+//! variants ([`rrt`]), the exact cell-decomposition planner of Section 6.4 ([`cells`]), which
+//! proves infeasibility, and [`planner`], the one entry point to both that verifies what they
+//! find. Plans, their files and timed trajectories are in [`plan`], what a viewer animates of
+//! them in [`movie`], and the experiments of Figs 6.8-6.11 and Section 6.4 in [`experiment`].
+//! The crate knows nothing of radio.
 //!
 //! From a scenario file to a verified plan, its timed trajectories and a viewer page:
 //!
@@ -40,6 +41,7 @@ pub mod experiment;
 pub mod geometry;
 pub mod movie;
 pub mod outage;
+pub mod outages;
 pub mod plan;
 pub mod planner;
 pub mod proof;

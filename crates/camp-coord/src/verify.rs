@@ -238,6 +238,16 @@ impl<'w> Verifier<'w> {
         }))
     }
 
+    /// The world it checks plans for.
+    pub fn world(&self) -> &'w World {
+        self.world
+    }
+
+    /// The notion of connectivity it checks.
+    pub fn notion(&self) -> Connectivity {
+        self.notion
+    }
+
     /// Whether the configuration `x` is connected (the exact static test).
     pub fn free(&self, x: &[f64]) -> bool {
         self.notion.holds(&self.graph_at(x))
@@ -411,31 +421,34 @@ fn runs_along(d: &[Point; 2], a: Point, b: Point) -> bool {
     sa.max(lo) < sb.min(hi)
 }
 
+/// Whether the closed segment `a b` misses every one of `solids`.
+fn sees(solids: &[Solid], a: Point, b: Point) -> bool {
+    solids.iter().all(|s| s.misses(a, b))
+}
+
+/// Pushes to `out` every fraction in the open `(g0, g1)` where the line of sight between ends
+/// moving as `ma` and `mb` may start or stop missing `solids`: the roots of the polynomials
+/// whose signs decide it (`conditions` is scratch).
+fn changes(
+    solids: &[Solid],
+    [ma, mb]: [&Motion; 2],
+    (g0, g1): (f64, f64),
+    conditions: &mut Vec<[f64; 3]>,
+    out: &mut Vec<f64>,
+) {
+    conditions.clear();
+    solids.iter().for_each(|s| s.conditions(ma, mb, conditions));
+    out.extend(
+        conditions
+            .iter()
+            .flat_map(|c| quadratic_roots(c[0], c[1], c[2]))
+            .filter(|&g| g > g0 && g < g1),
+    );
+}
+
 impl Verifier<'_> {
     fn sees(&self, a: Point, b: Point) -> bool {
-        self.solids.iter().all(|s| s.misses(a, b))
-    }
-
-    /// Pushes to `out` every fraction in the open `(g0, g1)` where the line of sight between
-    /// ends moving as `ma` and `mb` may start or stop missing the obstacles: the roots of the
-    /// polynomials whose signs decide it (`conditions` is scratch).
-    fn changes(
-        &self,
-        [ma, mb]: [&Motion; 2],
-        (g0, g1): (f64, f64),
-        conditions: &mut Vec<[f64; 3]>,
-        out: &mut Vec<f64>,
-    ) {
-        conditions.clear();
-        self.solids
-            .iter()
-            .for_each(|s| s.conditions(ma, mb, conditions));
-        out.extend(
-            conditions
-                .iter()
-                .flat_map(|c| quadratic_roots(c[0], c[1], c[2]))
-                .filter(|&g| g > g0 && g < g1),
-        );
+        sees(&self.solids, a, b)
     }
 
     /// The closed intervals of fractions in `[0, 1]` over which the line of sight between two
@@ -449,19 +462,25 @@ impl Verifier<'_> {
         };
         let (ma, mb) = (motion(a), motion(b));
         let mut cuts = vec![0.0, 1.0];
-        self.changes([&ma, &mb], (0.0, 1.0), &mut Vec::new(), &mut cuts);
+        changes(
+            &self.solids,
+            [&ma, &mb],
+            (0.0, 1.0),
+            &mut Vec::new(),
+            &mut cuts,
+        );
         free_intervals(&mut cuts, |g| self.sees(ma.at(g), mb.at(g)))
     }
 
     /// The obstacles whose interiors the segment `a b` crosses.
-    fn blockers(&self, a: Point, b: Point) -> Vec<usize> {
+    pub(crate) fn blockers(&self, a: Point, b: Point) -> Vec<usize> {
         (0..self.solids.len())
             .filter(|&k| !self.solids[k].misses(a, b))
             .collect()
     }
 
     /// The links among the robots at `x`, by the exact static test.
-    fn graph_at(&self, x: &[f64]) -> Links {
+    pub(crate) fn graph_at(&self, x: &[f64]) -> Links {
         let positions = self.world.positions(x);
         let n = positions.len();
         let mut graph = Links::empty(n);
@@ -522,47 +541,114 @@ impl Verifier<'_> {
                 return Err(self.outage(fraction, end.to_vec(), &graph));
             }
         }
+        let Some(free) = self.free_links(x, y, deadline) else {
+            return Ok(None);
+        };
+        let (tests, runs) = self.failing_runs(x.len(), &free);
+        if let Some(first) = runs.first().and_then(|run| run.first()) {
+            let at = first.probe;
+            let configuration = x.iter().zip(y).map(|(a, b)| a + at * (b - a)).collect();
+            return Err(self.outage(at, configuration, &first.graph));
+        }
+        Ok(Some(tests + 2))
+    }
+
+    /// Every pair of robots with the closed intervals of fractions of the straight piece from
+    /// `x` to `y` over which they see each other, unless `deadline` passes first (then
+    /// `None`).
+    pub(crate) fn free_links(
+        &self,
+        x: &[f64],
+        y: &[f64],
+        deadline: Option<Instant>,
+    ) -> Option<Vec<FreeLink>> {
         let n = x.len();
-        let paths = self.world.paths();
         let d: Vec<f64> = x.iter().zip(y).map(|(a, b)| b - a).collect();
-        let breaks: Vec<Vec<f64>> = (0..n)
+        let breaks = self.breaks(x, &d);
+        let mut free = Vec::new();
+        for i in 0..n {
+            for j in i + 1..n {
+                if deadline.is_some_and(|d| Instant::now() >= d) {
+                    return None;
+                }
+                let intervals = self.link_free(&self.solids, x, &d, [i, j], &breaks);
+                free.push((i, j, intervals));
+            }
+        }
+        Some(free)
+    }
+
+    /// Each robot's fractions of the move from `x` by `d` where it passes a vertex.
+    fn breaks(&self, x: &[f64], d: &[f64]) -> Vec<Vec<f64>> {
+        let paths = self.world.paths();
+        (0..x.len())
             .map(|r| {
                 let mut b = Vec::new();
                 paths[r].breaks(x[r], d[r], &mut b);
                 b
             })
-            .collect();
-        let mut free: Vec<(usize, usize, Vec<[f64; 2]>)> = Vec::new();
-        for i in 0..n {
-            for j in i + 1..n {
-                if deadline.is_some_and(|d| Instant::now() >= d) {
-                    return Ok(None);
-                }
-                let mut cuts: Vec<f64> = vec![0.0, 1.0];
-                cuts.extend(&breaks[i]);
-                cuts.extend(&breaks[j]);
-                cuts.sort_by(f64::total_cmp);
-                let (mut roots, mut conditions) = (Vec::new(), Vec::new());
-                for piece in cuts.windows(2) {
-                    let (g0, g1) = (piece[0], piece[1]);
-                    if g1 <= g0 {
-                        continue;
-                    }
-                    let mid = 0.5 * (g0 + g1);
-                    let ma = paths[i].motion(x[i], d[i], mid);
-                    let mb = paths[j].motion(x[j], d[j], mid);
-                    self.changes([&ma, &mb], (g0, g1), &mut conditions, &mut roots);
-                }
-                roots.extend(cuts);
-                let sees_at = |g: f64| {
-                    let a = paths[i].at(x[i] + g * d[i]);
-                    let b = paths[j].at(x[j] + g * d[j]);
-                    self.sees(a, b)
-                };
-                free.push((i, j, free_intervals(&mut roots, sees_at)));
+            .collect()
+    }
+
+    /// The closed intervals of fractions of the move from `x` by `d` over which robots `i`
+    /// and `j` see each other past `solids` (all the obstacles, or some), given every robot's
+    /// `breaks`.
+    fn link_free(
+        &self,
+        solids: &[Solid],
+        x: &[f64],
+        d: &[f64],
+        [i, j]: [usize; 2],
+        breaks: &[Vec<f64>],
+    ) -> Vec<[f64; 2]> {
+        let paths = self.world.paths();
+        let mut cuts: Vec<f64> = vec![0.0, 1.0];
+        cuts.extend(&breaks[i]);
+        cuts.extend(&breaks[j]);
+        cuts.sort_by(f64::total_cmp);
+        let (mut roots, mut conditions) = (Vec::new(), Vec::new());
+        for piece in cuts.windows(2) {
+            let (g0, g1) = (piece[0], piece[1]);
+            if g1 <= g0 {
+                continue;
             }
+            let mid = 0.5 * (g0 + g1);
+            let ma = paths[i].motion(x[i], d[i], mid);
+            let mb = paths[j].motion(x[j], d[j], mid);
+            changes(solids, [&ma, &mb], (g0, g1), &mut conditions, &mut roots);
         }
-        // Every interval end, and a point between every two consecutive ends.
+        roots.extend(cuts);
+        let sees_at = |g: f64| {
+            let a = paths[i].at(x[i] + g * d[i]);
+            let b = paths[j].at(x[j] + g * d[j]);
+            sees(solids, a, b)
+        };
+        free_intervals(&mut roots, sees_at)
+    }
+
+    /// Whether obstacle `k` blocks the line of sight between robots `i` and `j` somewhere in
+    /// the open stretch `(g0, g1)` of the move from `x` to `y` (exactly, from its own
+    /// polynomials' roots).
+    pub(crate) fn blocks_within(
+        &self,
+        k: usize,
+        (x, y): (&[f64], &[f64]),
+        link: [usize; 2],
+        (g0, g1): (f64, f64),
+    ) -> bool {
+        let d: Vec<f64> = x.iter().zip(y).map(|(a, b)| b - a).collect();
+        let breaks = self.breaks(x, &d);
+        let free = self.link_free(&self.solids[k..=k], x, &d, link, &breaks);
+        !free.iter().any(|iv| iv[0] <= g0 && g1 <= iv[1])
+    }
+
+    /// The runs of probes along a straight piece, from free intervals `free` of its links
+    /// among `n` robots, at which the graph fails the notion and that the verifier flags (all
+    /// but those that fit within the resolution), in order; and the number of probes.
+    ///
+    /// The probes are every interval end and a point between every two consecutive ends: the
+    /// graph is constant between two ends, so the runs are every stretch where it fails.
+    pub(crate) fn failing_runs(&self, n: usize, free: &[FreeLink]) -> (usize, Vec<Vec<Probe>>) {
         let mut ends: Vec<f64> = free
             .iter()
             .flat_map(|(_, _, iv)| iv.iter().flatten().copied())
@@ -572,36 +658,56 @@ impl Verifier<'_> {
         ends.dedup();
         let probes = ends
             .windows(2)
-            .flat_map(|w| [w[0], 0.5 * (w[0] + w[1])])
-            .chain([1.0]);
-        // A failing run of probes is an outage unless it fits within the resolution.
-        let (mut tests, mut last_pass, mut failing) = (0, 0.0, None);
-        for g in probes.chain([f64::INFINITY]) {
-            let mut graph = Links::empty(n);
-            // Past the end: y itself passed the static test.
-            let holds = !g.is_finite() || {
+            .flat_map(|w| [(w[0], [w[0], w[0]]), (0.5 * (w[0] + w[1]), [w[0], w[1]])])
+            .chain([(1.0, [1.0, 1.0])]);
+        let (mut tests, mut last_pass, mut failing) = (0, 0.0, Vec::new());
+        let mut runs = Vec::new();
+        // Past the end: the piece's end is tested by the exact static test instead.
+        for probe in probes.map(Some).chain([None]) {
+            let g = probe.map_or(f64::INFINITY, |(g, _)| g);
+            if let Some((g, span)) = probe {
                 tests += 1;
-                for (i, j, intervals) in &free {
+                let mut graph = Links::empty(n);
+                for (i, j, intervals) in free {
                     if intervals.iter().any(|iv| iv[0] <= g && g <= iv[1]) {
                         graph.insert(*i, *j);
                     }
                 }
-                self.notion.holds(&graph)
-            };
-            if !holds {
-                failing.get_or_insert((g, graph));
-                continue;
+                if !self.notion.holds(&graph) {
+                    failing.push(Probe {
+                        probe: g,
+                        span,
+                        graph,
+                    });
+                    continue;
+                }
             }
-            if let Some((at, graph)) = failing.take()
-                && g.min(1.0) - last_pass >= RESOLUTION
-            {
-                let configuration = x.iter().zip(&d).map(|(a, b)| a + at * b).collect();
-                return Err(self.outage(at, configuration, &graph));
+            // A failing run is an outage unless it fits within the resolution.
+            if !failing.is_empty() {
+                let run = std::mem::take(&mut failing);
+                if g.min(1.0) - last_pass >= RESOLUTION {
+                    runs.push(run);
+                }
             }
             last_pass = g;
         }
-        Ok(Some(tests + 2))
+        (tests, runs)
     }
+}
+
+/// A pair of robots and the closed intervals of fractions of a straight piece over which
+/// they see each other.
+pub(crate) type FreeLink = (usize, usize, Vec<[f64; 2]>);
+
+/// A stretch of a straight piece over which the graph is constant and fails the notion.
+#[derive(Debug, Clone)]
+pub(crate) struct Probe {
+    /// Where it was tested, a fraction of the piece.
+    pub probe: f64,
+    /// The stretch: `[g, g]` for an instant, else the open stretch between two interval ends.
+    pub span: [f64; 2],
+    /// The links there.
+    pub graph: Links,
 }
 
 impl PlanError {

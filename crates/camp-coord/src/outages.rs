@@ -1,0 +1,367 @@
+//! Every interval of disconnection on a timed plan, measured exactly: when it starts, how long
+//! it lasts, who is cut off, and what blocks the lines of sight. (The [`crate::outage`]
+//! detector finds a move's first outage for the planners; this measures all of a plan's.)
+//!
+//! It is the verifier's check ([`Verifier::plan`]) run to the end instead of stopping at the
+//! first outage. On each straight piece of the plan every link's state changes only at the
+//! ends of its free intervals (the roots of the polynomials that decide its line of sight),
+//! so the graph is constant between two consecutive ends; the outages are the runs of
+//! stretches and ends where it fails the notion (each waypoint by the exact static test),
+//! merged where they touch, also across waypoints. A timed plan moves every robot at constant
+//! speed along each piece, so a fraction `g` of piece `k` is the instant
+//! `t_k + g (t_{k+1} - t_k)`. Outages the verifier passes as rounding (narrower than
+//! [`crate::outage::RESOLUTION`] of a piece) are left out, and those it flags are all kept (an
+//! isolated instant as one of duration 0): a plan has no outages exactly when the verifier
+//! passes it. Touching outages are one: an isolated instant of connection is no use to the
+//! group.
+
+use std::collections::BTreeSet;
+
+use serde::Serialize;
+
+use crate::connectivity::{Connectivity, Links, pairs};
+use crate::plan::TimedPlan;
+use crate::verify::{Probe, Verifier};
+
+/// An interval of time during which the group is disconnected under a notion of connectivity.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Outage {
+    /// When it starts, s since the start of the plan.
+    pub start_s: f64,
+    /// How long it lasts, s: 0 for an isolated instant, which only a move that takes no time
+    /// can give (a line of sight that merely touches an obstacle is open, and a link is open
+    /// at an instant only if it is open just before or just after it).
+    pub duration_s: f64,
+    /// The robots that robot 0 cannot reach at some time during it, ascending. Under local
+    /// connectivity this may be empty: the group can stay connected while it loses the
+    /// locality (Definition 6.4.1).
+    pub cut_off: Vec<usize>,
+    /// The links that are down and make the outage, ascending: under general connectivity
+    /// every link between robot 0's side of the cut and the robots cut off; under local
+    /// connectivity the neighbour links `{i, i+1}` that are down.
+    pub down: Vec<[usize; 2]>,
+    /// The obstacles whose interiors those links' lines of sight cross during it, ascending:
+    /// over a stretch of positive length wherever it lasts, at the instant itself for one of
+    /// duration 0.
+    pub obstacles: Vec<usize>,
+}
+
+/// Every maximal interval of time during which `plan`'s group is disconnected under `notion`,
+/// in time order (empty exactly when [`Verifier::plan`] passes the plan's waypoints).
+pub fn outages(plan: &TimedPlan, notion: Connectivity) -> Vec<Outage> {
+    let verifier = Verifier::new(plan.world(), notion);
+    let (waypoints, times) = (plan.waypoints(), plan.times());
+    let mut spans = Vec::new();
+    for (x, &t) in waypoints.iter().zip(times) {
+        let graph = verifier.graph_at(x);
+        if !notion.holds(&graph) {
+            let probe = Probe {
+                probe: 0.0,
+                span: [0.0, 0.0],
+                graph,
+            };
+            spans.push(verifier.span(&[probe], (x, x), |_| t));
+        }
+    }
+    // A plan of one configuration is the move that stays there.
+    let single;
+    let moves = match waypoints {
+        [only] => {
+            single = [only.clone(), only.clone()];
+            &single[..]
+        }
+        _ => waypoints,
+    };
+    for (k, pair) in moves.windows(2).enumerate() {
+        let (x, y) = (&pair[0][..], &pair[1][..]);
+        let (t0, t1) = (times[k], times.get(k + 1).copied().unwrap_or(times[k]));
+        let time = |g: f64| if g >= 1.0 { t1 } else { t0 + g * (t1 - t0) };
+        let free = verifier.free_links(x, y, None).unwrap_or_default();
+        let (_, runs) = verifier.failing_runs(x.len(), &free);
+        spans.extend(runs.iter().map(|run| verifier.span(run, (x, y), time)));
+    }
+    merge(spans)
+}
+
+/// An outage while it is gathered: its times and sets.
+struct Span {
+    from: f64,
+    to: f64,
+    cut_off: BTreeSet<usize>,
+    down: BTreeSet<[usize; 2]>,
+    obstacles: BTreeSet<usize>,
+}
+
+impl Verifier<'_> {
+    /// The outage of a run of failing stretches of the move from `x` to `y`, whose fraction
+    /// `g` is the instant `time(g)`.
+    fn span(&self, run: &[Probe], (x, y): (&[f64], &[f64]), time: impl Fn(f64) -> f64) -> Span {
+        let (first, last) = (run[0].span[0], run[run.len() - 1].span[1]);
+        let mut span = Span {
+            from: time(first),
+            to: time(last),
+            cut_off: BTreeSet::new(),
+            down: BTreeSet::new(),
+            obstacles: BTreeSet::new(),
+        };
+        let obstacles = self.world().obstacles().len();
+        for probe in run {
+            let reached = probe.graph.reached_from(0);
+            let n = probe.graph.robots();
+            span.cut_off
+                .extend((0..n).filter(|&r| reached >> r & 1 == 0));
+            for link in self.down_links(&probe.graph) {
+                span.down.insert(link);
+                let [a, b] = probe.span;
+                if a == b {
+                    let at: Vec<f64> = x.iter().zip(y).map(|(p, q)| p + a * (q - p)).collect();
+                    let p = self.world().positions(&at);
+                    span.obstacles.extend(self.blockers(p[link[0]], p[link[1]]));
+                } else {
+                    span.obstacles.extend(
+                        (0..obstacles).filter(|&k| self.blocks_within(k, (x, y), link, (a, b))),
+                    );
+                }
+            }
+        }
+        span
+    }
+
+    /// The links down in `graph` that make it fail the notion (see [`Outage::down`]).
+    fn down_links(&self, graph: &Links) -> Vec<[usize; 2]> {
+        let n = graph.robots();
+        match self.notion() {
+            Connectivity::General => {
+                let reached = graph.reached_from(0);
+                let side = |r: usize| reached >> r & 1;
+                pairs(n).filter(|&[i, j]| side(i) != side(j)).collect()
+            }
+            Connectivity::Local => (0..n.saturating_sub(1))
+                .filter(|&i| !graph.has(i, i + 1))
+                .map(|i| [i, i + 1])
+                .collect(),
+        }
+    }
+}
+
+/// The spans as outages in time order, those that overlap or touch merged.
+fn merge(mut spans: Vec<Span>) -> Vec<Outage> {
+    spans.sort_by(|a, b| a.from.total_cmp(&b.from).then(a.to.total_cmp(&b.to)));
+    let mut merged: Vec<Span> = Vec::new();
+    for span in spans {
+        match merged.last_mut() {
+            Some(last) if span.from <= last.to => {
+                last.to = last.to.max(span.to);
+                last.cut_off.extend(span.cut_off);
+                last.down.extend(span.down);
+                last.obstacles.extend(span.obstacles);
+            }
+            _ => merged.push(span),
+        }
+    }
+    merged
+        .into_iter()
+        .map(|s| Outage {
+            start_s: s.from,
+            duration_s: s.to - s.from,
+            cut_off: s.cut_off.into_iter().collect(),
+            down: s.down.into_iter().collect(),
+            obstacles: s.obstacles.into_iter().collect(),
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::experiment::Generator;
+    use crate::fixtures::{block, line};
+    use crate::geometry::Polyline;
+    use crate::planner;
+    use crate::scenario::{Corridors, Format, Scenario};
+    use crate::verify::verify;
+    use crate::world::World;
+
+    /// Two robots on y = 0 and y = 2 with the square wall [4, 5] x [0.5, 1.5] between them,
+    /// robot 1's path `top` m long.
+    fn walled(top: f64) -> World {
+        let paths = vec![line(0.0, 9.0), line(2.0, top)];
+        World::new(paths, vec![block(4.0, 5.0, 0.5, 1.5)]).expect("paths clear of the wall")
+    }
+
+    fn timed(world: &World, waypoints: Vec<Vec<f64>>, speeds: &[f64]) -> TimedPlan {
+        TimedPlan::new(world.clone(), waypoints, speeds).expect("a plan for the world")
+    }
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() < 1e-12
+    }
+
+    /// Dense sampling of the static test agrees with `found`: every disconnected sample lies
+    /// in an outage (to the sampling step), and every outage longer than two steps holds one.
+    fn agrees_with_sampling(plan: &TimedPlan, notion: Connectivity, found: &[Outage]) {
+        let samples = 10_000;
+        let step = plan.duration() / samples as f64;
+        let out: Vec<f64> = (0..samples)
+            .map(|i| (i as f64 + 0.5) * step)
+            .filter(|&t| !plan.world().free(&plan.at(t).0, notion))
+            .collect();
+        let within = |t: f64, o: &Outage| {
+            o.start_s - 1e-9 * step <= t && t <= o.start_s + o.duration_s + 1e-9 * step
+        };
+        for &t in &out {
+            assert!(found.iter().any(|o| within(t, o)), "{t} s not in {found:?}");
+        }
+        for o in found.iter().filter(|o| o.duration_s > 2.0 * step) {
+            assert!(out.iter().any(|&t| within(t, o)), "{o:?} has no samples");
+        }
+    }
+
+    #[test]
+    fn a_dash_past_a_wall_is_cut_while_the_line_crosses_it() {
+        // The line from (x, 0) to (x, 2) crosses the wall's interior for 4 < x < 5: at 1 m/s
+        // from 4 s for 1 s, with or without a waypoint in the middle of it.
+        let world = walled(9.0);
+        for plan in [
+            vec![vec![0.0, 0.0], vec![9.0, 9.0]],
+            vec![vec![0.0, 0.0], vec![4.5, 4.5], vec![9.0, 9.0]],
+        ] {
+            let plan = timed(&world, plan, &[1.0, 1.0]);
+            let found = outages(&plan, Connectivity::General);
+            let [o] = &found[..] else { panic!("{found:?}") };
+            assert!(close(o.start_s, 4.0) && close(o.duration_s, 1.0), "{o:?}");
+            assert_eq!((&o.cut_off[..], &o.down[..]), (&[1][..], &[[0, 1]][..]));
+            assert_eq!(o.obstacles, [0]);
+            agrees_with_sampling(&plan, Connectivity::General, &found);
+        }
+    }
+
+    #[test]
+    fn a_staggered_dash_is_cut_for_its_own_closed_form() {
+        // Robot 0 at (t, 0), robot 1 at (2 t, 2) (18 m in the same 9 s at 2 m/s). Between
+        // y = 0.5 and 1.5 the line spans x from 1.25 t to 1.75 t, so it crosses the wall's
+        // interior for 1.75 t > 4 and 1.25 t < 5: 16/7 s < t < 4 s.
+        let world = walled(18.0);
+        let plan = timed(&world, vec![vec![0.0, 0.0], vec![9.0, 18.0]], &[1.0, 2.0]);
+        assert_eq!(plan.times(), [0.0, 9.0]);
+        let found = outages(&plan, Connectivity::General);
+        let [o] = &found[..] else { panic!("{found:?}") };
+        assert!(close(o.start_s, 16.0 / 7.0), "{o:?}");
+        assert!(close(o.duration_s, 4.0 - 16.0 / 7.0), "{o:?}");
+        assert_eq!((&o.cut_off[..], &o.obstacles[..]), (&[1][..], &[0][..]));
+        agrees_with_sampling(&plan, Connectivity::General, &found);
+    }
+
+    #[test]
+    fn a_local_outage_names_its_neighbour_link() {
+        // Abreast on y = 0, 2, 4 past the block [4, 6] x [0.5, 1.5]: robot 0 loses both its
+        // links for 4 < x < 6 under either notion; under local connectivity the link down is
+        // the neighbour link 0-1.
+        let paths = vec![line(0.0, 10.0), line(2.0, 10.0), line(4.0, 10.0)];
+        let world = World::new(paths, vec![block(4.0, 6.0, 0.5, 1.5)]).expect("clear");
+        let plan = timed(&world, vec![vec![0.0; 3], vec![10.0; 3]], &[1.0; 3]);
+        for (notion, down) in [
+            (Connectivity::General, vec![[0, 1], [0, 2]]),
+            (Connectivity::Local, vec![[0, 1]]),
+        ] {
+            let found = outages(&plan, notion);
+            let [o] = &found[..] else { panic!("{found:?}") };
+            assert!(close(o.start_s, 4.0) && close(o.duration_s, 2.0), "{o:?}");
+            assert_eq!((&o.cut_off[..], o.down.clone()), (&[1, 2][..], down));
+            assert_eq!(o.obstacles, [0]);
+            agrees_with_sampling(&plan, notion, &found);
+        }
+    }
+
+    fn scenario(name: &str) -> World {
+        let path = format!("{}/../../scenarios/{name}", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(&path).expect("a scenario of the repo");
+        Scenario::parse(&text, Format::Toml)
+            .and_then(|s| s.world())
+            .expect("a valid scenario")
+    }
+
+    fn solved(world: &World) -> Vec<Vec<f64>> {
+        let answer = planner::solve(world, &planner::Request::default(), |_| {}).expect("runs");
+        let plan = answer.solution().expect("solved");
+        plan.waypoints.clone()
+    }
+
+    #[test]
+    fn a_connected_plan_has_no_outages() {
+        let world = scenario("fig6_4.toml");
+        let plan = timed(&world, solved(&world), &[0.5, 1.0, 2.0]);
+        assert_eq!(outages(&plan, Connectivity::General), []);
+        // One waypoint: the start, connected or not.
+        let world = walled(9.0);
+        let stay = TimedPlan::new(world.clone(), vec![vec![0.0, 0.0]], &[1.0; 2]);
+        assert!(stay.is_err(), "the start is not the goal");
+        let bent = Polyline::new(vec![[4.5, 0.0], [4.5, -1.0]]).expect("two vertices");
+        let one = World::new(vec![bent], vec![]).expect("clear");
+        let plan = timed(&one, vec![vec![0.0], vec![1.0]], &[1.0]);
+        assert_eq!(outages(&plan, Connectivity::Local), []);
+    }
+
+    /// A plan through `world` from `base` (a connected plan) with a random detour of `scale`
+    /// times each path's length inserted into each move, or a random plan for a scale of 1.
+    fn detour(world: &World, base: &[Vec<f64>], scale: f64, rng: &mut ChaCha8Rng) -> Vec<Vec<f64>> {
+        let goal = world.goal();
+        let mut plan = vec![base[0].clone()];
+        for pair in base.windows(2) {
+            let mid = (0..goal.len()).map(|r| {
+                let centre = 0.5 * (pair[0][r] + pair[1][r]);
+                let offset = scale * goal[r] * (rng.random::<f64>() - 0.5);
+                (centre + offset).clamp(0.0, goal[r])
+            });
+            plan.push(mid.collect());
+            plan.push(pair[1].clone());
+        }
+        plan
+    }
+
+    #[test]
+    fn a_plan_has_outages_exactly_when_the_verifier_fails_it() {
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        let mut worlds: Vec<World> = ["fig6_4.toml", "two_robots.toml", "fig6_7.toml"]
+            .iter()
+            .map(|name| scenario(name))
+            .collect();
+        let corridors = Generator::corridors(Corridors {
+            paths: 4,
+            triangles: 6,
+            ..Corridors::default()
+        })
+        .expect("a valid generator");
+        worlds.extend((0..3).map(|seed| corridors.world(seed, 0).expect("a draw")));
+        let (mut passed, mut failed) = (0, 0);
+        for world in &worlds {
+            let base = solved(world);
+            let n = world.paths().len();
+            for scale in [0.0, 0.001, 0.01, 0.03, 0.1, 0.3, 1.0] {
+                for _ in 0..4 {
+                    let plan = timed(world, detour(world, &base, scale, &mut rng), &vec![1.0; n]);
+                    for notion in [Connectivity::General, Connectivity::Local] {
+                        let found = outages(&plan, notion);
+                        let verdict = verify(world, plan.waypoints(), notion);
+                        assert_eq!(found.is_empty(), verdict.is_ok(), "{verdict:?} {found:?}");
+                        if found.is_empty() {
+                            passed += 1;
+                        } else {
+                            failed += 1;
+                        }
+                        if notion == Connectivity::General {
+                            agrees_with_sampling(&plan, notion, &found);
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            passed > 20 && failed > 20,
+            "{passed} passed, {failed} failed"
+        );
+    }
+}
