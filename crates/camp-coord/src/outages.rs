@@ -21,7 +21,8 @@ use serde::Serialize;
 
 use crate::connectivity::{Connectivity, Links, pairs};
 use crate::plan::TimedPlan;
-use crate::verify::{Probe, Verifier};
+use crate::verify::{PlanError, Probe, Verifier};
+use crate::world::World;
 
 /// An interval of time during which the group is disconnected under a notion of connectivity.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -81,6 +82,80 @@ pub fn outages(plan: &TimedPlan, notion: Connectivity) -> Vec<Outage> {
         spans.extend(runs.iter().map(|run| verifier.span(run, (x, y), time)));
     }
     merge(spans)
+}
+
+/// What `camp verify --json` and Python's `camp.verify` say of a plan: the verifier's verdict
+/// and, when it fails, every outage at the robots' speed bounds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Verdict {
+    /// Whether every point of the plan is connected.
+    pub connected: bool,
+    /// Straight pieces of the plan.
+    pub segments: usize,
+    /// Configurations the verifier tested (0 when it found an outage).
+    pub tests: usize,
+    /// The verifier's first outage, in words.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub outage: Option<String>,
+    /// Every outage, in time order (empty when connected).
+    pub outages: Vec<Outage>,
+}
+
+/// The verdict on `waypoints` for `world` under `notion`, its outages timed at the robots'
+/// top `speeds`, m/s: an error unless the waypoints are a plan for the world.
+///
+/// # Panics
+/// Unless there is one positive speed per robot.
+pub fn verdict(
+    world: &World,
+    waypoints: &[Vec<f64>],
+    speeds: &[f64],
+    notion: Connectivity,
+) -> Result<Verdict, PlanError> {
+    match Verifier::new(world, notion).plan(waypoints) {
+        Ok(report) => Ok(Verdict {
+            connected: true,
+            segments: report.segments,
+            tests: report.tests,
+            outage: None,
+            outages: Vec::new(),
+        }),
+        Err(e @ PlanError::Outage { .. }) => {
+            let timed = TimedPlan::new(world.clone(), waypoints.to_vec(), speeds)?;
+            Ok(Verdict {
+                connected: false,
+                segments: waypoints.len().saturating_sub(1),
+                tests: 0,
+                outage: Some(e.to_string()),
+                outages: outages(&timed, notion),
+            })
+        }
+        Err(e) => Err(e),
+    }
+}
+
+impl std::fmt::Display for Outage {
+    /// One line: when, who is cut off, which links are down and what blocks them.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let end = self.start_s + self.duration_s;
+        write!(
+            f,
+            "outage from {:.6} s to {end:.6} s ({:.6} s): ",
+            self.start_s, self.duration_s
+        )?;
+        if self.cut_off.is_empty() {
+            write!(f, "no robot cut off from robot 0")?;
+        } else {
+            write!(f, "robots {:?} cut off from robot 0", self.cut_off)?;
+        }
+        let links: Vec<String> = self.down.iter().map(|[i, j]| format!("{i}-{j}")).collect();
+        write!(f, "; links {} down", links.join(", "))?;
+        match self.obstacles.as_slice() {
+            [] => write!(f, " (grazing)"),
+            [k] => write!(f, ", blocked by obstacle {k}"),
+            ks => write!(f, ", blocked by obstacles {ks:?}"),
+        }
+    }
 }
 
 /// An outage while it is gathered: its times and sets.
@@ -183,7 +258,6 @@ mod tests {
     use crate::planner;
     use crate::scenario::{Corridors, Format, Scenario};
     use crate::verify::verify;
-    use crate::world::World;
 
     /// Two robots on y = 0 and y = 2 with the square wall [4, 5] x [0.5, 1.5] between them,
     /// robot 1's path `top` m long.
@@ -237,6 +311,19 @@ mod tests {
             assert_eq!(o.obstacles, [0]);
             agrees_with_sampling(&plan, Connectivity::General, &found);
         }
+        let plan = [vec![0.0, 0.0], vec![9.0, 9.0]];
+        let v = verdict(&world, &plan, &[1.0, 1.0], Connectivity::General).expect("a plan");
+        assert!(
+            !v.connected && v.outage.is_some() && v.outages.len() == 1,
+            "{v:?}"
+        );
+        assert_eq!(
+            v.outages[0].to_string(),
+            "outage from 4.000000 s to 5.000000 s (1.000000 s): robots [1] cut off from robot \
+             0; links 0-1 down, blocked by obstacle 0"
+        );
+        let short = [vec![0.0, 0.0], vec![9.0, 8.0]];
+        assert!(verdict(&world, &short, &[1.0, 1.0], Connectivity::General).is_err());
     }
 
     #[test]

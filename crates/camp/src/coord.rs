@@ -9,6 +9,7 @@ use camp_coord::cells;
 use camp_coord::connectivity::{Connectivity, MAX_ROBOTS, pairs};
 use camp_coord::experiment::{DrawError, Generator};
 use camp_coord::geometry::MAX_COORDINATE;
+use camp_coord::outages::verdict;
 use camp_coord::plan::{Method, Plan, PlanStatus, TimedPlan};
 use camp_coord::planner::{self, Answer, Progress, Request, Stats, Status};
 use camp_coord::rrt::{Settings, Variant};
@@ -615,7 +616,8 @@ fn summary(answer: &Answer) -> std::result::Result<String, Unsolved> {
     }
 }
 
-/// Check, independently of the planner, that every point of a plan is connected.
+/// Check, independently of the planner, that every point of a plan is connected, and measure
+/// every outage of one that is not.
 #[derive(Debug, Args)]
 pub struct VerifyArgs {
     /// The scenario.
@@ -625,57 +627,41 @@ pub struct VerifyArgs {
     /// Check local connectivity (Definition 6.4.1) instead of general.
     #[arg(long)]
     pub local: bool,
-    /// Print the verdict as JSON.
+    /// The robots' top speeds, which time the outages (as `camp trajectory` times the plan).
+    #[command(flatten)]
+    pub speeds: SpeedArgs,
+    /// Print the verdict as JSON, with every outage (start_s, duration_s, cut_off, down,
+    /// obstacles).
     #[arg(long)]
     pub json: bool,
-}
-
-#[derive(Debug, Serialize)]
-struct Verdict {
-    connected: bool,
-    segments: usize,
-    tests: usize,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    outage: Option<String>,
 }
 
 /// `camp verify`.
 pub fn verify(args: &VerifyArgs) -> Result<()> {
     let world = load_scenario(&args.scenario)?;
     let plan = load_plan(&args.plan)?;
+    let speeds = args.speeds.resolve(world.paths().len())?;
     let notion = if args.local {
         Connectivity::Local
     } else {
         Connectivity::General
     };
-    match Verifier::new(&world, notion).plan(&plan.waypoints) {
-        Ok(v) => {
-            if args.json {
-                print_json(&Verdict {
-                    connected: true,
-                    segments: v.segments,
-                    tests: v.tests,
-                    outage: None,
-                })
-            } else {
-                emit(&format!(
-                    "connected throughout: {} segments, {} configurations tested\n",
-                    v.segments, v.tests
-                ))
-            }
-        }
-        Err(e @ PlanError::Outage { .. }) => {
-            if args.json {
-                print_json(&Verdict {
-                    connected: false,
-                    segments: plan.waypoints.len().saturating_sub(1),
-                    tests: 0,
-                    outage: Some(e.to_string()),
-                })?;
-            }
-            Err(Unsolved::Disconnected(format!("{}: {e}", args.plan.display())).into())
-        }
-        Err(e) => Err(BadInput(format!("{}: {e}", args.plan.display())).into()),
+    let verdict = verdict(&world, &plan.waypoints, &speeds, notion)
+        .map_err(|e| BadInput(format!("{}: {e}", args.plan.display())))?;
+    if args.json {
+        print_json(&verdict)?;
+    } else if verdict.connected {
+        emit(&format!(
+            "connected throughout: {} segments, {} configurations tested\n",
+            verdict.segments, verdict.tests
+        ))?;
+    } else {
+        let lines: String = verdict.outages.iter().map(|o| format!("{o}\n")).collect();
+        emit(&lines)?;
+    }
+    match verdict.outage {
+        Some(e) => Err(Unsolved::Disconnected(format!("{}: {e}", args.plan.display())).into()),
+        None => Ok(()),
     }
 }
 

@@ -1466,3 +1466,116 @@ fn bad_merges_exit_2_naming_the_file_and_what_is_wrong() {
         ],
     );
 }
+
+/// Two robots on y = 0 and y = 2, 9 m and `top` m long, with the square wall [4, 5] x
+/// [0.5, 1.5] between them, and the straight dash to the goal, in `dir`.
+fn walled_dash(dir: &Path, top: f64) {
+    let scenario = format!(
+        "[[robots]]\npath = [[0.0, 0.0], [9.0, 0.0]]\n\n[[robots]]\npath = [[0.0, 2.0], \
+         [{top}, 2.0]]\n\n[[obstacles]]\npolygon = [[4.0, 0.5], [5.0, 0.5], [5.0, 1.5], \
+         [4.0, 1.5]]\n"
+    );
+    std::fs::write(dir.join("walled.toml"), scenario).expect("writable");
+    let plan = format!(r#"{{"status":"solved","method":"mine","waypoints":[[0,0],[9,{top}]]}}"#);
+    std::fs::write(dir.join("dash.json"), plan).expect("writable");
+}
+
+#[test]
+fn verify_measures_every_outage_at_the_speed_bounds() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    walled_dash(dir.path(), 9.0);
+    // At 1 m/s the line from (t, 0) to (t, 2) crosses the wall for 4 s < t < 5 s.
+    let out = camp(
+        &["verify", "walled.toml", "dash.json", "--json"],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    assert_eq!(
+        (&v["connected"], &v["segments"], &v["tests"]),
+        (&false.into(), &1.into(), &0.into())
+    );
+    assert!(
+        v["outage"].as_str().is_some_and(|s| s.contains("cut off")),
+        "{v}"
+    );
+    let outages = v["outages"].as_array().expect("a list");
+    assert_eq!(outages.len(), 1, "{v}");
+    let o = &outages[0];
+    let close = |field: &str, x: f64| (o[field].as_f64().expect("a number") - x).abs() < 1e-9;
+    assert!(close("start_s", 4.0) && close("duration_s", 1.0), "{o}");
+    assert_eq!(o["cut_off"], serde_json::json!([1]));
+    assert_eq!(o["down"], serde_json::json!([[0, 1]]));
+    assert_eq!(o["obstacles"], serde_json::json!([0]));
+    // At 2 m/s it lasts half as long; the text says so on one line per outage.
+    let out = camp(
+        &["verify", "walled.toml", "dash.json", "--speed", "2"],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        text,
+        "outage from 2.000000 s to 2.500000 s (0.500000 s): robots [1] cut off from robot 0; \
+         links 0-1 down, blocked by obstacle 0\n"
+    );
+    assert!(
+        stderr(&out).contains("outage on segment 0"),
+        "{}",
+        stderr(&out)
+    );
+    // Staggered: robot 1 runs 18 m at 2 m/s, so it is at (2 t, 2), cut for 16/7 s < t < 4 s.
+    walled_dash(dir.path(), 18.0);
+    let out = camp(
+        &[
+            "verify",
+            "walled.toml",
+            "dash.json",
+            "--json",
+            "--speeds",
+            "1,2",
+        ],
+        dir.path(),
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    let o = &v["outages"][0];
+    let start = o["start_s"].as_f64().expect("a number");
+    let duration = o["duration_s"].as_f64().expect("a number");
+    assert!(
+        (start - 16.0 / 7.0).abs() < 1e-9 && (duration - 12.0 / 7.0).abs() < 1e-9,
+        "{o}"
+    );
+    assert_bad_input(
+        dir.path(),
+        &[
+            (
+                &["verify", "walled.toml", "dash.json", "--speeds", "1"],
+                "--speeds has 1 values",
+            ),
+            (
+                &["verify", "walled.toml", "dash.json", "--speed", "0"],
+                "--speed",
+            ),
+        ],
+    );
+    // A connected plan: an empty list, exit 0.
+    let fig = scenario("fig6_4.toml");
+    let plan = [
+        "plan",
+        path_str(&fig),
+        "--seed",
+        "3",
+        "-o",
+        "p.json",
+        "--quiet",
+    ];
+    assert!(camp(&plan, dir.path()).status.success());
+    let v = json(&camp(
+        &["verify", path_str(&fig), "p.json", "--json"],
+        dir.path(),
+    ));
+    assert_eq!(
+        (&v["connected"], &v["outages"]),
+        (&true.into(), &serde_json::json!([]))
+    );
+}
