@@ -4,10 +4,10 @@
 use camp_coord::connectivity::Connectivity;
 use camp_coord::geometry::Point;
 use camp_coord::movie::{Movie, plan_movie};
+use camp_coord::outages::verdict;
 use camp_coord::plan::{Plan as PlanFile, PlanStatus, TimedPlan as Timed};
 use camp_coord::planner::{self, Request, Status};
 use camp_coord::scenario::{Format, Scenario as ScenarioFile};
-use camp_coord::verify::{PlanError, Verifier};
 use camp_coord::world::World;
 use camp_coord::{cells, rrt};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods};
@@ -526,33 +526,30 @@ impl Waypoints<'_> {
 }
 
 /// Checks that every point of a plan keeps the group connected, by the independent verifier
-/// (not the planner's outage detector), as `camp verify --json` does: `{"connected": bool,
-/// "segments": .., "tests": .., "outage": "..."}`, the outage in words when not connected.
+/// (not the planner's outage detector), and measures every outage at the robots' top
+/// `speeds` (m/s, one for all or one per robot), as `camp verify --json` does:
+/// `{"connected": bool, "segments": .., "tests": .., "outage": "...", "outages": [...]}`, the
+/// first outage in words when not connected, and every interval of disconnection as
+/// `{"start_s", "duration_s", "cut_off", "down", "obstacles"}` (empty when connected).
 /// `plan` is a `Plan` or a (K, N) array of waypoints; `connectivity` `"general"` (default) or
 /// `"local"`. Raises `InputError` when the waypoints are not a plan for the scenario.
 #[pyfunction]
-#[pyo3(signature = (scenario, plan, connectivity = "general"))]
+#[pyo3(signature = (scenario, plan, connectivity = "general", speeds = Speeds::One(1.0)))]
 fn verify(
     py: Python<'_>,
     scenario: &Scenario,
     plan: Waypoints<'_>,
     connectivity: &str,
+    speeds: Speeds,
 ) -> PyResult<Py<PyAny>> {
     let notion = notion(connectivity)?;
+    let speeds = speeds.resolve(scenario.robots())?;
     let waypoints = plan.rows();
     let world = &scenario.world;
-    let verdict = py.detach(|| Verifier::new(world, notion).plan(&waypoints));
-    let value = match verdict {
-        Ok(v) => serde_json::json!({"connected": true, "segments": v.segments, "tests": v.tests}),
-        Err(e @ PlanError::Outage { .. }) => serde_json::json!({
-            "connected": false,
-            "segments": waypoints.len().saturating_sub(1),
-            "tests": 0,
-            "outage": e.to_string(),
-        }),
-        Err(e) => return Err(input(e)),
-    };
-    to_python(py, &value)
+    let verdict = py
+        .detach(|| verdict(world, &waypoints, &speeds, notion))
+        .map_err(input)?;
+    to_python(py, &verdict)
 }
 
 /// A plan timed as fast as the robots' top speeds allow while keeping its curve in

@@ -91,6 +91,34 @@ def test_verify_agrees_with_the_cli(cli, scenarios, tmp_path):
     assert verdict == json.loads(cli.run("verify", path, file, "--json", check=False).stdout)
 
 
+def test_verify_measures_the_outages_as_the_cli_does(cli, tmp_path):
+    # The line from (t, 0) to (t, 2) crosses the wall for 4 < t < 5 at 1 m/s, 2 < t < 2.5 at
+    # 2 m/s; with robot 1 at twice robot 0's speed on a path twice as long, for 16/7 < t < 4.
+    path = tmp_path / "walled.toml"
+    file = tmp_path / "dash.json"
+    for top, speeds, start, duration in [
+        (9, 1.0, 4.0, 1.0),
+        (9, [2.0, 2.0], 2.0, 0.5),
+        (18, [1.0, 2.0], 16 / 7, 12 / 7),
+    ]:
+        walled = dict(WALLED, paths=[[[0, 0], [9, 0]], [[0, 2], [top, 2]]])
+        scenario = camp.Scenario(**walled)
+        path.write_text(scenario.to_toml())
+        dash = [[0, 0], [9, top]]
+        file.write_text(json.dumps({"status": "solved", "method": "line", "waypoints": dash}))
+        verdict = camp.verify(scenario, dash, speeds=speeds)
+        flags = ["--speeds", ",".join(map(str, speeds))] if isinstance(speeds, list) else []
+        out = cli.run("verify", path, file, "--json", *flags, check=False)
+        assert out.returncode == 3
+        assert verdict == json.loads(out.stdout)
+        [outage] = verdict["outages"]
+        assert outage["start_s"] == pytest.approx(start, abs=1e-9)
+        assert outage["duration_s"] == pytest.approx(duration, abs=1e-9)
+        assert (outage["cut_off"], outage["down"], outage["obstacles"]) == ([1], [[0, 1]], [0])
+    with pytest.raises(camp.InputError, match="speeds has 1 values"):
+        camp.verify(scenario, dash, speeds=[1.0])
+
+
 def test_timed_plans_match_camp_trajectory(cli, scenarios, tmp_path):
     path = scenarios / "fig6_4.toml"
     scenario = camp.Scenario.load(path)

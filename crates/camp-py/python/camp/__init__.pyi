@@ -106,7 +106,10 @@ def plan(
     max_cells: int | None = None,
 ) -> Plan: ...
 def verify(
-    scenario: Scenario, plan: Plan | ArrayLike, connectivity: Connectivity = "general"
+    scenario: Scenario,
+    plan: Plan | ArrayLike,
+    connectivity: Connectivity = "general",
+    speeds: float | Sequence[float] = 1.0,
 ) -> dict[str, Any]: ...
 
 from camp.sweeps import run as sweep
