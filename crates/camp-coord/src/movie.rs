@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use crate::connectivity::{Connectivity, pairs};
 use crate::geometry::Point;
+use crate::outages::Outage;
 use crate::plan::TimedPlan;
 use crate::verify::Verifier;
 use crate::world::World;
@@ -42,6 +43,9 @@ pub struct Movie {
     /// slider's time.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub readouts: Vec<Readout>,
+    /// A plan's outages ([`crate::outages::outages`]), marked on the time line.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub outages: Vec<Outage>,
 }
 
 /// A base station in the workspace.
@@ -123,6 +127,7 @@ impl Movie {
             cspace,
             station: None,
             readouts: Vec::new(),
+            outages: Vec::new(),
         }
     }
 }

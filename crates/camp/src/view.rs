@@ -4,14 +4,16 @@
 //!
 //! The geometry is decided by `camp-coord` ([`camp_coord::movie`]) and handed to the page as
 //! data: robots move in straight lines at constant speed between frames, and each link carries
-//! the exact times at which it opens or closes. The page only looks things up; it computes no
-//! geometry of its own.
+//! the exact times at which it opens or closes, and the plan's outages
+//! ([`camp_coord::outages`]) are marked under the time slider. The page only looks things up;
+//! it computes no geometry of its own.
 
 use std::path::PathBuf;
 
 use anyhow::Result;
 use camp_coord::connectivity::Connectivity;
 use camp_coord::movie::{Movie, plan_movie};
+use camp_coord::outages::outages;
 use camp_coord::plan::{Method, TimedPlan};
 use clap::Args;
 
@@ -31,8 +33,8 @@ pub struct ViewArgs {
     pub output: PathBuf,
     #[command(flatten)]
     pub speeds: SpeedArgs,
-    /// The connectivity the configuration-space view shades [default: local for exact plans,
-    /// general otherwise].
+    /// The connectivity the configuration-space view shades and the outages marked under the
+    /// time slider follow [default: local for exact plans, general otherwise].
     #[arg(long, value_enum)]
     pub connectivity: Option<ConnectivityArg>,
     /// Samples per axis of the configuration-space view (2 or 3 robots) [default: 200 for two
@@ -97,7 +99,8 @@ pub fn run(args: &ViewArgs) -> Result<()> {
         scenario.name.clone()
     };
     let subtitle = format!("{what}; {duration:.1} s at the robots' top speeds");
-    let movie = Movie::of(&world, name, subtitle, frames, cspace);
+    let mut movie = Movie::of(&world, name, subtitle, frames, cspace);
+    movie.outages = outages(&timed, notion);
     write_output(Some(&args.output), movie.page().as_bytes())?;
     emit(&format!(
         "wrote {} ({n} robots, {duration:.1} s)\n",

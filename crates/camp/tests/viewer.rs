@@ -267,6 +267,21 @@ fn the_viewer_animates_plans_of_both_planners_in_chromium() {
         }
         // Plans keep the group connected; the unplanned motion of Fig 6.4 does not.
         assert_eq!(seen.disconnected, flags.is_none(), "{name}");
+        // Its outages are marked under the slider, and the page says so inside each.
+        let marks = browser.eval(
+            "[...document.querySelectorAll('#outages .outage')]
+                .map(m => [parseFloat(m.style.left), parseFloat(m.style.width),
+                           Number(document.getElementById('time').max)])",
+        );
+        let marks = marks.as_array().expect("a list");
+        assert_eq!(marks.is_empty(), flags.is_some(), "{name}: {marks:?}");
+        for mark in marks {
+            let [left, width, end] = [0, 1, 2].map(|i| mark[i].as_f64().expect("a number"));
+            if width > 0.0 {
+                let shown = show(&mut browser, (left + width / 2.0) / 100.0 * end);
+                assert!(!shown.connected, "{name}: connected inside outage {mark}");
+            }
+        }
 
         // Two or three robots get the configuration space, drawn; more get none.
         let cspace: Value = browser.eval(
