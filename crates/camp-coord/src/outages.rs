@@ -15,7 +15,7 @@
 //! passes it. Touching outages are one: an isolated instant of connection is no use to the
 //! group.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, HashMap};
 
 use serde::Serialize;
 
@@ -61,7 +61,7 @@ pub fn outages(plan: &TimedPlan, notion: Connectivity) -> Vec<Outage> {
                 span: [0.0, 0.0],
                 graph,
             };
-            spans.push(verifier.span(&[probe], (x, x), |_| t));
+            spans.push(verifier.span(&[probe], &mut Move::new(&verifier, x, x), |_| t));
         }
     }
     // A plan of one configuration is the move that stays there.
@@ -79,7 +79,8 @@ pub fn outages(plan: &TimedPlan, notion: Connectivity) -> Vec<Outage> {
         let time = |g: f64| if g >= 1.0 { t1 } else { t0 + g * (t1 - t0) };
         let free = verifier.free_links(x, y, None).unwrap_or_default();
         let (_, runs) = verifier.failing_runs(x.len(), &free);
-        spans.extend(runs.iter().map(|run| verifier.span(run, (x, y), time)));
+        let mut mv = Move::new(&verifier, x, y);
+        spans.extend(runs.iter().map(|run| verifier.span(run, &mut mv, time)));
     }
     merge(spans)
 }
@@ -158,6 +159,27 @@ impl std::fmt::Display for Outage {
     }
 }
 
+/// A straight move from `x` by `d`, its robots' `breaks`, and the intervals over which each
+/// obstacle alone leaves a link free, as far as they were needed.
+struct Move<'a> {
+    x: &'a [f64],
+    d: Vec<f64>,
+    breaks: Vec<Vec<f64>>,
+    free: HashMap<([usize; 2], usize), Vec<[f64; 2]>>,
+}
+
+impl<'a> Move<'a> {
+    fn new(verifier: &Verifier<'_>, x: &'a [f64], y: &[f64]) -> Self {
+        let d: Vec<f64> = x.iter().zip(y).map(|(a, b)| b - a).collect();
+        Move {
+            breaks: verifier.breaks(x, &d),
+            x,
+            d,
+            free: HashMap::new(),
+        }
+    }
+}
+
 /// An outage while it is gathered: its times and sets.
 struct Span {
     from: f64,
@@ -170,7 +192,7 @@ struct Span {
 impl Verifier<'_> {
     /// The outage of a run of failing stretches of the move from `x` to `y`, whose fraction
     /// `g` is the instant `time(g)`.
-    fn span(&self, run: &[Probe], (x, y): (&[f64], &[f64]), time: impl Fn(f64) -> f64) -> Span {
+    fn span(&self, run: &[Probe], mv: &mut Move<'_>, time: impl Fn(f64) -> f64) -> Span {
         let (first, last) = (run[0].span[0], run[run.len() - 1].span[1]);
         let mut span = Span {
             from: time(first),
@@ -189,13 +211,19 @@ impl Verifier<'_> {
                 span.down.insert(link);
                 let [a, b] = probe.span;
                 if a == b {
-                    let at: Vec<f64> = x.iter().zip(y).map(|(p, q)| p + a * (q - p)).collect();
+                    let at: Vec<f64> = mv.x.iter().zip(&mv.d).map(|(p, d)| p + a * d).collect();
                     let p = self.world().positions(&at);
                     span.obstacles.extend(self.blockers(p[link[0]], p[link[1]]));
-                } else {
-                    span.obstacles.extend(
-                        (0..obstacles).filter(|&k| self.blocks_within(k, (x, y), link, (a, b))),
-                    );
+                    continue;
+                }
+                for k in 0..obstacles {
+                    let free = mv
+                        .free
+                        .entry((link, k))
+                        .or_insert_with(|| self.free_past(k, (mv.x, &mv.d, &mv.breaks), link));
+                    if !free.iter().any(|iv| iv[0] <= a && b <= iv[1]) {
+                        span.obstacles.insert(k);
+                    }
                 }
             }
         }

@@ -579,7 +579,7 @@ impl Verifier<'_> {
     }
 
     /// Each robot's fractions of the move from `x` by `d` where it passes a vertex.
-    fn breaks(&self, x: &[f64], d: &[f64]) -> Vec<Vec<f64>> {
+    pub(crate) fn breaks(&self, x: &[f64], d: &[f64]) -> Vec<Vec<f64>> {
         let paths = self.world.paths();
         (0..x.len())
             .map(|r| {
@@ -626,20 +626,17 @@ impl Verifier<'_> {
         free_intervals(&mut roots, sees_at)
     }
 
-    /// Whether obstacle `k` blocks the line of sight between robots `i` and `j` somewhere in
-    /// the open stretch `(g0, g1)` of the move from `x` to `y` (exactly, from its own
-    /// polynomials' roots).
-    pub(crate) fn blocks_within(
+    /// The closed intervals of fractions of the move from `x` by `d` (its robots' `breaks`)
+    /// over which obstacle `k` alone leaves the line of sight of `link` free, exactly (from its
+    /// own polynomials' roots): it blocks the link somewhere in an open stretch unless one
+    /// interval covers it.
+    pub(crate) fn free_past(
         &self,
         k: usize,
-        (x, y): (&[f64], &[f64]),
+        (x, d, breaks): (&[f64], &[f64], &[Vec<f64>]),
         link: [usize; 2],
-        (g0, g1): (f64, f64),
-    ) -> bool {
-        let d: Vec<f64> = x.iter().zip(y).map(|(a, b)| b - a).collect();
-        let breaks = self.breaks(x, &d);
-        let free = self.link_free(&self.solids[k..=k], x, &d, link, &breaks);
-        !free.iter().any(|iv| iv[0] <= g0 && g1 <= iv[1])
+    ) -> Vec<[f64; 2]> {
+        self.link_free(&self.solids[k..=k], x, d, link, breaks)
     }
 
     /// The runs of probes along a straight piece, from free intervals `free` of its links
