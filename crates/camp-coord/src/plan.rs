@@ -130,6 +130,13 @@ pub struct PlanStats {
     pub adjacency_tests: Option<usize>,
 }
 
+/// The slowest top speed a robot may have, m/s: with it and
+/// [`crate::geometry::MAX_COORDINATE`], every plan's duration is finite and sensible (the
+/// range front ends take for speed bounds).
+pub const MIN_SPEED: f64 = 1e-3;
+/// The fastest top speed, m/s.
+pub const MAX_SPEED: f64 = 1e3;
+
 /// One robot's timed motion: samples at which it is at a waypoint or passes a path vertex,
 /// moving at constant speed along its path in between.
 #[derive(Debug, Clone, PartialEq)]

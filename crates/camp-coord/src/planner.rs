@@ -15,6 +15,14 @@ use crate::rrt;
 use crate::verify::{PlanError, Verified, Verifier};
 use crate::world::World;
 
+/// The largest time limit front ends take, s (about 11.6 days).
+pub const MAX_TIME_LIMIT_S: f64 = 1e6;
+/// The time limit front ends use unless told otherwise, s: a search that would run for hours
+/// gives up instead.
+pub const DEFAULT_TIME_LIMIT_S: f64 = 300.0;
+/// The largest node or cell budget front ends take.
+pub const MAX_BUDGET: usize = 100_000_000;
+
 /// What to plan with.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Request {

@@ -70,14 +70,12 @@ pub fn count(name: &str, v: i64, range: RangeInclusive<usize>) -> PyResult<usize
     }
 }
 
-/// The largest time limit, s (the CLI's `--time-limit`: about 11.6 days).
-pub const MAX_TIME_LIMIT_S: f64 = 1e6;
-
 /// A time limit in `(0, 1e6]` s, as the CLI's `--time-limit`; `None` for none.
 pub fn time_limit(seconds: Option<f64>) -> PyResult<Option<std::time::Duration>> {
     seconds
         .map(|s| {
-            above("time_limit", s, 0.0, MAX_TIME_LIMIT_S).map(std::time::Duration::from_secs_f64)
+            above("time_limit", s, 0.0, camp_coord::planner::MAX_TIME_LIMIT_S)
+                .map(std::time::Duration::from_secs_f64)
         })
         .transpose()
 }

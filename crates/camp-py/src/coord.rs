@@ -5,8 +5,8 @@ use camp_coord::connectivity::Connectivity;
 use camp_coord::geometry::Point;
 use camp_coord::movie::{Movie, plan_movie};
 use camp_coord::outages::verdict;
-use camp_coord::plan::{Plan as PlanFile, PlanStatus, TimedPlan as Timed};
-use camp_coord::planner::{self, Request, Status};
+use camp_coord::plan::{MAX_SPEED, MIN_SPEED, Plan as PlanFile, PlanStatus, TimedPlan as Timed};
+use camp_coord::planner::{self, DEFAULT_TIME_LIMIT_S, MAX_BUDGET, Request, Status};
 use camp_coord::scenario::{Format, Scenario as ScenarioFile};
 use camp_coord::world::World;
 use camp_coord::{cells, rrt};
@@ -15,12 +15,6 @@ use pyo3::prelude::*;
 
 use crate::args::{self, count, real};
 use crate::errors::{failure, input, input_in, to_python};
-
-/// The largest node and cell budgets (the CLI's `--max-nodes` and `--max-cells`).
-const MAX_COUNT: usize = 100_000_000;
-
-/// The slowest and fastest top speeds a robot may have, m/s (the CLI's `--speed` range).
-const SPEEDS: (f64, f64) = (1e-3, 1e3);
 
 /// What `Scenario.parse` takes back when a pickled scenario is loaded: text, format, source.
 type ParseArgs = (String, &'static str, Option<String>);
@@ -363,10 +357,9 @@ impl Speeds {
                 )));
             }
         };
-        let (lo, hi) = SPEEDS;
         speeds
             .into_iter()
-            .map(|v| real("speeds", v, lo, hi))
+            .map(|v| real("speeds", v, MIN_SPEED, MAX_SPEED))
             .collect()
     }
 }
@@ -407,7 +400,7 @@ impl Search {
                     None => preset.partial,
                 };
                 let settings = rrt::Settings {
-                    max_nodes: count("max_nodes", self.max_nodes, 2..=MAX_COUNT)?,
+                    max_nodes: count("max_nodes", self.max_nodes, 2..=MAX_BUDGET)?,
                     time_limit,
                     seed: self.seed,
                     shortcut: self.shortcut.unwrap_or(preset.shortcut),
@@ -426,7 +419,7 @@ impl Search {
                 }
                 let max_cells = self
                     .max_cells
-                    .map(|c| count("max_cells", c, 1..=MAX_COUNT))
+                    .map(|c| count("max_cells", c, 1..=MAX_BUDGET))
                     .transpose()?;
                 Ok(Request::Exact(cells::Settings {
                     time_limit,
@@ -455,8 +448,11 @@ impl Search {
 /// or goal breaks the connectivity asked for, or the exact method cannot take the scenario.
 #[pyfunction]
 #[pyo3(signature = (scenario, method = "rrt".to_string(), *, variant = "bidirectional".to_string(),
-    seed = 0, max_nodes = 50_000, time_limit = Some(300.0), connectivity = None, shortcut = None,
-    partial = None, max_cells = None))]
+    seed = 0, max_nodes = 50_000, time_limit = Some(DEFAULT_TIME_LIMIT_S), connectivity = None, shortcut = None,
+    partial = None, max_cells = None),
+    text_signature = "(scenario, method='rrt', *, variant='bidirectional', seed=0, \
+    max_nodes=50000, time_limit=300.0, connectivity=None, shortcut=None, partial=None, \
+    max_cells=None)")]
 #[allow(clippy::too_many_arguments)]
 fn plan(
     py: Python<'_>,

@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use camp_coord::planner::DEFAULT_TIME_LIMIT_S;
 use camp_coord::rrt::Settings;
 use camp_mission::evaluate::Patrol;
 use camp_mission::layers::{LayerError, RrtCoordinator};
@@ -46,7 +47,9 @@ fn mission_error(name: &str, error: MissionRunError) -> PyErr {
 /// budget in s. Runs without the GIL. Raises `InputError` for a bad mission file.
 #[pyfunction]
 #[pyo3(signature = (scenario = None, *, controllers = None, seed = None, plan_seed = 1,
-    time_limit = 300.0))]
+    time_limit = DEFAULT_TIME_LIMIT_S),
+    text_signature = "(scenario=None, *, controllers=None, seed=None, plan_seed=1, \
+    time_limit=300.0)")]
 fn run(
     py: Python<'_>,
     scenario: Option<PathBuf>,

@@ -15,14 +15,12 @@ use camp_coord::experiment::{
     self, ExactSuite, ExactSummary, ExactTrial, Generator, RrtRun, RrtStatistics, RrtSuite,
     RrtTrial, Shard, ShardFile, TrialError,
 };
+use camp_coord::planner::{DEFAULT_TIME_LIMIT_S, MAX_BUDGET, MAX_TIME_LIMIT_S};
 use camp_coord::rrt;
 use clap::{Args, Subcommand, ValueEnum};
 use serde::{Deserialize, Serialize};
 
-use crate::coord::{
-    CorridorArgs, DEFAULT_TIME_LIMIT_S, FieldArgs, MAX_TIME_LIMIT_S, RrtArgs, draw_error,
-    planner_error,
-};
+use crate::coord::{CorridorArgs, FieldArgs, RrtArgs, draw_error, planner_error};
 use crate::plot::{PALETTE, Panel, Series, Style, figure_file, histogram, loglog};
 use crate::{BadInput, check_outputs, csv_of, emit, flags, print_json, write_output};
 
@@ -92,7 +90,7 @@ pub struct ExactBenchArgs {
     pub time_limit: f64,
     /// Also run the bidirectional RRT under local connectivity with this node budget, and
     /// count contradictions (an RRT plan where the exact method says infeasible).
-    #[arg(long, value_parser = flags::count(2..=crate::coord::MAX_NODES))]
+    #[arg(long, value_parser = flags::count(2..=MAX_BUDGET))]
     pub crosscheck: Option<usize>,
     #[command(flatten)]
     pub shard: ShardArgs,

@@ -10,8 +10,11 @@ use camp_coord::connectivity::{Connectivity, MAX_ROBOTS, pairs};
 use camp_coord::experiment::{DrawError, Generator};
 use camp_coord::geometry::MAX_COORDINATE;
 use camp_coord::outages::verdict;
-use camp_coord::plan::{Method, Plan, PlanStatus, TimedPlan};
-use camp_coord::planner::{self, Answer, Progress, Request, Stats, Status};
+use camp_coord::plan::{MAX_SPEED, MIN_SPEED, Method, Plan, PlanStatus, TimedPlan};
+use camp_coord::planner::{
+    self, Answer, DEFAULT_TIME_LIMIT_S, MAX_BUDGET, MAX_TIME_LIMIT_S, Progress, Request, Stats,
+    Status,
+};
 use camp_coord::rrt::{Settings, Variant};
 use camp_coord::scenario::{
     CorridorError, Corridors, Field, FieldError, Format, MAX_DENSITY, MAX_TRIANGLES, MIN_LENGTH,
@@ -63,12 +66,6 @@ pub fn load_plan(path: &Path) -> Result<Plan> {
     }
     Ok(plan)
 }
-
-/// The slowest top speed a robot may have, m/s: with it and [`MAX_COORDINATE`], every plan's
-/// duration is finite and sensible.
-pub const MIN_SPEED: f64 = 1e-3;
-/// The fastest top speed, m/s.
-pub const MAX_SPEED: f64 = 1e3;
 
 /// The robots' top speeds.
 #[derive(Debug, Clone, Args)]
@@ -166,7 +163,7 @@ pub struct RrtArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Give up once the tree holds this many vertices (the thesis' bound).
-    #[arg(long, default_value_t = 50_000, value_parser = flags::count(2..=MAX_NODES))]
+    #[arg(long, default_value_t = 50_000, value_parser = flags::count(2..=MAX_BUDGET))]
     pub max_nodes: usize,
     /// Give up after this many seconds of planning and verifying the plan (both methods).
     #[arg(long, default_value_t = DEFAULT_TIME_LIMIT_S,
@@ -176,13 +173,6 @@ pub struct RrtArgs {
     #[arg(long, value_enum)]
     pub connectivity: Option<ConnectivityArg>,
 }
-
-/// The largest `--max-nodes`.
-pub const MAX_NODES: usize = 100_000_000;
-/// The largest `--time-limit`, s (about 11.6 days).
-pub const MAX_TIME_LIMIT_S: f64 = 1e6;
-/// The `--time-limit` unless given, s: a search that would run for hours ends with exit 4.
-pub const DEFAULT_TIME_LIMIT_S: f64 = 300.0;
 
 impl RrtArgs {
     /// The connectivity notion (general unless asked).
@@ -224,7 +214,7 @@ pub struct PlanArgs {
     #[command(flatten, next_help_heading = "Search")]
     pub rrt: RrtArgs,
     /// Exact method: give up after expanding this many cells.
-    #[arg(long, value_parser = flags::count(1..=MAX_NODES))]
+    #[arg(long, value_parser = flags::count(1..=MAX_BUDGET))]
     pub max_cells: Option<usize>,
     /// Exact method: write the explored cell graph here, as Graphviz DOT for a `.dot` or `.gv`
     /// file and JSON otherwise, with the reason when the instance is infeasible.

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use anyhow::Result;
-use camp_coord::planner;
+use camp_coord::planner::{self, DEFAULT_TIME_LIMIT_S};
 use camp_coord::rrt::Settings;
 use camp_mission::evaluate::{Patrol, Patrolled, REFADED_DRAWS, Report};
 use camp_mission::layers::{LayerError, RrtCoordinator};
@@ -20,7 +20,7 @@ use camp_radio::utility::Utility;
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
-use crate::coord::{DEFAULT_TIME_LIMIT_S, looks};
+use crate::coord::looks;
 use crate::plot::scene::{self, Snapshot};
 use crate::plot::{PALETTE, Panel, Series, Style, stacked};
 
