@@ -32,6 +32,7 @@
 pub mod control;
 mod error;
 pub mod hybrid;
+pub mod limits;
 mod roots;
 pub mod stopping;
 pub mod timed;

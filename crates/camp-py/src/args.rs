@@ -10,8 +10,7 @@ use pyo3::prelude::*;
 
 use crate::errors;
 
-/// The CLI's limit on levels, dB.
-pub const MAX_DB: f64 = 300.0;
+pub use camp_radio::limits::MAX_DB;
 
 /// `v` as the CLI writes a bound: `1e308`, not three hundred digits.
 pub fn shown(v: f64) -> String {

@@ -7,7 +7,11 @@ use numpy::{AllowTypeChange, IntoPyArray, PyArrayLikeDyn, PyUntypedArrayMethods}
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat};
 
+use camp_motion::limits::MAX_SPEED;
 use camp_radio::field::{DEFAULT_SCATTERERS, Fading, Field, RadioMap};
+use camp_radio::limits::{
+    MAX_LENGTH_M, MAX_ROWS, MAX_SPREAD_DB, MAX_WAVE_EVALUATIONS, MIN_DISTANCE_M, MIN_SPEED,
+};
 use camp_radio::link::{LinkBudget, Transceiver};
 use camp_radio::trace::{FitOptions, RssSample, RssTrace, Simulation, TraceError};
 use camp_radio::units::Length;
@@ -15,15 +19,6 @@ use camp_radio::{SnrDistribution, correlation, stats, units};
 
 use crate::args::{self, LengthArg, above, count, metres, real};
 use crate::errors;
-
-/// The CLI's limits of `camp radio field`: lengths and distances, m; spreads, dB; speeds, m/s.
-const MAX_LENGTH_M: f64 = 1e6;
-const MIN_DISTANCE_M: f64 = 1e-3;
-const MAX_SPREAD_DB: f64 = 50.0;
-const MIN_SPEED: f64 = 1e-6;
-const MAX_SPEED: f64 = 100.0;
-const MAX_ROWS: f64 = 1e6;
-const MAX_WAVE_EVALUATIONS: f64 = 1e8;
 
 /// `values` mapped by `f` with the GIL released, as an array of their shape (a float for a
 /// scalar).

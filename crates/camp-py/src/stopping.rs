@@ -5,6 +5,7 @@
 
 use std::str::FromStr;
 
+use camp_motion::limits::{MAX_LENGTH_M, MAX_SIMULATION_COST, MAX_SPEED, MAX_TRAJECTORY_SAMPLES};
 use camp_motion::stopping::{
     Case, Curve, CurveRow, DENSE_SAMPLE_COST, DenseAnalysis, DenseField, MonteCarlo, Scenario,
     THESIS_BOUNDS, ThresholdCurve,
@@ -18,18 +19,6 @@ use serde::Serialize;
 
 use crate::args::{self, Channel, LengthArg, above, count, metres};
 use crate::errors;
-
-/// The longest tracking bound or sample spacing the CLI takes, m.
-const MAX_LENGTH_M: f64 = 1e3;
-
-/// The fastest speed the CLI takes, m/s.
-const MAX_SPEED: f64 = 100.0;
-
-/// The most `curve` may simulate, in sparse samples (as `camp stopping curve`).
-const MAX_SIMULATION_COST: f64 = 6e8;
-
-/// The most samples a simulated trajectory may draw (as `camp stopping simulate`).
-const MAX_TRAJECTORY_SAMPLES: f64 = 2e6;
 
 /// The library's parameter names and the arguments that set them; `bound` is the argument the
 /// tracking bound came from.

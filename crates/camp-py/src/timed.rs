@@ -2,6 +2,9 @@
 //! policy`, `table` and `step` compute it: `PolicyComparison`, `Table` and
 //! `ClosedLoop::run_seeded`, the same numbers for the same seeds.
 
+use camp_motion::limits::{
+    MAX_DISTANCE_M, MAX_SIGMA2, MAX_SPEED, MAX_START_M, MAX_TABLE_SAMPLES, MAX_TAU_S,
+};
 use camp_motion::timed::{
     ClosedLoop, LoopSettings, MAX_ESTIMATOR_WINDOW, PolicyComparison, StopBudget, THESIS_OMEGAS_DB,
     Table,
@@ -13,15 +16,6 @@ use pyo3::types::PyDict;
 
 use crate::args::{self, Channel, above, count, open, real};
 use crate::errors;
-
-/// The CLI's limits: drive time, s; stop-length variance, s^2; run length and start, m;
-/// speeds, m/s; the field samples of a whole table.
-const MAX_TAU_S: f64 = 1e4;
-const MAX_SIGMA2: f64 = 1e8;
-const MAX_DISTANCE_M: f64 = 1e5;
-const MAX_START_M: f64 = 1e6;
-const MAX_SPEED: f64 = 100.0;
-const MAX_TABLE_SAMPLES: f64 = 5e6;
 
 /// The library's parameter names and the arguments that set them; `pole` is the argument the
 /// closed-loop pole came from.

@@ -38,6 +38,7 @@ pub mod distribution;
 pub mod diversity;
 mod error;
 pub mod field;
+pub mod limits;
 pub mod link;
 pub mod markov;
 mod nakagami;

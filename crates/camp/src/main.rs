@@ -105,8 +105,7 @@ pub enum Unsolved {
     GaveUp(String),
 }
 
-/// Levels beyond this many dB are typing errors, not radio links.
-pub const MAX_DB: f64 = 300.0;
+pub use camp_radio::limits::MAX_DB;
 
 impl BadInput {
     /// Checks that the flag `--name` holds a finite level within +-[`MAX_DB`] dB.

@@ -13,36 +13,13 @@ use clap::{Args, Subcommand, ValueEnum};
 
 use crate::channel::in_flags;
 use crate::length::{CarrierArgs, within};
-use crate::stopping::MAX_SPEED;
 use crate::{BadInput, MAX_DB, flags};
+use camp_motion::limits::MAX_SPEED;
+use camp_radio::limits::{
+    MAX_LENGTH_M, MAX_PATH_LOSS_EXPONENT, MAX_ROWS, MAX_SCATTERERS, MAX_SPREAD_DB,
+    MAX_WAVE_EVALUATIONS, MIN_DISTANCE_M, MIN_SPEED,
+};
 use camp_radio::units::Length;
-
-/// The most rows a simulated trace may have (10 km at lambda/12, about 40 MB of CSV, written
-/// in a second or two).
-const MAX_ROWS: f64 = 1e6;
-
-/// The most scatterer evaluations a simulated trace may take (rows times scatterers of the
-/// sum of sinusoids): about two seconds.
-const MAX_WAVE_EVALUATIONS: f64 = 1e8;
-
-/// More scatterers than this only cost memory and time.
-const MAX_SCATTERERS: usize = 100_000;
-
-/// The longest path, distance or window the flags take, m.
-const MAX_LENGTH_M: f64 = 1e6;
-
-/// The shortest distance from the base station and shadowing decorrelation the flags take, m:
-/// closer, the path loss and the shadowing's features overflow.
-const MIN_DISTANCE_M: f64 = 1e-3;
-
-/// The slowest driving speed `radio field` takes, m/s: slower, the times overflow.
-const MIN_SPEED: f64 = 1e-6;
-
-/// The largest spread of shadowing or measurement noise the flags take, dB.
-const MAX_SPREAD_DB: f64 = 50.0;
-
-/// The largest path-loss exponent the flags take (free space is 2, indoor up to about 6).
-const MAX_PATH_LOSS_EXPONENT: f64 = 10.0;
 
 /// Commands of the radio layer (thesis chapter 2).
 #[derive(Debug, Subcommand)]

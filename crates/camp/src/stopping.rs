@@ -16,23 +16,8 @@ use crate::channel::{ChannelArgs, OmegaSweep, in_flags};
 use crate::length::{CarrierArgs, within};
 use crate::plot::{INK, PALETTE, Panel, Series, Style, stacked};
 use crate::{BadInput, flags};
+use camp_motion::limits::{MAX_LENGTH_M, MAX_SIMULATION_COST, MAX_SPEED, MAX_TRAJECTORY_SAMPLES};
 use camp_radio::units::Length;
-
-/// The fastest speed the flags take, m/s.
-pub const MAX_SPEED: f64 = 100.0;
-
-/// The longest tracking bound or sample spacing the flags take, m (the horizon's limits
-/// refuse most such bounds long before).
-pub const MAX_LENGTH_M: f64 = 1e3;
-
-/// The most samples a simulated trajectory may draw (`stopping simulate`): a few seconds over
-/// the sum of sinusoids, and as many rows of CSV.
-pub const MAX_TRAJECTORY_SAMPLES: f64 = 2e6;
-
-/// The most `stopping curve` may simulate, in sparse samples (trials x samples x points, a
-/// dense point counting [`DENSE_SAMPLE_COST`] times): about a minute on two cores, three times
-/// the default run (1.8e8).
-pub const MAX_SIMULATION_COST: f64 = 6e8;
 
 /// The chapter 3 libraries' parameter names and the flags that set them; `bound` is the flag
 /// the tracking bound came from.

@@ -14,24 +14,10 @@ use clap::{Args, Subcommand};
 use crate::channel::{ChannelArgs, OmegaSweep, in_flags, omega_values};
 use crate::length::CarrierArgs;
 use crate::plot::{PALETTE, Panel, Series, Style, stacked};
-use crate::stopping::MAX_SPEED;
 use crate::{BadInput, MAX_DB, flags};
-
-/// The longest drive time tau_d the flags take, s.
-const MAX_TAU_S: f64 = 1e4;
-
-/// The largest stop-length variance sigma^2 the flags take, s^2.
-const MAX_SIGMA2: f64 = 1e8;
-
-/// The longest run the flags take, m (Table 4.1 drives 5 km).
-const MAX_DISTANCE_M: f64 = 1e5;
-
-/// The farthest a step response may start from its reference, m.
-const MAX_START_M: f64 = 1e6;
-
-/// The most field samples `timed table` may draw in all its runs: a few seconds (the default
-/// table draws 1.6e6).
-const MAX_TABLE_SAMPLES: f64 = 5e6;
+use camp_motion::limits::{
+    MAX_DISTANCE_M, MAX_SIGMA2, MAX_SPEED, MAX_START_M, MAX_TABLE_SAMPLES, MAX_TAU_S,
+};
 
 /// The chapter 4 libraries' parameter names and the flags that set them; `pole` is the flag
 /// the closed-loop pole came from.
