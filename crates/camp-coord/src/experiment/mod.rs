@@ -174,10 +174,11 @@ pub struct RrtRun {
     pub query_micros: LogHistogram,
 }
 
-/// An outage detector that times every query of the one it wraps.
+/// An outage detector that times every query of the one it wraps. The times are binned once,
+/// when the trial ends: a push per query keeps the search's own timing undisturbed.
 struct Timed<D> {
     inner: D,
-    micros: LogHistogram,
+    micros: Vec<f32>,
     seconds: f64,
 }
 
@@ -190,7 +191,7 @@ impl<D: OutageDetector> OutageDetector for Timed<D> {
         let started = Instant::now();
         let reach = self.inner.reach(x, y);
         let seconds = started.elapsed().as_secs_f64();
-        self.micros.record(seconds * 1e6);
+        self.micros.push((seconds * 1e6) as f32);
         self.seconds += seconds;
         reach
     }
@@ -259,7 +260,7 @@ impl RrtSuite {
         };
         let mut detector = Timed {
             inner: ExactDetector::new(&world, self.connectivity),
-            micros: LogHistogram::default(),
+            micros: Vec::new(),
             seconds: 0.0,
         };
         let answer = planner::solve_with(&world, &request, &mut detector, |_| {})?;
@@ -287,7 +288,13 @@ impl RrtSuite {
         row.outage_seconds = detector.seconds;
         Ok(RrtRun {
             trial: row,
-            query_micros: detector.micros,
+            query_micros: detector
+                .micros
+                .iter()
+                .fold(LogHistogram::default(), |mut h, &m| {
+                    h.record(f64::from(m));
+                    h
+                }),
         })
     }
 }
