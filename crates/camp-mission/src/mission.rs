@@ -61,6 +61,22 @@ pub enum MissionRunError {
     },
 }
 
+impl MissionRunError {
+    /// Whether the coordinator ran out of budget: the mission may be fine, the search was not.
+    pub fn gave_up(&self) -> bool {
+        matches!(self, MissionRunError::Layer(LayerError::Unsolved { .. }))
+    }
+
+    /// Whether the mission file is at fault (and not a budget, or a bug caught by a check).
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            MissionRunError::Layer(LayerError::Unsolved { .. }) => false,
+            MissionRunError::Layer(LayerError::Planner(e)) => e.is_bad_input(),
+            _ => true,
+        }
+    }
+}
+
 /// How finely moves are sampled to average the SNR over them: an eighth of the wavelength, m.
 fn sample_spacing() -> f64 {
     camp_radio::units::default_wavelength() / 8.0

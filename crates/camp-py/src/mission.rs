@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use camp_coord::planner::DEFAULT_TIME_LIMIT_S;
 use camp_coord::rrt::Settings;
 use camp_mission::evaluate::Patrol;
-use camp_mission::layers::{LayerError, RrtCoordinator};
+use camp_mission::layers::RrtCoordinator;
 use camp_mission::mission::{BaseController, MissionRunError};
 use camp_mission::office::{OFFICE, Office};
 use pyo3::prelude::*;
@@ -28,10 +28,10 @@ fn controller(name: &str) -> PyResult<BaseController> {
 /// coordinator ran out of budget, as `camp demo`'s exit codes have it.
 fn mission_error(name: &str, error: MissionRunError) -> PyErr {
     let message = format!("{name}: {error}");
-    match error {
-        MissionRunError::Layer(LayerError::Unsolved { .. }) => failure(message),
-        MissionRunError::Layer(LayerError::Planner(e)) if !e.is_bad_input() => failure(message),
-        _ => input(message),
+    if error.is_bad_input() {
+        input(message)
+    } else {
+        failure(message)
     }
 }
 

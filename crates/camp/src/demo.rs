@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use anyhow::Result;
-use camp_coord::planner::{self, DEFAULT_TIME_LIMIT_S};
+use camp_coord::planner::DEFAULT_TIME_LIMIT_S;
 use camp_coord::rrt::Settings;
 use camp_mission::evaluate::{Patrol, Patrolled, REFADED_DRAWS, Report};
-use camp_mission::layers::{LayerError, RrtCoordinator};
+use camp_mission::layers::RrtCoordinator;
 use camp_mission::mission::{BaseController, Mission, MissionRunError, Outcome};
 use camp_mission::office::{OFFICE, Office};
 use camp_mission::sim::Veto;
@@ -113,14 +113,12 @@ fn read_mission(args: &DemoArgs) -> Result<(Office, String)> {
 /// A mission that cannot run, as the exit codes have it: a coordinator out of budget is 4, a
 /// plan that fails verification a bug (1), anything else the mission file's fault (2).
 fn mission_error(name: &str, error: MissionRunError) -> anyhow::Error {
-    match error {
-        MissionRunError::Layer(LayerError::Unsolved { .. }) => {
-            Unsolved::GaveUp(format!("{name}: {error}")).into()
-        }
-        MissionRunError::Layer(LayerError::Planner(
-            planner::Error::Unverified { .. } | planner::Error::Exact(_),
-        )) => error.into(),
-        _ => BadInput(format!("{name}: {error}")).into(),
+    if error.gave_up() {
+        Unsolved::GaveUp(format!("{name}: {error}")).into()
+    } else if error.is_bad_input() {
+        BadInput(format!("{name}: {error}")).into()
+    } else {
+        error.into()
     }
 }
 
