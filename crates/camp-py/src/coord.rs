@@ -220,6 +220,17 @@ pub struct Plan {
     scenario: Py<Scenario>,
 }
 
+impl Plan {
+    /// The plan file, without the wall time unless `timing`.
+    fn file_timed(&self, timing: bool) -> PlanFile {
+        let mut file = self.file.clone();
+        if !timing {
+            file.stats.seconds = None;
+        }
+        file
+    }
+}
+
 #[pymethods]
 impl Plan {
     /// `"solved"`, `"infeasible"` or `"gave_up"`.
@@ -288,21 +299,14 @@ impl Plan {
     /// false, so that runs with one seed give identical text.
     #[pyo3(signature = (timing = true))]
     fn to_json(&self, timing: bool) -> PyResult<String> {
-        let mut file = self.file.clone();
-        if !timing {
-            file.stats.seconds = None;
-        }
-        Ok(serde_json::to_string_pretty(&file).map_err(failure)? + "\n")
+        Ok(serde_json::to_string_pretty(&self.file_timed(timing)).map_err(failure)? + "\n")
     }
 
     /// The plan file as a dict, with the proof as data beside the reason: what a sweep
     /// tabulates of a plan.
     #[pyo3(signature = (timing = true))]
     fn to_dict(&self, py: Python<'_>, timing: bool) -> PyResult<Py<PyAny>> {
-        let mut value = serde_json::to_value(&self.file).map_err(failure)?;
-        if !timing && let Some(stats) = value.get_mut("stats").and_then(|s| s.as_object_mut()) {
-            stats.remove("seconds");
-        }
+        let mut value = serde_json::to_value(self.file_timed(timing)).map_err(failure)?;
         value["proof"] = serde_json::to_value(&self.proof).map_err(failure)?;
         to_python(py, &value)
     }
