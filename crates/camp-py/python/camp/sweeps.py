@@ -23,6 +23,7 @@ from __future__ import annotations
 import inspect
 import itertools
 import math
+import os
 import sys
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -182,8 +183,6 @@ def _accepts(function, name: str) -> bool:
 
 
 def _cores() -> int:
-    import os
-
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
 
 
