@@ -10,6 +10,7 @@
 
 mod cell;
 mod explain;
+mod least;
 mod proof;
 mod restricted;
 mod search;
@@ -19,6 +20,7 @@ use std::time::{Duration, Instant};
 
 use cell::{Cell, Topology};
 pub use explain::Explanation;
+pub use least::{LeastOutage, LeastStats, least_outage};
 use restricted::Restricted;
 pub use restricted::{MAX_PER_LINK, NotRestricted, STRAIGHT};
 use search::Graph;
@@ -131,28 +133,7 @@ pub fn plan(
     let began = Instant::now();
     let r = Restricted::new(world)?;
     let corridors = r.corridors();
-    // The cells holding an end are those whose links are all open there, with the sides found
-    // there exactly.
-    let cells_at = |end: usize| -> Vec<Cell> {
-        Topology::all(r.robots())
-            .into_iter()
-            .filter_map(|topology| {
-                let mut cell = Cell {
-                    topology,
-                    near: vec![0; corridors],
-                    hop: 0,
-                };
-                for k in (0..corridors).filter(|&k| topology.dropped() != Some(k)) {
-                    cell.near[k] = r.mask_at(r.near(k), end, world)?;
-                }
-                if let Topology::Bypass { hop, .. } = topology {
-                    cell.hop = r.mask_at(r.hop(hop), end, world)?;
-                }
-                Some(cell)
-            })
-            .collect()
-    };
-    let (starts, goals) = (cells_at(0), cells_at(1));
+    let (starts, goals) = (r.cells_at(0, world), r.cells_at(1, world));
     let goal_near = (0..corridors)
         .map(|k| r.mask_at(r.near(k), 1, world))
         .collect();
@@ -194,6 +175,31 @@ pub fn plan(
     }
     outcome.stats.seconds = began.elapsed().as_secs_f64();
     Ok(outcome)
+}
+
+impl Restricted {
+    /// The cells whose closures hold the start (`end` 0) or the goal (1): those whose links
+    /// are all open there, with the sides found there exactly.
+    pub(super) fn cells_at(&self, end: usize, world: &World) -> Vec<Cell> {
+        let corridors = self.corridors();
+        Topology::all(self.robots())
+            .into_iter()
+            .filter_map(|topology| {
+                let mut cell = Cell {
+                    topology,
+                    near: vec![0; corridors],
+                    hop: 0,
+                };
+                for k in (0..corridors).filter(|&k| topology.dropped() != Some(k)) {
+                    cell.near[k] = self.mask_at(self.near(k), end, world)?;
+                }
+                if let Topology::Bypass { hop, .. } = topology {
+                    cell.hop = self.mask_at(self.hop(hop), end, world)?;
+                }
+                Some(cell)
+            })
+            .collect()
+    }
 }
 
 impl Outcome {

@@ -102,11 +102,133 @@ fn solve(
     }
     entry(m - 1, t, 1.0);
     b.push(cap);
-    let a = CscMatrix::new_from_triplets(m, n + 1, i, j, v);
-    let p = CscMatrix::zeros((n + 1, n + 1));
+    let failure = |status: String| SolverFailure {
+        rows: rows.len(),
+        status,
+    };
     let mut q = vec![0.0; n + 1];
     q[t] = -1.0;
-    // The rows are already in metres of clearance, so equilibration only costs time.
+    let x = minimise(&q, (i, j, v), &b, accuracy).map_err(failure)?;
+    let point: Vec<f64> = x[..n]
+        .iter()
+        .zip(length)
+        .map(|(&s, &l)| s.clamp(0.0, l))
+        .collect();
+    let slack = rows.iter().map(|r| r.slack(&point)).fold(cap, f64::min);
+    let witness = (slack > MIN_SLACK).then_some(Witness { point, slack });
+    Ok((witness, x[t]))
+}
+
+/// A set of configurations a crossing leaves or reaches: the closure of a cell (its rows
+/// within the box), or one configuration.
+#[derive(Debug, Clone, Copy)]
+pub enum Region<'a> {
+    /// The configurations that keep every row's slack at least 0.
+    Closure(&'a [Row]),
+    /// This configuration, robots from below, m.
+    At(&'a [f64]),
+}
+
+/// The quickest straight move between two regions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Crossing {
+    /// Where it leaves, robots from below, m.
+    pub from: Vec<f64>,
+    /// Where it arrives.
+    pub to: Vec<f64>,
+    /// How long it takes with every robot `r` at most at `speeds[r]`, s: the largest
+    /// `|to_r - from_r| / speeds_r`.
+    pub seconds: f64,
+}
+
+/// The least time between a configuration of region `a` and one of `b` in the box
+/// `0 <= s <= length`, each robot `r` moving at most at `speeds[r]`: the linear program
+/// `min tau` subject to both regions and `|x_r - y_r| <= speeds_r tau`. A timed move is
+/// straight and takes the largest of its robots' times, so no motion between the regions is
+/// quicker, and the straight move between the minimisers takes exactly that long. The
+/// minimisers are clamped into the box and the time recomputed from them; they may miss a
+/// row by the solver's accuracy (1e-10 m).
+pub fn crossing(
+    a: Region<'_>,
+    b: Region<'_>,
+    length: &[f64],
+    speeds: &[f64],
+) -> Result<Crossing, SolverFailure> {
+    let n = length.len();
+    let tau = 2 * n;
+    let (mut i, mut j, mut v, mut bound) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut entry = |col: usize, value: f64, row: usize| {
+        i.push(row);
+        j.push(col);
+        v.push(value);
+    };
+    let mut rows = 0;
+    for (side, region) in [a, b].into_iter().enumerate() {
+        let at = side * n;
+        let (lo, hi): (Vec<f64>, Vec<f64>) = match region {
+            Region::Closure(cell) => {
+                for row in cell {
+                    entry(at + row.i, row.a, rows);
+                    entry(at + row.j, row.b, rows);
+                    bound.push(row.c);
+                    rows += 1;
+                }
+                (vec![0.0; n], length.to_vec())
+            }
+            Region::At(x) => (x.to_vec(), x.to_vec()),
+        };
+        for k in 0..n {
+            entry(at + k, -1.0, rows);
+            entry(at + k, 1.0, rows + 1);
+            bound.extend([-lo[k], hi[k]]);
+            rows += 2;
+        }
+    }
+    for (k, &speed) in speeds.iter().enumerate() {
+        for sign in [1.0, -1.0] {
+            entry(k, sign, rows);
+            entry(n + k, -sign, rows);
+            entry(tau, -speed, rows);
+            bound.push(0.0);
+            rows += 1;
+        }
+    }
+    let mut q = vec![0.0; 2 * n + 1];
+    q[tau] = 1.0;
+    let z =
+        minimise(&q, (i, j, v), &bound, FINE).map_err(|status| SolverFailure { rows, status })?;
+    let clamp = |region: Region<'_>, z: &[f64]| -> Vec<f64> {
+        match region {
+            Region::At(x) => x.to_vec(),
+            Region::Closure(_) => z
+                .iter()
+                .zip(length)
+                .map(|(&s, &l)| s.clamp(0.0, l))
+                .collect(),
+        }
+    };
+    let (from, to) = (clamp(a, &z[..n]), clamp(b, &z[n..2 * n]));
+    let seconds = from
+        .iter()
+        .zip(&to)
+        .zip(speeds)
+        .map(|((x, y), v)| (y - x).abs() / v)
+        .fold(0.0, f64::max);
+    Ok(Crossing { from, to, seconds })
+}
+
+/// The minimiser of `q . x` subject to `A x <= b`, `A` given by its triplets (row, column,
+/// value), solved to `accuracy`; the solver's status unless it converged.
+fn minimise(
+    q: &[f64],
+    (i, j, v): (Vec<usize>, Vec<usize>, Vec<f64>),
+    b: &[f64],
+    accuracy: f64,
+) -> Result<Vec<f64>, String> {
+    let (m, n) = (b.len(), q.len());
+    let a = CscMatrix::new_from_triplets(m, n, i, j, v);
+    let p = CscMatrix::zeros((n, n));
+    // The rows are already in metres (or seconds), so equilibration only costs time.
     let settings = DefaultSettings {
         verbose: false,
         tol_gap_abs: accuracy,
@@ -119,25 +241,14 @@ fn solve(
         max_iter: 400,
         ..DefaultSettings::default()
     };
-    let failure = |status: String| SolverFailure {
-        rows: rows.len(),
-        status,
-    };
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &[NonnegativeConeT(m)], settings)
-        .map_err(|e| failure(format!("{e:?}")))?;
+    let mut solver = DefaultSolver::new(&p, q, &a, b, &[NonnegativeConeT(m)], settings)
+        .map_err(|e| format!("{e:?}"))?;
     solver.solve();
     let status = solver.solution.status;
     if !matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
-        return Err(failure(format!("{status:?}")));
+        return Err(format!("{status:?}"));
     }
-    let point: Vec<f64> = solver.solution.x[..n]
-        .iter()
-        .zip(length)
-        .map(|(&s, &l)| s.clamp(0.0, l))
-        .collect();
-    let slack = rows.iter().map(|r| r.slack(&point)).fold(cap, f64::min);
-    let witness = (slack > MIN_SLACK).then_some(Witness { point, slack });
-    Ok((witness, solver.solution.x[t]))
+    Ok(solver.solution.x)
 }
 
 #[cfg(test)]
