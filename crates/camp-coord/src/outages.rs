@@ -17,7 +17,7 @@
 
 use std::collections::{BTreeSet, HashMap};
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::connectivity::{Connectivity, Links, pairs};
 use crate::plan::TimedPlan;
@@ -25,7 +25,7 @@ use crate::verify::{PlanError, Probe, Verifier};
 use crate::world::World;
 
 /// An interval of time during which the group is disconnected under a notion of connectivity.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Outage {
     /// When it starts, s since the start of the plan.
     pub start_s: f64,
@@ -45,6 +45,44 @@ pub struct Outage {
     /// over a stretch of positive length wherever it lasts, at the instant itself for one of
     /// duration 0.
     pub obstacles: Vec<usize>,
+}
+
+/// What a least-outage plan minimises, in this order: its longest outage, then its total time
+/// disconnected. (The robots cut off are reported with each outage, not weighed.)
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Cost {
+    /// The longest outage, s (0 for a connected plan).
+    pub longest_s: f64,
+    /// The total time disconnected, s.
+    pub total_s: f64,
+}
+
+impl Cost {
+    /// A connected plan's.
+    pub const CONNECTED: Cost = Cost {
+        longest_s: 0.0,
+        total_s: 0.0,
+    };
+
+    /// The cost of a plan with these outages.
+    pub fn of(outages: &[Outage]) -> Self {
+        Cost {
+            longest_s: outages.iter().map(|o| o.duration_s).fold(0.0, f64::max),
+            total_s: outages.iter().map(|o| o.duration_s).sum(),
+        }
+    }
+
+    /// The order of costs: by the longest outage, then the total.
+    pub fn compare(&self, other: &Cost) -> std::cmp::Ordering {
+        self.longest_s
+            .total_cmp(&other.longest_s)
+            .then(self.total_s.total_cmp(&other.total_s))
+    }
+
+    /// Whether this cost is lower than `other`.
+    pub fn below(&self, other: &Cost) -> bool {
+        self.compare(other).is_lt()
+    }
 }
 
 /// Every maximal interval of time during which `plan`'s group is disconnected under `notion`,
@@ -190,6 +228,23 @@ struct Span {
 }
 
 impl Verifier<'_> {
+    /// The stretches of the straight move from `x` to `y` over which the group fails the
+    /// notion, as fractions of the move in order, those that touch merged: what [`outages`]
+    /// finds on one piece, without saying who is cut off or why.
+    pub fn disconnected(&self, x: &[f64], y: &[f64]) -> Vec<[f64; 2]> {
+        let free = self.free_links(x, y, None).unwrap_or_default();
+        let (_, runs) = self.failing_runs(x.len(), &free);
+        let mut spans: Vec<[f64; 2]> = Vec::new();
+        for run in runs {
+            let [a, b] = [run[0].span[0], run[run.len() - 1].span[1]];
+            match spans.last_mut() {
+                Some(last) if a <= last[1] => last[1] = last[1].max(b),
+                _ => spans.push([a, b]),
+            }
+        }
+        spans
+    }
+
     /// The outage of a run of failing stretches of the move from `x` to `y`, whose fraction
     /// `g` is the instant `time(g)`.
     fn span(&self, run: &[Probe], mv: &mut Move<'_>, time: impl Fn(f64) -> f64) -> Span {

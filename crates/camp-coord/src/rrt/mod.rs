@@ -8,6 +8,7 @@
 //! that replaces runs of waypoints by straight moves the detector finds connected.
 
 mod index;
+mod least;
 mod lines;
 #[doc(hidden)]
 pub mod tree;
@@ -19,6 +20,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::outage::{OutageDetector, along};
+pub use least::{AnytimeOutcome, AnytimeSettings, Improvement, least_outage};
 use tree::{Nearest, Tree};
 
 /// Which tree search.
