@@ -4,16 +4,20 @@
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::Point;
+use crate::outages::Outage;
 use crate::verify::{PlanError, check_shape};
 use crate::world::World;
 
 /// A planner's answer.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Plan {
-    /// Solved, proven infeasible, or gave up.
+    /// Solved, a least-outage plan, proven infeasible, or gave up.
     pub status: PlanStatus,
     /// Which planner.
     pub method: Method,
+    /// The problem it solved (a file without one is a connected plan's).
+    #[serde(default)]
+    pub objective: Objective,
     /// Configurations from the start to the goal (empty unless solved): entry `i` is robot
     /// `i`'s distance along its path, m. The plan is the straight moves between them.
     pub waypoints: Vec<Vec<f64>>,
@@ -23,9 +27,32 @@ pub struct Plan {
     /// Exact method: where the plan changes topology.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub switches: Vec<Switch>,
-    /// Exact method, infeasible: why, in words.
+    /// Exact method, infeasible: why, in words (kept on the least-outage plan found next).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
+    /// Every outage of the plan, timed at `speeds`, as the verifier measures them (empty for a
+    /// connected plan).
+    #[serde(default)]
+    pub outages: Vec<Outage>,
+    /// Least-outage plans: the robots' top speeds the outages are timed at, m/s.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub speeds: Vec<f64>,
+    /// Least-outage plans: a lower bound on the longest outage of every plan, s, where one is
+    /// known (the exact method's, for convex obstacles: its plan's, which is then optimal).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lower_bound_s: Option<f64>,
+}
+
+/// The problem a plan solves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Objective {
+    /// Keep the group connected throughout (Definitions 6.1.1 and 6.4.1).
+    #[default]
+    Connected,
+    /// The least longest outage, then the least total time disconnected, at the robots' top
+    /// speeds (Section 7.1.1).
+    LeastOutage,
 }
 
 /// A change of network topology on a plan of the exact method: at a waypoint the group is in
@@ -48,8 +75,11 @@ pub struct Switch {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PlanStatus {
-    /// The waypoints reach the goal.
+    /// The waypoints reach the goal, connected throughout.
     Solved,
+    /// The waypoints reach the goal with the least outages a planner found (objective
+    /// least-outage): the plan of another problem, not connected.
+    LeastOutage,
     /// No plan exists (only the exact method can say so).
     Infeasible,
     /// A budget ran out first.
@@ -128,6 +158,15 @@ pub struct PlanStats {
     /// Exact method: slack programs solved.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub adjacency_tests: Option<usize>,
+    /// Exact least-outage search: every cell with an interior.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cells: Option<usize>,
+    /// Exact least-outage search: the components of free space they form.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub components: Option<usize>,
+    /// Exact least-outage search: crossing programs solved.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crossing_tests: Option<usize>,
 }
 
 /// The slowest top speed a robot may have, m/s: with it and
@@ -362,12 +401,19 @@ mod tests {
             },
             switches: Vec::new(),
             reason: None,
+            objective: Objective::Connected,
+            outages: Vec::new(),
+            speeds: Vec::new(),
+            lower_bound_s: None,
         };
         let text = serde_json::to_string(&plan).unwrap();
         assert!(
             text.contains(r#""status":"solved""#)
+                && text.contains(r#""objective":"connected""#)
+                && text.contains(r#""outages":[]"#)
                 && !text.contains("cells")
-                && !text.contains("switches"),
+                && !text.contains("switches")
+                && !text.contains("speeds"),
             "{text}"
         );
         assert_eq!(serde_json::from_str::<Plan>(&text).unwrap(), plan);

@@ -9,7 +9,8 @@ use std::time::{Duration, Instant};
 use crate::cells::{self, Explanation};
 use crate::connectivity::Connectivity;
 use crate::outage::{ExactDetector, OutageDetector};
-use crate::plan::{Method, Plan, PlanStats, PlanStatus, Switch};
+use crate::outages::{Cost, Outage, outages};
+use crate::plan::{Method, Objective, Plan, PlanStats, PlanStatus, Switch, TimedPlan};
 use crate::proof::Infeasibility;
 use crate::rrt;
 use crate::verify::{PlanError, Verified, Verifier};
@@ -20,6 +21,9 @@ pub const MAX_TIME_LIMIT_S: f64 = 1e6;
 /// The time limit front ends use unless told otherwise, s: a search that would run for hours
 /// gives up instead.
 pub const DEFAULT_TIME_LIMIT_S: f64 = 300.0;
+/// The time limit of a least-outage search unless told otherwise, s: the anytime search
+/// improves its plan this long.
+pub const DEFAULT_LEAST_OUTAGE_S: f64 = 10.0;
 /// The largest node or cell budget front ends take.
 pub const MAX_BUDGET: usize = 100_000_000;
 
@@ -251,6 +255,10 @@ impl Answer {
             stats,
             switches: solution.switches,
             reason,
+            objective: Objective::Connected,
+            outages: Vec::new(),
+            speeds: Vec::new(),
+            lower_bound_s: None,
         }
     }
 }
@@ -318,19 +326,8 @@ pub fn solve_with(
 ) -> Result<Answer, Error> {
     let deadline = request.time_limit().map(|t| Instant::now() + t);
     let left = || deadline.map(|d| d.saturating_duration_since(Instant::now()));
+    check_ends(world, request.connectivity())?;
     let verifier = Verifier::new(world, request.connectivity());
-    for (which, x) in [
-        ("start", vec![0.0; world.paths().len()]),
-        ("goal", world.goal()),
-    ] {
-        if !verifier.free(&x) {
-            let connectivity = request.connectivity();
-            return Err(Error::End {
-                which,
-                connectivity,
-            });
-        }
-    }
     let search = match request {
         Request::Rrt { settings, .. } => search_rrt(world, settings, left(), detector, observe),
         #[cfg(feature = "exact")]
@@ -433,6 +430,156 @@ fn search_cells(
         stats: Stats::Exact(outcome.stats),
         cells: Some(Box::new(outcome)),
     })
+}
+
+/// A least-outage plan and what the search did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LeastAnswer {
+    /// The plan, empty if the search found none within its budget.
+    pub waypoints: Vec<Vec<f64>>,
+    /// Its outages at `speeds`, measured by the verifier.
+    pub outages: Vec<Outage>,
+    /// The robots' top speeds, m/s.
+    pub speeds: Vec<f64>,
+    /// A lower bound on every plan's longest outage, s, if one is known.
+    pub lower_bound_s: Option<f64>,
+    /// The budget that ran out: before any plan (then there is none), or, for the anytime
+    /// search, the one that ended its improvement.
+    pub budget: Option<Budget>,
+    /// The plan file's statistics.
+    pub stats: PlanStats,
+    /// The planner.
+    pub method: Method,
+}
+
+impl LeastAnswer {
+    /// The plan's cost by its measured outages.
+    pub fn cost(&self) -> Cost {
+        Cost::of(&self.outages)
+    }
+
+    /// The plan file: status `solved` when the plan has no outage, `least_outage` when it has,
+    /// `gave_up` when there is no plan.
+    pub fn plan(&self) -> Plan {
+        let status = match (self.waypoints.is_empty(), self.outages.is_empty()) {
+            (true, _) => PlanStatus::GaveUp,
+            (false, true) => PlanStatus::Solved,
+            (false, false) => PlanStatus::LeastOutage,
+        };
+        Plan {
+            status,
+            method: self.method.clone(),
+            objective: Objective::LeastOutage,
+            waypoints: self.waypoints.clone(),
+            stats: self.stats.clone(),
+            switches: Vec::new(),
+            reason: None,
+            outages: self.outages.clone(),
+            speeds: self.speeds.clone(),
+            lower_bound_s: self.lower_bound_s,
+        }
+    }
+}
+
+/// The plan with the least longest outage, then the least total time disconnected, at the
+/// robots' top `speeds` (m/s): for [`Request::Exact`] the exact search over the restricted
+/// problem's cells, optimal and its own lower bound for convex obstacles; for
+/// [`Request::Rrt`] the anytime RRT* under its notion of connectivity, with the request's
+/// seed, node budget and time limit, which returns the best plan it found. The start and goal
+/// must be connected. The outages are measured by the verifier on the plan found.
+///
+/// # Panics
+/// Unless there is one positive speed per robot.
+pub fn least_outage(
+    world: &World,
+    request: &Request,
+    speeds: &[f64],
+) -> Result<LeastAnswer, Error> {
+    check_ends(world, request.connectivity())?;
+    let mut answer = LeastAnswer {
+        waypoints: Vec::new(),
+        outages: Vec::new(),
+        speeds: speeds.to_vec(),
+        lower_bound_s: None,
+        budget: None,
+        stats: PlanStats::default(),
+        method: request.method(),
+    };
+    match request {
+        Request::Rrt {
+            settings,
+            connectivity,
+        } => {
+            let anytime = rrt::AnytimeSettings {
+                max_nodes: settings.max_nodes,
+                time_limit: settings.time_limit,
+                seed: settings.seed,
+                ..rrt::AnytimeSettings::default()
+            };
+            let outcome = rrt::least_outage(world, *connectivity, speeds, &anytime);
+            answer.waypoints = outcome.waypoints;
+            answer.budget = Some(match outcome.exhausted {
+                rrt::Budget::Nodes => Budget::Nodes,
+                rrt::Budget::Time => Budget::Time,
+            });
+            let s = outcome.stats;
+            answer.stats = PlanStats {
+                seconds: Some(s.seconds),
+                nodes: Some(s.nodes),
+                iterations: Some(s.iterations),
+                outage_queries: Some(s.outage_queries),
+                ..PlanStats::default()
+            };
+        }
+        #[cfg(feature = "exact")]
+        Request::Exact(settings) => {
+            let outcome = cells::least_outage(world, speeds, settings)?;
+            answer.waypoints = outcome.waypoints;
+            answer.budget = outcome.gave_up.map(|b| match b {
+                cells::Budget::Cells => Budget::Cells,
+                cells::Budget::Time => Budget::Time,
+            });
+            answer.lower_bound_s =
+                (outcome.proven && answer.budget.is_none()).then_some(outcome.longest_s);
+            let s = outcome.stats;
+            answer.stats = PlanStats {
+                seconds: Some(s.seconds),
+                cells: Some(s.cells),
+                components: Some(s.components),
+                adjacency_tests: Some(s.adjacency_tests),
+                crossing_tests: Some(s.crossing_tests),
+                ..PlanStats::default()
+            };
+        }
+    }
+    if !answer.waypoints.is_empty() {
+        let timed =
+            TimedPlan::new(world.clone(), answer.waypoints.clone(), speeds).map_err(|error| {
+                Error::Unverified {
+                    method: request.method(),
+                    error,
+                }
+            })?;
+        answer.outages = outages(&timed, request.connectivity());
+    }
+    Ok(answer)
+}
+
+/// An error unless the start and the goal keep `connectivity`.
+fn check_ends(world: &World, connectivity: Connectivity) -> Result<(), Error> {
+    let verifier = Verifier::new(world, connectivity);
+    for (which, x) in [
+        ("start", vec![0.0; world.paths().len()]),
+        ("goal", world.goal()),
+    ] {
+        if !verifier.free(&x) {
+            return Err(Error::End {
+                which,
+                connectivity,
+            });
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -6,7 +6,9 @@ use camp_coord::geometry::Point;
 use camp_coord::movie::{Movie, plan_movie};
 use camp_coord::outages::verdict;
 use camp_coord::plan::{MAX_SPEED, MIN_SPEED, Plan as PlanFile, PlanStatus, TimedPlan as Timed};
-use camp_coord::planner::{self, DEFAULT_TIME_LIMIT_S, MAX_BUDGET, Request, Status};
+use camp_coord::planner::{
+    self, DEFAULT_LEAST_OUTAGE_S, DEFAULT_TIME_LIMIT_S, MAX_BUDGET, Request, Status,
+};
 use camp_coord::scenario::{Format, Scenario as ScenarioFile};
 use camp_coord::world::World;
 use camp_coord::{cells, rrt};
@@ -233,14 +235,36 @@ impl Plan {
 
 #[pymethods]
 impl Plan {
-    /// `"solved"`, `"infeasible"` or `"gave_up"`.
+    /// `"solved"`, `"least_outage"` (a least-outage plan with outages), `"infeasible"` or
+    /// `"gave_up"`.
     #[getter]
     fn status(&self) -> &'static str {
         match self.file.status {
             PlanStatus::Solved => "solved",
+            PlanStatus::LeastOutage => "least_outage",
             PlanStatus::Infeasible => "infeasible",
             PlanStatus::GaveUp => "gave_up",
         }
+    }
+
+    /// `"connected"` or `"least-outage"`: the problem the plan solves.
+    #[getter]
+    fn objective(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        to_python(py, &self.file.objective)
+    }
+
+    /// Every outage of the plan at its `speeds`, as in the plan file's `outages` (empty for a
+    /// connected plan).
+    #[getter]
+    fn outages(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        to_python(py, &self.file.outages)
+    }
+
+    /// Least-outage plans: a lower bound on every plan's longest outage, s, where known (the
+    /// exact method's optimum, for convex obstacles).
+    #[getter]
+    fn lower_bound_s(&self) -> Option<f64> {
+        self.file.lower_bound_s
     }
 
     /// `"rrt"` or `"exact"`.
@@ -277,7 +301,8 @@ impl Plan {
         self.file.reason.as_deref()
     }
 
-    /// The budget that ran out (status `"gave_up"`): `"node"`, `"cell"` or `"time"`.
+    /// The budget that ran out (status `"gave_up"`, or what ended an anytime least-outage
+    /// search): `"node"`, `"cell"` or `"time"`.
     #[getter]
     fn budget(&self) -> Option<&'static str> {
         self.budget
@@ -314,7 +339,10 @@ impl Plan {
     /// The plan timed at the robots' top `speeds` (one per robot, or one for all), m/s.
     #[pyo3(signature = (speeds = Speeds::One(1.0)))]
     fn timed(&self, py: Python<'_>, speeds: Speeds) -> PyResult<TimedPlan> {
-        if self.file.status != PlanStatus::Solved {
+        if !matches!(
+            self.file.status,
+            PlanStatus::Solved | PlanStatus::LeastOutage
+        ) {
             return Err(input(format!(
                 "the plan's status is {:?}: it has no waypoints to follow",
                 self.status()
@@ -486,14 +514,7 @@ fn plan(
     let s = scenario.get();
     let answer = py
         .detach(|| planner::solve(&s.world, &request, |_| {}))
-        .map_err(|e| {
-            let source = s.source.as_deref().unwrap_or("the scenario");
-            if e.is_bad_input() {
-                input(format!("{source}: {e}"))
-            } else {
-                failure(e)
-            }
-        })?;
+        .map_err(|e| planner_error(e, s))?;
     let (proof, budget) = match &answer.status {
         Status::Infeasible(proof) => (Some(proof.clone()), None),
         Status::GaveUp { budget, .. } => (None, Some(budget.name())),
@@ -505,6 +526,71 @@ fn plan(
         budget,
         scenario,
     })
+}
+
+/// Plans for the least outage when the group cannot stay connected (the thesis' Section
+/// 7.1.1), and measures the plan's outages with the verifier: the least longest outage, then
+/// the least total time disconnected, at the robots' top `speeds` (m/s, one for all or one per
+/// robot), as `camp plan --objective least-outage` does.
+///
+/// `method="rrt"` (the default) is an anytime RRT* for any paths under `connectivity`
+/// `"general"` (default) or `"local"`, which improves its plan for `time_limit` s (default
+/// 10; `None` for no limit) or until the tree holds `max_nodes` vertices, from `seed`.
+/// `method="exact"` searches the restricted problem's cells (parallel straight paths, local
+/// connectivity) and is optimal for convex obstacles: `lower_bound_s` then equals its longest
+/// outage; `max_cells` and `time_limit` bound it. The status is `"least_outage"` for a plan with
+/// outages, `"solved"` for a connected one, `"gave_up"` without a plan.
+#[pyfunction]
+#[pyo3(signature = (scenario, method = "rrt".to_string(), *, speeds = Speeds::One(1.0), seed = 0,
+    max_nodes = 50_000, time_limit = Some(DEFAULT_LEAST_OUTAGE_S), connectivity = None,
+    max_cells = None),
+    text_signature = "(scenario, method='rrt', *, speeds=1.0, seed=0, max_nodes=50000, \
+    time_limit=10.0, connectivity=None, max_cells=None)")]
+#[allow(clippy::too_many_arguments)]
+fn least_outage(
+    py: Python<'_>,
+    scenario: Py<Scenario>,
+    method: String,
+    speeds: Speeds,
+    seed: u64,
+    max_nodes: i64,
+    time_limit: Option<f64>,
+    connectivity: Option<String>,
+    max_cells: Option<i64>,
+) -> PyResult<Plan> {
+    let request = Search {
+        method,
+        variant: "bidirectional".into(),
+        seed,
+        max_nodes,
+        time_limit,
+        connectivity,
+        shortcut: None,
+        partial: None,
+        max_cells,
+    }
+    .request()?;
+    let s = scenario.get();
+    let speeds = speeds.resolve(s.robots())?;
+    let answer = py
+        .detach(|| planner::least_outage(&s.world, &request, &speeds))
+        .map_err(|e| planner_error(e, s))?;
+    Ok(Plan {
+        file: answer.plan(),
+        proof: None,
+        budget: answer.budget.map(|b| b.name()),
+        scenario,
+    })
+}
+
+/// A planner's complaint about scenario `s`: bad input, or a failure.
+fn planner_error(e: planner::Error, s: &Scenario) -> PyErr {
+    let source = s.source.as_deref().unwrap_or("the scenario");
+    if e.is_bad_input() {
+        input(format!("{source}: {e}"))
+    } else {
+        failure(e)
+    }
 }
 
 /// Waypoints given as a `Plan` or as a (K, N) array-like.
@@ -689,6 +775,7 @@ pub fn fill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Plan>()?;
     m.add_class::<TimedPlan>()?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;
+    m.add_function(wrap_pyfunction!(least_outage, m)?)?;
     m.add_function(wrap_pyfunction!(verify, m)?)?;
     Ok(())
 }

@@ -76,6 +76,33 @@ def test_an_infeasible_instance_comes_with_its_proof_as_data(scenarios):
         plan.timed()
 
 
+def test_least_outage_plans_equal_the_cli_plan_files(cli, scenarios, tmp_path):
+    # Behind the wall at 1 and 2 m/s the least outage is 0.8 s; the exact method proves it.
+    scenario = camp.Scenario(**WALLED)
+    path = tmp_path / "walled.toml"
+    path.write_text(scenario.to_toml())
+    for method, kwargs, flags in [
+        ("exact", {}, []),
+        ("rrt", dict(max_nodes=800, time_limit=None), ["--max-nodes", "800"]),
+    ]:
+        ours = camp.least_outage(scenario, method, speeds=[1.0, 2.0], **kwargs)
+        theirs = cli.run(
+            "plan", path, "--method", method, "--objective", "least-outage", "--speeds", "1,2",
+            *flags, "--no-timing", "--quiet",
+        ).stdout
+        assert ours.to_json(timing=False) == theirs
+        assert (ours.status, ours.objective) == ("least_outage", "least-outage")
+        [outage] = ours.outages
+        assert outage["duration_s"] >= 0.8 - 1e-7
+        assert camp.verify(scenario, ours, speeds=[1.0, 2.0])["outages"] == ours.outages
+        assert ours.timed([1.0, 2.0]).duration > 0
+    exact = camp.least_outage(scenario, "exact", speeds=[1.0, 2.0])
+    assert exact.lower_bound_s == pytest.approx(0.8, abs=1e-7)
+    assert exact.outages[0]["duration_s"] == pytest.approx(0.8, abs=1e-7)
+    with pytest.raises(camp.InputError, match="not an instance of the exact method"):
+        camp.least_outage(camp.Scenario.load(scenarios / "two_robots.toml"), "exact")
+
+
 def test_verify_agrees_with_the_cli(cli, scenarios, tmp_path):
     path = scenarios / "fig6_4.toml"
     scenario = camp.Scenario.load(path)

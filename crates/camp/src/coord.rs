@@ -10,10 +10,10 @@ use camp_coord::connectivity::{Connectivity, MAX_ROBOTS, pairs};
 use camp_coord::experiment::{DrawError, Generator};
 use camp_coord::geometry::MAX_COORDINATE;
 use camp_coord::outages::verdict;
-use camp_coord::plan::{MAX_SPEED, MIN_SPEED, Method, Plan, PlanStatus, TimedPlan};
+use camp_coord::plan::{MAX_SPEED, MIN_SPEED, Method, Objective, Plan, PlanStatus, TimedPlan};
 use camp_coord::planner::{
-    self, Answer, DEFAULT_TIME_LIMIT_S, MAX_BUDGET, MAX_TIME_LIMIT_S, Progress, Request, Stats,
-    Status,
+    self, Answer, DEFAULT_LEAST_OUTAGE_S, DEFAULT_TIME_LIMIT_S, LeastAnswer, MAX_BUDGET,
+    MAX_TIME_LIMIT_S, Progress, Request, Stats, Status,
 };
 use camp_coord::rrt::{Settings, Variant};
 use camp_coord::scenario::{
@@ -50,13 +50,14 @@ pub fn load_scenario(path: &Path) -> Result<World> {
     world_of(&read_scenario(path)?, path)
 }
 
-/// Reads a solved plan; every complaint names the file.
+/// Reads a plan with waypoints (solved, or a least-outage plan); every complaint names the
+/// file.
 pub fn load_plan(path: &Path) -> Result<Plan> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| BadInput(format!("{}: cannot read: {e}", path.display())))?;
     let plan: Plan = serde_json::from_str(&text)
         .map_err(|e| BadInput(format!("{}: not a plan: {e}", path.display())))?;
-    if plan.status != PlanStatus::Solved {
+    if !matches!(plan.status, PlanStatus::Solved | PlanStatus::LeastOutage) {
         return Err(BadInput(format!(
             "{}: the plan's status is {:?}: it has no waypoints to follow",
             path.display(),
@@ -123,6 +124,26 @@ pub enum MethodArg {
     Exact,
 }
 
+/// The problems `camp plan` solves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ObjectiveArg {
+    /// Keep the group connected throughout (Definitions 6.1.1 and 6.4.1).
+    Connected,
+    /// The least longest outage, then the least total time disconnected (Section 7.1.1):
+    /// exact and optimal with --method exact, an anytime RRT* with --method rrt.
+    LeastOutage,
+}
+
+/// What `camp plan` does when it finds no connected plan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OnInfeasible {
+    /// Write the infeasible or gave-up plan file, with the reason.
+    Report,
+    /// Plan for the least outage next, and write that plan (status least_outage) with the
+    /// reason.
+    LeastOutage,
+}
+
 /// The RRT's variants.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum VariantArg {
@@ -165,10 +186,11 @@ pub struct RrtArgs {
     /// Give up once the tree holds this many vertices (the thesis' bound).
     #[arg(long, default_value_t = 50_000, value_parser = flags::count(2..=MAX_BUDGET))]
     pub max_nodes: usize,
-    /// Give up after this many seconds of planning and verifying the plan (both methods).
-    #[arg(long, default_value_t = DEFAULT_TIME_LIMIT_S,
-          value_parser = flags::above(0.0, MAX_TIME_LIMIT_S))]
-    pub time_limit: f64,
+    /// Give up after this many seconds of planning and verifying the plan (both methods);
+    /// a least-outage search stops after this long, the anytime one with its best plan
+    /// [default: 300; 10 for a least-outage search].
+    #[arg(long, value_parser = flags::above(0.0, MAX_TIME_LIMIT_S))]
+    pub time_limit: Option<f64>,
     /// The connectivity the group must keep [default: general; the exact method keeps local].
     #[arg(long, value_enum)]
     pub connectivity: Option<ConnectivityArg>,
@@ -186,7 +208,9 @@ impl RrtArgs {
         let preset = Settings::of(self.variant.into());
         Settings {
             max_nodes: self.max_nodes,
-            time_limit: Some(Duration::from_secs_f64(self.time_limit)),
+            time_limit: Some(Duration::from_secs_f64(
+                self.time_limit.unwrap_or(DEFAULT_TIME_LIMIT_S),
+            )),
             seed: self.seed,
             shortcut: (self.shortcut || preset.shortcut) && !self.no_shortcut,
             partial: self.partial.unwrap_or(preset.partial),
@@ -211,6 +235,18 @@ pub struct PlanArgs {
     /// The planner.
     #[arg(long, value_enum, default_value_t = MethodArg::Rrt)]
     pub method: MethodArg,
+    /// The problem: a plan connected throughout, or the plan with the least longest outage
+    /// (then the least total time disconnected) at the robots' top speeds.
+    #[arg(long, value_enum, default_value_t = ObjectiveArg::Connected)]
+    pub objective: ObjectiveArg,
+    /// When no connected plan is found (proven infeasible by the exact method, or the RRT's
+    /// budget ran out): report that, or also plan for the least outage with the same method
+    /// (the exit status still says the connected problem was not solved).
+    #[arg(long, value_enum, default_value_t = OnInfeasible::Report)]
+    pub on_infeasible: OnInfeasible,
+    /// The robots' top speeds, which time the outages of a least-outage plan.
+    #[command(flatten)]
+    pub speeds: SpeedArgs,
     #[command(flatten, next_help_heading = "Search")]
     pub rrt: RrtArgs,
     /// Exact method: give up after expanding this many cells.
@@ -299,20 +335,52 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
     let world = load_scenario(&args.scenario)?;
     let cspace = check_figures(&world, args)?;
     let request = args.request()?;
-    let answer = solve(&world, &request, &args.scenario)?;
-    if let (Some(path), Some(explanation)) = (&args.explain, answer.explanation()) {
-        let dot = matches!(
-            path.extension().and_then(|e| e.to_str()),
-            Some("dot" | "gv")
-        );
-        let text = if dot {
-            explanation.dot()
-        } else {
-            serde_json::to_string_pretty(&explanation)? + "\n"
-        };
-        write_output(Some(path), text.as_bytes())?;
-    }
-    let mut plan = answer.plan();
+    let speeds = args.speeds.resolve(world.paths().len())?;
+    let (plan, summary) = match args.objective {
+        ObjectiveArg::LeastOutage => {
+            let least = least(
+                &world,
+                &args.least_request(&request),
+                &speeds,
+                &args.scenario,
+            )?;
+            let plan = least.plan();
+            let summary = least_summary(&least, &plan);
+            (plan, summary)
+        }
+        ObjectiveArg::Connected => {
+            let answer = solve(&world, &request, &args.scenario)?;
+            if let (Some(path), Some(explanation)) = (&args.explain, answer.explanation()) {
+                let dot = matches!(
+                    path.extension().and_then(|e| e.to_str()),
+                    Some("dot" | "gv")
+                );
+                let text = if dot {
+                    explanation.dot()
+                } else {
+                    serde_json::to_string_pretty(&explanation)? + "\n"
+                };
+                write_output(Some(path), text.as_bytes())?;
+            }
+            let summary = summary(&answer);
+            match summary {
+                Err(unsolved) if args.on_infeasible == OnInfeasible::LeastOutage => {
+                    let least = least(
+                        &world,
+                        &args.least_request(&request),
+                        &speeds,
+                        &args.scenario,
+                    )?;
+                    let mut plan = least.plan();
+                    plan.reason = answer.plan().reason;
+                    let next = least_summary(&least, &plan).unwrap_or_else(|e| e.to_string());
+                    (plan, Err(unsolved.and(&next)))
+                }
+                summary => (answer.plan(), summary),
+            }
+        }
+    };
+    let mut plan = plan;
     if args.no_timing {
         plan.stats.seconds = None;
     }
@@ -324,10 +392,10 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
     if json_out {
         emit(&text)?;
     }
-    if plan.status == PlanStatus::Solved {
+    if matches!(plan.status, PlanStatus::Solved | PlanStatus::LeastOutage) {
         draw_plan(&world, &plan, args, cspace)?;
     }
-    match summary(&answer) {
+    match summary {
         Ok(summary) if json_out => {
             crate::note(&summary);
             Ok(())
@@ -335,6 +403,50 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
         Ok(summary) => emit(&summary),
         Err(unsolved) => Err(unsolved.into()),
     }
+}
+
+/// Plans for the least outage as `request` asks, with a spinner.
+fn least(world: &World, request: &Request, speeds: &[f64], scenario: &Path) -> Result<LeastAnswer> {
+    let bar = crate::progress::bar(None, "{spinner} planning for the least outage [{elapsed}]");
+    bar.enable_steady_tick(Duration::from_millis(200));
+    let answer = planner::least_outage(world, request, speeds);
+    bar.finish_and_clear();
+    answer.map_err(|e| planner_error(e, &scenario.display()))
+}
+
+/// The summary of a least-outage plan, or why there is none.
+fn least_summary(least: &LeastAnswer, plan: &Plan) -> std::result::Result<String, Unsolved> {
+    let seconds = plan.stats.seconds.unwrap_or_default();
+    let cost = least.cost();
+    let budget = least.budget.map(|b| b.name());
+    if least.waypoints.is_empty() {
+        return Err(Unsolved::GaveUp(format!(
+            "gave up after {seconds:.1} s ({} budget) without a least-outage plan",
+            budget.unwrap_or("time")
+        )));
+    }
+    let found = match (&least.method, least.lower_bound_s, budget) {
+        (Method::Exact, Some(_), _) => "the least-outage plan (optimal)".to_string(),
+        (Method::Exact, None, _) => {
+            "a least-outage plan (optimal for the obstacles' convex hulls; an obstacle is not \
+             convex)"
+                .to_string()
+        }
+        (_, _, Some(b)) => format!("the best plan the anytime search found ({b} budget spent)"),
+        _ => "the best plan the anytime search found".to_string(),
+    };
+    let mut text = format!(
+        "{found} in {seconds:.3} s: longest outage {:.6} s, {:.6} s disconnected in all, {} \
+         outages, {} waypoints\n",
+        cost.longest_s,
+        cost.total_s,
+        least.outages.len(),
+        least.waypoints.len()
+    );
+    for o in &least.outages {
+        text += &format!("  {o}\n");
+    }
+    Ok(text)
 }
 
 /// The figure flags, checked before a search that may be long: folders to write in, and
@@ -376,8 +488,9 @@ fn draw_plan(world: &World, plan: &Plan, args: &PlanArgs, cspace: bool) -> Resul
         |f| f.to_string_lossy().into(),
     );
     let exact = plan.method == Method::Exact;
+    let switches = exact && plan.objective == Objective::Connected;
     if !args.plot.is_empty() {
-        let (shots, title) = if exact {
+        let (shots, title) = if switches {
             (
                 switch_snapshots(world, plan),
                 format!("{name}: the exact plan at each switch of topology"),
@@ -385,7 +498,14 @@ fn draw_plan(world: &World, plan: &Plan, args: &PlanArgs, cspace: bool) -> Resul
         } else {
             (
                 timed_snapshots(world, &plan.waypoints, args.snapshots),
-                format!("{name}: the RRT's plan (red dashes: blocked lines of sight)"),
+                format!(
+                    "{name}: the {} plan (red dashes: blocked lines of sight)",
+                    match (exact, plan.objective) {
+                        (true, _) => "exact least-outage",
+                        (false, Objective::LeastOutage) => "RRT*'s least-outage",
+                        (false, Objective::Connected) => "RRT's",
+                    }
+                ),
             )
         };
         for path in &args.plot {
@@ -497,9 +617,43 @@ fn switch_snapshots(world: &World, plan: &Plan) -> Vec<Snapshot> {
 }
 
 impl PlanArgs {
+    /// The least-outage search of the method of `request`, which stops after
+    /// [`DEFAULT_LEAST_OUTAGE_S`] unless `--time-limit` says otherwise.
+    fn least_request(&self, request: &Request) -> Request {
+        let time_limit = Some(Duration::from_secs_f64(
+            self.rrt.time_limit.unwrap_or(DEFAULT_LEAST_OUTAGE_S),
+        ));
+        match request {
+            Request::Rrt {
+                settings,
+                connectivity,
+            } => Request::Rrt {
+                settings: Settings {
+                    time_limit,
+                    ..settings.clone()
+                },
+                connectivity: *connectivity,
+            },
+            Request::Exact(settings) => Request::Exact(cells::Settings {
+                time_limit,
+                ..*settings
+            }),
+        }
+    }
+
     /// The planner and its budgets, checked against the flags given.
     fn request(&self) -> Result<Request> {
-        let time_limit = Some(Duration::from_secs_f64(self.rrt.time_limit));
+        let time_limit = Some(Duration::from_secs_f64(
+            self.rrt.time_limit.unwrap_or(DEFAULT_TIME_LIMIT_S),
+        ));
+        if self.explain.is_some() && self.objective == ObjectiveArg::LeastOutage {
+            return Err(BadInput(
+                "--explain writes the exact method's cell graph of the connected problem; drop \
+                 it or --objective least-outage"
+                    .into(),
+            )
+            .into());
+        }
         match self.method {
             MethodArg::Rrt if self.explain.is_some() || self.max_cells.is_some() => {
                 Err(BadInput("--explain and --max-cells belong to --method exact".into()).into())
@@ -712,6 +866,7 @@ pub fn trajectory(args: &TrajectoryArgs) -> Result<()> {
             segment, fraction, ..
         },
     ) = verdict
+        && plan.status != PlanStatus::LeastOutage
     {
         // (A plan of one waypoint has one time.)
         let t0 = times[segment];

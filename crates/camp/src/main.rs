@@ -105,6 +105,18 @@ pub enum Unsolved {
     GaveUp(String),
 }
 
+impl Unsolved {
+    /// The same failure, with `more` said on the lines after it.
+    pub fn and(self, more: &str) -> Unsolved {
+        let more = more.trim_end();
+        match self {
+            Unsolved::Infeasible(s) => Unsolved::Infeasible(format!("{s}\n{more}")),
+            Unsolved::Disconnected(s) => Unsolved::Disconnected(format!("{s}\n{more}")),
+            Unsolved::GaveUp(s) => Unsolved::GaveUp(format!("{s}\n{more}")),
+        }
+    }
+}
+
 pub use camp_radio::limits::MAX_DB;
 
 impl BadInput {

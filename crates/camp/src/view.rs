@@ -14,7 +14,7 @@ use anyhow::Result;
 use camp_coord::connectivity::Connectivity;
 use camp_coord::movie::{Movie, plan_movie};
 use camp_coord::outages::outages;
-use camp_coord::plan::{Method, TimedPlan};
+use camp_coord::plan::{Method, Objective, TimedPlan};
 use clap::Args;
 
 use crate::coord::{ConnectivityArg, SpeedArgs, load_plan, read_scenario};
@@ -60,7 +60,11 @@ pub fn run(args: &ViewArgs) -> Result<()> {
                 Method::Rrt => ("the RRT".to_string(), Connectivity::General),
                 Method::Other(name) => (name.clone(), Connectivity::General),
             };
-            let what = format!("{method}'s plan, {} waypoints", plan.waypoints.len());
+            let kind = match plan.objective {
+                Objective::Connected => "plan",
+                Objective::LeastOutage => "least-outage plan",
+            };
+            let what = format!("{method}'s {kind}, {} waypoints", plan.waypoints.len());
             let timed = TimedPlan::new(world.clone(), plan.waypoints, &speeds)
                 .map_err(|e| BadInput(format!("{}: {e}", file.display())))?;
             (timed, what, notion)

@@ -1579,3 +1579,174 @@ fn verify_measures_every_outage_at_the_speed_bounds() {
         (&true.into(), &serde_json::json!([]))
     );
 }
+
+#[test]
+fn least_outage_plans_are_written_with_their_outages_and_keep_the_exit_codes() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    walled_dash(dir.path(), 9.0);
+    let number = |v: &Value| v.as_f64().expect("a number");
+    // Two robots behind a wall at 1 and 2 m/s: the least outage is 1 / 1.25 = 0.8 s (the
+    // line of sight must clear both of the wall's edges, 1 m apart, while the robots' mean
+    // weighted 3:1 moves at most 1.25 m/s). The exact method proves it optimal: exit 0.
+    let out = camp(
+        &[
+            "plan",
+            "walled.toml",
+            "--method",
+            "exact",
+            "--objective",
+            "least-outage",
+            "--speeds",
+            "1,2",
+            "-o",
+            "least.json",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let plan = written_json(dir.path(), "least.json");
+    assert_eq!(
+        (&plan["status"], &plan["objective"], &plan["speeds"]),
+        (
+            &"least_outage".into(),
+            &"least-outage".into(),
+            &serde_json::json!([1.0, 2.0])
+        )
+    );
+    let outages = plan["outages"].as_array().expect("a list");
+    assert_eq!(outages.len(), 1, "{plan}");
+    assert!(
+        (number(&outages[0]["duration_s"]) - 0.8).abs() < 1e-7,
+        "{plan}"
+    );
+    assert!(
+        (number(&plan["lower_bound_s"]) - 0.8).abs() < 1e-7,
+        "{plan}"
+    );
+    let summary = String::from_utf8_lossy(&out.stdout);
+    assert!(summary.contains("longest outage 0.800000 s"), "{summary}");
+    // camp verify measures the same outage on its own; camp trajectory times the plan.
+    let out = camp(
+        &[
+            "verify",
+            "walled.toml",
+            "least.json",
+            "--speeds",
+            "1,2",
+            "--json",
+        ],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    let verdict: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(verdict["outages"].as_array().map(Vec::len), Some(1));
+    let measured = number(&verdict["outages"][0]["duration_s"]);
+    assert!((measured - 0.8).abs() < 1e-7, "{verdict}");
+    let out = camp(&["trajectory", "walled.toml", "least.json"], dir.path());
+    assert!(out.status.success(), "{}", stderr(&out));
+    // Without the objective, the exact method proves infeasibility (exit 3); asked to, it
+    // then writes the least-outage plan with the reason, and still exits 3.
+    let out = camp(
+        &[
+            "plan",
+            "walled.toml",
+            "--method",
+            "exact",
+            "--on-infeasible",
+            "least-outage",
+            "-o",
+            "after.json",
+        ],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    let after = written_json(dir.path(), "after.json");
+    assert_eq!(after["status"], "least_outage");
+    assert!(
+        after["reason"]
+            .as_str()
+            .is_some_and(|r| r.contains("can never get past")),
+        "{after}"
+    );
+    assert!(
+        stderr(&out).contains("the least-outage plan (optimal)"),
+        "{}",
+        stderr(&out)
+    );
+    // The anytime RRT* under general connectivity: the best plan within its node budget, whose
+    // outages camp verify measures alike; a connected scenario gets a connected plan.
+    let out = camp(
+        &[
+            "plan",
+            "walled.toml",
+            "--objective",
+            "least-outage",
+            "--max-nodes",
+            "1500",
+            "--speeds",
+            "1,2",
+            "-o",
+            "rrt.json",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let rrt = written_json(dir.path(), "rrt.json");
+    assert_eq!(
+        (&rrt["method"], &rrt["status"]),
+        (&"rrt".into(), &"least_outage".into())
+    );
+    let longest = rrt["outages"]
+        .as_array()
+        .expect("a list")
+        .iter()
+        .map(|o| number(&o["duration_s"]))
+        .fold(0.0, f64::max);
+    assert!((0.8 - 1e-7..0.88).contains(&longest), "{rrt}");
+    let out = camp(
+        &[
+            "verify",
+            "walled.toml",
+            "rrt.json",
+            "--speeds",
+            "1,2",
+            "--json",
+        ],
+        dir.path(),
+    );
+    let verdict: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(verdict["outages"], rrt["outages"]);
+    let fig = scenario("fig6_4.toml");
+    let out = camp(
+        &[
+            "plan",
+            path_str(&fig),
+            "--objective",
+            "least-outage",
+            "--max-nodes",
+            "300",
+        ],
+        dir.path(),
+    );
+    let connected = json(&out);
+    assert_eq!(
+        (&connected["status"], &connected["outages"]),
+        (&"solved".into(), &serde_json::json!([]))
+    );
+    assert_bad_input(
+        dir.path(),
+        &[(
+            &[
+                "plan",
+                "walled.toml",
+                "--method",
+                "exact",
+                "--objective",
+                "least-outage",
+                "--explain",
+                "g.dot",
+            ],
+            "--explain writes the exact method's cell graph",
+        )],
+    );
+}

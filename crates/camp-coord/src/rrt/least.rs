@@ -188,10 +188,20 @@ pub fn least_outage(
             }
         }
     };
-    let (cost, waypoints) = match best {
+    // The splits of the local search leave waypoints a straight move can replace.
+    let (cost, waypoints) = match best.map(|b| search.shorten(b.path)) {
         Some(b) => (Some(b.cost), b.path),
         None => (None, Vec::new()),
     };
+    if let (Some(cost), Some(last)) = (cost, improvements.last())
+        && cost.below(&last.cost)
+    {
+        improvements.push(Improvement {
+            seconds: began.elapsed().as_secs_f64(),
+            iterations,
+            cost,
+        });
+    }
     AnytimeOutcome {
         waypoints,
         cost,

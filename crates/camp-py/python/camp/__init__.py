@@ -4,7 +4,8 @@ Robots that patrol, search or relay data must keep their radio links while they 
 package is the Python face of the camp toolkit (written in Rust):
 
 - chapter 6, coordination: :class:`Scenario`, :func:`plan` (an RRT with an exact outage
-  detector, or the exact cell decomposition that proves infeasibility), :func:`verify` and
+  detector, or the exact cell decomposition that proves infeasibility), :func:`least_outage`
+  (the plan with the shortest outages when none is connected), :func:`verify` and
   :class:`TimedPlan`, here at the top level;
 - :mod:`camp.radio`, :mod:`camp.stopping`, :mod:`camp.timed` and :mod:`camp.hybrid`: the radio
   channel and chapters 3-5, where a robot stops where the signal is strong;
@@ -37,6 +38,7 @@ Scenario = _coord.Scenario
 Plan = _coord.Plan
 TimedPlan = _coord.TimedPlan
 plan = _coord.plan
+least_outage = _coord.least_outage
 verify = _coord.verify
 
 from camp.sweeps import run as sweep  # noqa: E402
@@ -48,6 +50,7 @@ __all__ = [
     "Scenario",
     "TimedPlan",
     "__version__",
+    "least_outage",
     "plan",
     "sweep",
     "verify",

@@ -47,10 +47,17 @@ class Scenario:
     def __len__(self) -> int: ...
 
 class Plan:
-    """A planner's answer: solved (verified), infeasible (with its proof) or gave up."""
+    """A planner's answer: solved (verified), a least-outage plan, infeasible (with its
+    proof) or gave up."""
 
     @property
-    def status(self) -> Literal["solved", "infeasible", "gave_up"]: ...
+    def status(self) -> Literal["solved", "least_outage", "infeasible", "gave_up"]: ...
+    @property
+    def objective(self) -> Literal["connected", "least-outage"]: ...
+    @property
+    def outages(self) -> list[dict[str, Any]]: ...
+    @property
+    def lower_bound_s(self) -> float | None: ...
     @property
     def method(self) -> str: ...
     @property
@@ -103,6 +110,17 @@ def plan(
     connectivity: Connectivity | None = None,
     shortcut: bool | None = None,
     partial: float | None = None,
+    max_cells: int | None = None,
+) -> Plan: ...
+def least_outage(
+    scenario: Scenario,
+    method: Literal["rrt", "exact"] = "rrt",
+    *,
+    speeds: float | Sequence[float] = 1.0,
+    seed: int = 0,
+    max_nodes: int = 50_000,
+    time_limit: float | None = 10.0,
+    connectivity: Connectivity | None = None,
     max_cells: int | None = None,
 ) -> Plan: ...
 def verify(
