@@ -451,8 +451,8 @@ impl Tree<'_> {
     }
 
     /// One step of local search on the best plan: split one of its moves at the middle, or
-    /// move one of its waypoints by up to `spread` seconds of each robot's travel. Whether
-    /// the plan improved (`None` for a split, which keeps the cost).
+    /// shift one or both ends of a move by up to `spread` seconds of each robot's travel.
+    /// Whether the plan improved (`None` for a split, which keeps the cost).
     fn refine(&mut self, best: &mut Best, spread: f64, rng: &mut ChaCha8Rng) -> Option<bool> {
         let len = best.path.len();
         if len < 3 || (len < MAX_REFINED && rng.random::<f64>() < SPLIT) {
@@ -470,27 +470,60 @@ impl Tree<'_> {
             best.edges.splice(k..=k, edges);
             return None;
         }
-        let k = rng.random_range(1..len - 1);
-        let limits = &best.path[len - 1];
-        let moved: Vec<f64> = best.path[k]
+        // The waypoints to shift: one or both ends of a move, drawn half the time by the time
+        // the move spends disconnected (where the plan's cost is), else uniformly.
+        let weights: Vec<f64> = best
+            .edges
             .iter()
-            .zip(self.speeds)
-            .zip(limits)
-            .map(|((&s, &v), &l)| {
-                (s + spread * v * (2.0 * rng.random::<f64>() - 1.0)).clamp(0.0, l)
-            })
+            .map(|e| e.spans.iter().map(|[a, b]| b - a).sum::<f64>())
             .collect();
-        let edges = [
-            self.measure(&best.path[k - 1], &moved),
-            self.measure(&moved, &best.path[k + 1]),
-        ];
+        let outage: f64 = weights.iter().sum();
+        let e = if outage > 0.0 && rng.random::<f64>() < 0.5 {
+            let mut pick = rng.random::<f64>() * outage;
+            weights
+                .iter()
+                .position(|&w| {
+                    pick -= w;
+                    pick < 0.0
+                })
+                .unwrap_or(len - 2)
+        } else {
+            rng.random_range(0..len - 1)
+        };
+        let ends: Vec<usize> = [e, e + 1]
+            .into_iter()
+            .filter(|&k| 0 < k && k < len - 1)
+            .collect();
+        let (a, b) = match ends[..] {
+            [k] => (k, k),
+            [k, l] if rng.random::<f64>() < 0.5 => (k, l),
+            [k, l] => {
+                let m = if rng.random::<bool>() { k } else { l };
+                (m, m)
+            }
+            _ => unreachable!("a plan of three waypoints or more has an interior end"),
+        };
+        let offset: Vec<f64> = self
+            .speeds
+            .iter()
+            .map(|&v| spread * v * (2.0 * rng.random::<f64>() - 1.0))
+            .collect();
+        let limits = best.path[len - 1].clone();
+        let mut path = best.path.clone();
+        for x in &mut path[a..=b] {
+            for ((s, d), l) in x.iter_mut().zip(&offset).zip(&limits) {
+                *s = (*s + d).clamp(0.0, *l);
+            }
+        }
         let mut trial = best.edges.clone();
-        trial.splice(k - 1..=k, edges);
+        for i in a - 1..=b {
+            trial[i] = self.measure(&path[i], &path[i + 1]);
+        }
         let cost = cost_of(&trial);
         if !cost.below(&best.cost) {
             return Some(false);
         }
-        best.path[k] = moved;
+        best.path = path;
         (best.edges, best.cost) = (trial, cost);
         Some(true)
     }
