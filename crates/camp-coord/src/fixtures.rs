@@ -1,6 +1,8 @@
 //! Small worlds the unit tests share.
 
+use crate::experiment::Generator;
 use crate::geometry::{Polygon, Polyline};
+use crate::scenario::Corridors;
 
 /// A straight path along `y` from x = 0 to `length`.
 pub fn line(y: f64, length: f64) -> Polyline {
@@ -23,4 +25,17 @@ pub fn l_shape() -> Polygon {
         [0.0, 2.0],
     ])
     .expect("an L is simple")
+}
+
+/// Random 8 m corridors of `paths` robots and `triangles` triangles of 90 % of the spacing,
+/// which few connected plans cross (the least-outage planners' test instances).
+pub fn cut_corridors(paths: usize, triangles: usize) -> Generator {
+    Generator::corridors(Corridors {
+        paths,
+        triangles,
+        length_m: 8.0,
+        base: 0.9,
+        ..Corridors::default()
+    })
+    .expect("valid")
 }

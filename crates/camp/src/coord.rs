@@ -336,14 +336,17 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
     let cspace = check_figures(&world, args)?;
     let request = args.request()?;
     let speeds = args.speeds.resolve(world.paths().len())?;
+    let least = || {
+        least(
+            &world,
+            &args.least_request(&request),
+            &speeds,
+            &args.scenario,
+        )
+    };
     let (plan, summary) = match args.objective {
         ObjectiveArg::LeastOutage => {
-            let least = least(
-                &world,
-                &args.least_request(&request),
-                &speeds,
-                &args.scenario,
-            )?;
+            let least = least()?;
             let plan = least.plan();
             let summary = least_summary(&least, &plan);
             (plan, summary)
@@ -365,12 +368,7 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
             let summary = summary(&answer);
             match summary {
                 Err(unsolved) if args.on_infeasible == OnInfeasible::LeastOutage => {
-                    let least = least(
-                        &world,
-                        &args.least_request(&request),
-                        &speeds,
-                        &args.scenario,
-                    )?;
+                    let least = least()?;
                     let mut plan = least.plan();
                     plan.reason = answer.plan().reason;
                     let next = least_summary(&least, &plan).unwrap_or_else(|e| e.to_string());

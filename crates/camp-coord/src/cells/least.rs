@@ -465,11 +465,9 @@ mod tests {
 
     use super::*;
     use crate::connectivity::Connectivity;
-    use crate::experiment::Generator;
-    use crate::fixtures::{block, line};
+    use crate::fixtures::{block, cut_corridors, line};
     use crate::outages::outages;
     use crate::plan::TimedPlan;
-    use crate::scenario::Corridors;
     use crate::verify::verify;
 
     fn solve(world: &World, speeds: &[f64]) -> LeastOutage {
@@ -639,14 +637,7 @@ mod tests {
             (three(vec![block(4.0, 6.0, 0.1, 0.9)], 7.0), 0.1),
         ];
         for (paths, triangles, tau) in [(2, 2, 0.04), (3, 6, 0.1)] {
-            let generator = Generator::corridors(Corridors {
-                paths,
-                triangles,
-                length_m: 8.0,
-                base: 0.9,
-                ..Corridors::default()
-            })
-            .expect("valid");
+            let generator = cut_corridors(paths, triangles);
             worlds.extend((0..4).map(|seed| (generator.world(seed, 0).expect("a draw"), tau)));
         }
         let mut disconnected = [0; 2];

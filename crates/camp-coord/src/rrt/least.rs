@@ -625,19 +625,11 @@ mod tests {
     #[test]
     fn on_restricted_instances_it_nears_the_exact_optimum() {
         use crate::cells;
-        use crate::experiment::Generator;
-        use crate::scenario::Corridors;
+        use crate::fixtures::cut_corridors;
         // Within 10 % of the exact least outage after at most 4000 vertices (about 2 s in a
         // release build), on two- and three-robot corridors.
         for (paths, triangles, seeds) in [(2, 2, [0, 1]), (3, 6, [0, 3])] {
-            let generator = Generator::corridors(Corridors {
-                paths,
-                triangles,
-                length_m: 8.0,
-                base: 0.9,
-                ..Corridors::default()
-            })
-            .expect("valid");
+            let generator = cut_corridors(paths, triangles);
             for seed in seeds {
                 let world = generator.world(seed, 0).expect("a draw");
                 let speeds: Vec<f64> = (0..paths).map(|r| 1.0 + 0.5 * r as f64).collect();
