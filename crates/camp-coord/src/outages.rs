@@ -232,7 +232,7 @@ impl Verifier<'_> {
     /// notion, as fractions of the move in order, those that touch merged: what [`outages`]
     /// finds on one piece, without saying who is cut off or why.
     pub fn disconnected(&self, x: &[f64], y: &[f64]) -> Vec<[f64; 2]> {
-        let free = self.free_links(x, y, None).unwrap_or_default();
+        let free = self.free_links(x, y, None).expect("no deadline");
         let (_, runs) = self.failing_runs(x.len(), &free);
         let mut spans: Vec<[f64; 2]> = Vec::new();
         for run in runs {

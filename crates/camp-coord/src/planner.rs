@@ -518,7 +518,7 @@ pub fn least_outage(
             };
             let outcome = rrt::least_outage(world, *connectivity, speeds, &anytime);
             answer.waypoints = outcome.waypoints;
-            answer.budget = Some(match outcome.exhausted {
+            answer.budget = outcome.exhausted.map(|b| match b {
                 rrt::Budget::Nodes => Budget::Nodes,
                 rrt::Budget::Time => Budget::Time,
             });

@@ -336,9 +336,10 @@ impl Plan {
         to_python(py, &value)
     }
 
-    /// The plan timed at the robots' top `speeds` (one per robot, or one for all), m/s.
-    #[pyo3(signature = (speeds = Speeds::One(1.0)))]
-    fn timed(&self, py: Python<'_>, speeds: Speeds) -> PyResult<TimedPlan> {
+    /// The plan timed at the robots' top `speeds` (one per robot, or one for all), m/s; by
+    /// default a least-outage plan's own, else 1.
+    #[pyo3(signature = (speeds = None))]
+    fn timed(&self, py: Python<'_>, speeds: Option<Speeds>) -> PyResult<TimedPlan> {
         if !matches!(
             self.file.status,
             PlanStatus::Solved | PlanStatus::LeastOutage
@@ -348,6 +349,10 @@ impl Plan {
                 self.status()
             )));
         }
+        let speeds = speeds.unwrap_or_else(|| match &self.file.speeds {
+            own if own.is_empty() => Speeds::One(1.0),
+            own => Speeds::Each(own.clone()),
+        });
         TimedPlan::of(self.scenario.get(), py, self.file.waypoints.clone(), speeds)
     }
 

@@ -71,10 +71,10 @@ pub fn load_plan(path: &Path) -> Result<Plan> {
 /// The robots' top speeds.
 #[derive(Debug, Clone, Args)]
 pub struct SpeedArgs {
-    /// Every robot's top speed, m/s (1e-3 to 1e3).
-    #[arg(long, default_value_t = 1.0, conflicts_with = "speeds",
-          value_parser = flags::real(MIN_SPEED, MAX_SPEED))]
-    pub speed: f64,
+    /// Every robot's top speed, m/s (1e-3 to 1e3) [default: a least-outage plan's own
+    /// `speeds`, else 1].
+    #[arg(long, conflicts_with = "speeds", value_parser = flags::real(MIN_SPEED, MAX_SPEED))]
+    pub speed: Option<f64>,
     /// Each robot's top speed, m/s, comma-separated (each 1e-3 to 1e3).
     #[arg(long, value_delimiter = ',', value_parser = flags::real(MIN_SPEED, MAX_SPEED))]
     pub speeds: Option<Vec<f64>>,
@@ -83,7 +83,18 @@ pub struct SpeedArgs {
 impl SpeedArgs {
     /// One speed per robot of `n`.
     pub fn resolve(&self, n: usize) -> Result<Vec<f64>> {
-        let speeds = self.speeds.clone().unwrap_or_else(|| vec![self.speed; n]);
+        self.resolve_for(n, None)
+    }
+
+    /// One speed per robot of `n`, those of `plan` unless the flags say otherwise: a
+    /// least-outage plan's outages are timed at its own.
+    pub fn resolve_for(&self, n: usize, plan: Option<&Plan>) -> Result<Vec<f64>> {
+        let speeds = match (&self.speeds, self.speed, plan) {
+            (Some(speeds), _, _) => speeds.clone(),
+            (None, Some(v), _) => vec![v; n],
+            (None, None, Some(p)) if p.speeds.len() == n => p.speeds.clone(),
+            (None, None, _) => vec![1.0; n],
+        };
         if speeds.len() != n {
             return Err(BadInput(format!(
                 "--speeds has {} values for {n} robots",
@@ -187,8 +198,8 @@ pub struct RrtArgs {
     #[arg(long, default_value_t = 50_000, value_parser = flags::count(2..=MAX_BUDGET))]
     pub max_nodes: usize,
     /// Give up after this many seconds of planning and verifying the plan (both methods);
-    /// a least-outage search stops after this long, the anytime one with its best plan
-    /// [default: 300; 10 for a least-outage search].
+    /// a least-outage search stops after this long, the anytime one with its best plan (the
+    /// measure of its outages comes after) [default: 300; 10 for a least-outage search].
     #[arg(long, value_parser = flags::above(0.0, MAX_TIME_LIMIT_S))]
     pub time_limit: Option<f64>,
     /// The connectivity the group must keep [default: general; the exact method keeps local].
@@ -236,12 +247,15 @@ pub struct PlanArgs {
     #[arg(long, value_enum, default_value_t = MethodArg::Rrt)]
     pub method: MethodArg,
     /// The problem: a plan connected throughout, or the plan with the least longest outage
-    /// (then the least total time disconnected) at the robots' top speeds.
+    /// (then the least total time disconnected) at the robots' top speeds. The least-outage
+    /// RRT* takes --seed, --max-nodes, --time-limit and --connectivity, not the RRT's
+    /// --variant, --shortcut or --partial.
     #[arg(long, value_enum, default_value_t = ObjectiveArg::Connected)]
     pub objective: ObjectiveArg,
     /// When no connected plan is found (proven infeasible by the exact method, or the RRT's
     /// budget ran out): report that, or also plan for the least outage with the same method
-    /// (the exit status still says the connected problem was not solved).
+    /// (the exit status still says the connected problem was not solved, unless that search
+    /// finds a connected plan).
     #[arg(long, value_enum, default_value_t = OnInfeasible::Report)]
     pub on_infeasible: OnInfeasible,
     /// The robots' top speeds, which time the outages of a least-outage plan.
@@ -249,7 +263,8 @@ pub struct PlanArgs {
     pub speeds: SpeedArgs,
     #[command(flatten, next_help_heading = "Search")]
     pub rrt: RrtArgs,
-    /// Exact method: give up after expanding this many cells.
+    /// Exact method: give up after expanding this many cells (a least-outage search: after
+    /// finding this many).
     #[arg(long, value_parser = flags::count(1..=MAX_BUDGET))]
     pub max_cells: Option<usize>,
     /// Exact method: write the explored cell graph here, as Graphviz DOT for a `.dot` or `.gv`
@@ -336,7 +351,7 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
     let cspace = check_figures(&world, args)?;
     let request = args.request()?;
     let speeds = args.speeds.resolve(world.paths().len())?;
-    let least = || {
+    let least_outage = || {
         least(
             &world,
             &args.least_request(&request),
@@ -346,7 +361,7 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
     };
     let (plan, summary) = match args.objective {
         ObjectiveArg::LeastOutage => {
-            let least = least()?;
+            let least = least_outage()?;
             let plan = least.plan();
             let summary = least_summary(&least, &plan);
             (plan, summary)
@@ -368,11 +383,18 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
             let summary = summary(&answer);
             match summary {
                 Err(unsolved) if args.on_infeasible == OnInfeasible::LeastOutage => {
-                    let least = least()?;
+                    let least = least_outage()?;
                     let mut plan = least.plan();
                     plan.reason = answer.plan().reason;
-                    let next = least_summary(&least, &plan).unwrap_or_else(|e| e.to_string());
-                    (plan, Err(unsolved.and(&next)))
+                    let next = least_summary(&least, &plan);
+                    match next {
+                        // The RRT gave up, but the anytime search found a connected plan.
+                        Ok(next) if plan.status == PlanStatus::Solved => (plan, Ok(next)),
+                        next => {
+                            let next = next.unwrap_or_else(|e| e.to_string());
+                            (plan, Err(unsolved.and(&next)))
+                        }
+                    }
                 }
                 summary => (answer.plan(), summary),
             }
@@ -431,7 +453,7 @@ fn least_summary(least: &LeastAnswer, plan: &Plan) -> std::result::Result<String
                 .to_string()
         }
         (_, _, Some(b)) => format!("the best plan the anytime search found ({b} budget spent)"),
-        _ => "the best plan the anytime search found".to_string(),
+        _ => "a connected plan, found by the anytime search".to_string(),
     };
     let mut text = format!(
         "{found} in {seconds:.3} s: longest outage {:.6} s, {:.6} s disconnected in all, {} \
@@ -782,7 +804,7 @@ pub struct VerifyArgs {
 pub fn verify(args: &VerifyArgs) -> Result<()> {
     let world = load_scenario(&args.scenario)?;
     let plan = load_plan(&args.plan)?;
-    let speeds = args.speeds.resolve(world.paths().len())?;
+    let speeds = args.speeds.resolve_for(world.paths().len(), Some(&plan))?;
     let notion = if args.local {
         Connectivity::Local
     } else {
@@ -838,7 +860,7 @@ struct Timing {
 pub fn trajectory(args: &TrajectoryArgs) -> Result<()> {
     let world = load_scenario(&args.scenario)?;
     let plan = load_plan(&args.plan)?;
-    let speeds = args.speeds.resolve(world.paths().len())?;
+    let speeds = args.speeds.resolve_for(world.paths().len(), Some(&plan))?;
     let files: Vec<PathBuf> = match &args.output {
         Some(dir) => (0..speeds.len())
             .map(|r| dir.join(format!("robot_{r}.csv")))

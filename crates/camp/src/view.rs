@@ -51,10 +51,10 @@ pub fn run(args: &ViewArgs) -> Result<()> {
     let scenario = read_scenario(&args.scenario)?;
     let world = crate::coord::world_of(&scenario, &args.scenario)?;
     let n = world.paths().len();
-    let speeds = args.speeds.resolve(n)?;
-    let (timed, what, notion) = match args.plan.as_deref() {
-        Some(file) => {
-            let plan = load_plan(file)?;
+    let plan = args.plan.as_deref().map(load_plan).transpose()?;
+    let speeds = args.speeds.resolve_for(n, plan.as_ref())?;
+    let (timed, what, notion) = match (args.plan.as_deref(), plan) {
+        (Some(file), Some(plan)) => {
             let (method, notion) = match &plan.method {
                 Method::Exact => ("the exact planner".to_string(), Connectivity::Local),
                 Method::Rrt => ("the RRT".to_string(), Connectivity::General),
@@ -69,7 +69,7 @@ pub fn run(args: &ViewArgs) -> Result<()> {
                 .map_err(|e| BadInput(format!("{}: {e}", file.display())))?;
             (timed, what, notion)
         }
-        None => (
+        _ => (
             TimedPlan::new(world.clone(), vec![vec![0.0; n], world.goal()], &speeds)
                 .expect("start to goal is a plan"),
             "no plan: every robot at constant speed, all arriving together".to_string(),

@@ -1642,6 +1642,13 @@ fn least_outage_plans_are_written_with_their_outages_and_keep_the_exit_codes() {
     assert_eq!(verdict["outages"].as_array().map(Vec::len), Some(1));
     let measured = number(&verdict["outages"][0]["duration_s"]);
     assert!((measured - 0.8).abs() < 1e-7, "{verdict}");
+    // Without speeds, verify times the plan at the plan's own.
+    let out = camp(
+        &["verify", "walled.toml", "least.json", "--json"],
+        dir.path(),
+    );
+    let own: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(own["outages"], verdict["outages"]);
     let out = camp(&["trajectory", "walled.toml", "least.json"], dir.path());
     assert!(out.status.success(), "{}", stderr(&out));
     // Without the objective, the exact method proves infeasibility (exit 3); asked to, it

@@ -155,6 +155,7 @@ type Edge = (usize, usize, Crossing);
 impl Search<'_> {
     fn run(&mut self) -> Result<Found, Stop> {
         let n = self.r.robots();
+        let everywhere = self.slack(&[])?.expect("the box has an interior");
         for topology in Topology::all(n) {
             let cell = Cell {
                 topology,
@@ -165,8 +166,7 @@ impl Search<'_> {
                 .links(self.r.corridors())
                 .flat_map(|(l, _)| (0..self.r.link(l).obstacles.len()).map(move |b| (l, b)))
                 .collect();
-            let everywhere = self.slack(&[])?.expect("the box has an interior");
-            self.grow(cell, &slots, 0, everywhere)?;
+            self.grow(cell, &slots, 0, everywhere.clone())?;
         }
         self.stats.cells = self.cells.len();
         let (component, meetings) = self.components()?;

@@ -147,7 +147,7 @@ pub struct Crossing {
 /// straight and takes the largest of its robots' times, so no motion between the regions is
 /// quicker, and the straight move between the minimisers takes exactly that long. The
 /// minimisers are clamped into the box and the time recomputed from them; they may miss a
-/// row by the solver's accuracy (1e-10 m).
+/// row by about the solver's accuracy ([`FINE`], relative to the problem's scale).
 pub fn crossing(
     a: Region<'_>,
     b: Region<'_>,
@@ -155,59 +155,70 @@ pub fn crossing(
     speeds: &[f64],
 ) -> Result<Crossing, SolverFailure> {
     let n = length.len();
-    let tau = 2 * n;
+    let regions = [a, b];
+    // A closure's configuration is a block of variables; a given one enters as constants, so
+    // that every constraint left has room (interior-point methods need it).
+    let mut columns = 0;
+    let blocks = regions.map(|region| match region {
+        Region::Closure(_) => {
+            columns += n;
+            Some(columns - n)
+        }
+        Region::At(_) => None,
+    });
+    let tau = columns;
     let (mut i, mut j, mut v, mut bound) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let mut entry = |col: usize, value: f64, row: usize| {
+    let mut entry = |row: usize, col: usize, value: f64| {
         i.push(row);
         j.push(col);
         v.push(value);
     };
-    let mut rows = 0;
-    for (side, region) in [a, b].into_iter().enumerate() {
-        let at = side * n;
-        let (lo, hi): (Vec<f64>, Vec<f64>) = match region {
-            Region::Closure(cell) => {
-                for row in cell {
-                    entry(at + row.i, row.a, rows);
-                    entry(at + row.j, row.b, rows);
-                    bound.push(row.c);
-                    rows += 1;
-                }
-                (vec![0.0; n], length.to_vec())
+    for (region, block) in regions.iter().zip(blocks) {
+        if let (Region::Closure(cell), Some(at)) = (region, block) {
+            for row in *cell {
+                entry(bound.len(), at + row.i, row.a);
+                entry(bound.len(), at + row.j, row.b);
+                bound.push(row.c);
             }
-            Region::At(x) => (x.to_vec(), x.to_vec()),
-        };
-        for k in 0..n {
-            entry(at + k, -1.0, rows);
-            entry(at + k, 1.0, rows + 1);
-            bound.extend([-lo[k], hi[k]]);
-            rows += 2;
+            for (k, &l) in length.iter().enumerate() {
+                entry(bound.len(), at + k, -1.0);
+                bound.push(0.0);
+                entry(bound.len(), at + k, 1.0);
+                bound.push(l);
+            }
         }
     }
+    // sign (x_k - y_k) - speed_k tau <= 0, a given configuration's term on the right.
     for (k, &speed) in speeds.iter().enumerate() {
         for sign in [1.0, -1.0] {
-            entry(k, sign, rows);
-            entry(n + k, -sign, rows);
-            entry(tau, -speed, rows);
-            bound.push(0.0);
-            rows += 1;
+            let mut right = 0.0;
+            for (side, coefficient) in [(0, sign), (1, -sign)] {
+                match (regions[side], blocks[side]) {
+                    (_, Some(at)) => entry(bound.len(), at + k, coefficient),
+                    (Region::At(x), None) => right -= coefficient * x[k],
+                    (Region::Closure(_), None) => unreachable!("a closure has a block"),
+                }
+            }
+            entry(bound.len(), tau, -speed);
+            bound.push(right);
         }
     }
-    let mut q = vec![0.0; 2 * n + 1];
+    let mut q = vec![0.0; columns + 1];
     q[tau] = 1.0;
+    let rows = bound.len();
     let z =
         minimise(&q, (i, j, v), &bound, FINE).map_err(|status| SolverFailure { rows, status })?;
-    let clamp = |region: Region<'_>, z: &[f64]| -> Vec<f64> {
-        match region {
-            Region::At(x) => x.to_vec(),
-            Region::Closure(_) => z
+    let [from, to] = [0, 1].map(|side| match (regions[side], blocks[side]) {
+        (Region::At(x), _) => x.to_vec(),
+        (Region::Closure(_), at) => {
+            let at = at.expect("a closure has a block");
+            z[at..at + n]
                 .iter()
                 .zip(length)
                 .map(|(&s, &l)| s.clamp(0.0, l))
-                .collect(),
+                .collect()
         }
-    };
-    let (from, to) = (clamp(a, &z[..n]), clamp(b, &z[n..2 * n]));
+    });
     let seconds = from
         .iter()
         .zip(&to)

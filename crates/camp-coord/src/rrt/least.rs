@@ -36,11 +36,11 @@ pub struct AnytimeSettings {
 }
 
 impl Default for AnytimeSettings {
-    /// 10 s or 100 000 vertices, a twentieth of the samples at the goal, edges up to a fifth
-    /// of the longest path's time.
+    /// 10 s or 50 000 vertices (`camp plan`'s budgets for it), a twentieth of the samples at
+    /// the goal, edges up to a fifth of the longest path's time.
     fn default() -> Self {
         AnytimeSettings {
-            max_nodes: 100_000,
+            max_nodes: 50_000,
             time_limit: Some(Duration::from_secs(10)),
             seed: 0,
             goal_bias: 0.05,
@@ -69,8 +69,9 @@ pub struct AnytimeOutcome {
     pub cost: Option<Cost>,
     /// Every new best, in order: the costs decrease.
     pub improvements: Vec<Improvement>,
-    /// The budget that ended the search.
-    pub exhausted: Budget,
+    /// The budget that ended the search; `None` when it stopped at a connected plan, which
+    /// nothing betters.
+    pub exhausted: Option<Budget>,
     /// What it took (`outage_queries` counts the edges measured).
     pub stats: Stats,
 }
@@ -114,11 +115,15 @@ pub fn least_outage(
     let mut iterations = 0;
     let mut spread = step / 4.0;
     let exhausted = loop {
+        // A connected plan cannot be bettered.
+        if best.as_ref().is_some_and(|b| b.cost == Cost::CONNECTED) {
+            break None;
+        }
         if search.nodes.len() >= settings.max_nodes {
-            break Budget::Nodes;
+            break Some(Budget::Nodes);
         }
         if settings.time_limit.is_some_and(|t| began.elapsed() >= t) {
-            break Budget::Time;
+            break Some(Budget::Time);
         }
         iterations += 1;
         let mut record = |cost: Cost| {
@@ -252,6 +257,18 @@ struct Label {
 }
 
 impl Label {
+    /// Whether a path with this label is better than one with `other` for every way on from
+    /// here: no worse in the longest outage, the total and the outage still running, and
+    /// better if it ended here. (A lower cost with a longer running outage could make a
+    /// descendant worse.)
+    fn improves(&self, other: &Label) -> bool {
+        let running = |l: &Label| l.running.unwrap_or(0.0);
+        self.longest <= other.longest
+            && self.total <= other.total
+            && running(self) <= running(other)
+            && self.cost().below(&other.cost())
+    }
+
     /// The path's cost if it ended here.
     fn cost(&self) -> Cost {
         Cost {
@@ -382,8 +399,9 @@ impl Tree<'_> {
         (id, edges)
     }
 
-    /// Hangs every vertex of `near` that the new vertex `new` reaches for less under it (the
-    /// moves `into` it from them, reversed), and updates their subtrees; whether any moved.
+    /// Hangs every vertex of `near` that the new vertex `new` reaches better under it
+    /// ([`Label::improves`]; the moves `into` it from them, reversed), and updates their
+    /// subtrees; whether any moved.
     fn rewire(&mut self, new: usize, near: &[usize], into: &[Edge]) -> bool {
         let mut moved = false;
         for (&m, edge) in near.iter().zip(into) {
@@ -392,7 +410,7 @@ impl Tree<'_> {
             }
             let edge = edge.reversed();
             let label = self.nodes[new].label.then(&edge);
-            if !label.cost().below(&self.nodes[m].label.cost()) {
+            if !label.improves(&self.nodes[m].label) {
                 continue;
             }
             let old = self.nodes[m].parent;
