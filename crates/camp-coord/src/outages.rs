@@ -20,32 +20,10 @@ use std::collections::{BTreeSet, HashMap};
 use serde::{Deserialize, Serialize};
 
 use crate::connectivity::{Connectivity, Links, pairs};
+pub use crate::plan::Outage;
 use crate::plan::TimedPlan;
 use crate::verify::{PlanError, Probe, Verifier};
 use crate::world::World;
-
-/// An interval of time during which the group is disconnected under a notion of connectivity.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Outage {
-    /// When it starts, s since the start of the plan.
-    pub start_s: f64,
-    /// How long it lasts, s: 0 for an isolated instant, which only a move that takes no time
-    /// can give (a line of sight that merely touches an obstacle is open, and a link is open
-    /// at an instant only if it is open just before or just after it).
-    pub duration_s: f64,
-    /// The robots that robot 0 cannot reach at some time during it, ascending. Under local
-    /// connectivity this may be empty: the group can stay connected while it loses the
-    /// locality (Definition 6.4.1).
-    pub cut_off: Vec<usize>,
-    /// The links that are down and make the outage, ascending: under general connectivity
-    /// every link between robot 0's side of the cut and the robots cut off; under local
-    /// connectivity the neighbour links `{i, i+1}` that are down.
-    pub down: Vec<[usize; 2]>,
-    /// The obstacles whose interiors those links' lines of sight cross during it, ascending:
-    /// over a stretch of positive length wherever it lasts, at the instant itself for one of
-    /// duration 0.
-    pub obstacles: Vec<usize>,
-}
 
 /// What a least-outage plan minimises, in this order: its longest outage, then its total time
 /// disconnected. (The robots cut off are reported with each outage, not weighed.)
@@ -170,30 +148,6 @@ pub fn verdict(
             })
         }
         Err(e) => Err(e),
-    }
-}
-
-impl std::fmt::Display for Outage {
-    /// One line: when, who is cut off, which links are down and what blocks them.
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let end = self.start_s + self.duration_s;
-        write!(
-            f,
-            "outage from {:.6} s to {end:.6} s ({:.6} s): ",
-            self.start_s, self.duration_s
-        )?;
-        if self.cut_off.is_empty() {
-            write!(f, "no robot cut off from robot 0")?;
-        } else {
-            write!(f, "robots {:?} cut off from robot 0", self.cut_off)?;
-        }
-        let links: Vec<String> = self.down.iter().map(|[i, j]| format!("{i}-{j}")).collect();
-        write!(f, "; links {} down", links.join(", "))?;
-        match self.obstacles.as_slice() {
-            [] => write!(f, " (grazing)"),
-            [k] => write!(f, ", blocked by obstacle {k}"),
-            ks => write!(f, ", blocked by obstacles {ks:?}"),
-        }
     }
 }
 
