@@ -17,7 +17,7 @@ pub const STRAIGHT: f64 = 1e-9;
 /// Why a world is not an instance of the restricted problem.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NotRestricted {
-    /// A path with a vertex off the line between its ends, or one that turns back.
+    /// A path with a vertex off the line between its ends.
     #[error(
         "robot {robot}'s path is not straight: vertex {vertex} is {off_m} m off the line \
          through its ends (the exact method needs straight parallel paths, Definition 6.4.1)"
@@ -27,8 +27,20 @@ pub enum NotRestricted {
         robot: usize,
         /// The vertex.
         vertex: usize,
-        /// How far off, m (0 for a vertex that turns back along the line).
+        /// How far off, m.
         off_m: f64,
+    },
+    /// A path along one line that turns back on it.
+    #[error(
+        "robot {robot}'s path turns back at vertex {vertex}: it is no further along the line \
+         than the vertex before (the exact method needs straight paths walked one way, \
+         Definition 6.4.1)"
+    )]
+    TurnsBack {
+        /// The robot.
+        robot: usize,
+        /// The vertex.
+        vertex: usize,
     },
     /// A path not parallel to robot 0's, or walked the other way.
     #[error(
@@ -201,13 +213,15 @@ impl Restricted {
                 let v = [w[0] - a[0], w[1] - a[1]];
                 let off_m = (d[0] * v[1] - d[1] * v[0]).abs();
                 let here = d[0] * v[0] + d[1] * v[1];
-                if off_m > STRAIGHT || here <= along {
-                    let off_m = if here <= along { 0.0 } else { off_m };
+                if off_m > STRAIGHT {
                     return Err(NotRestricted::Bent {
                         robot,
                         vertex,
                         off_m,
                     });
+                }
+                if here <= along {
+                    return Err(NotRestricted::TurnsBack { robot, vertex });
                 }
                 along = here;
             }
@@ -601,6 +615,16 @@ mod tests {
                 ..
             }
         ));
+        let turning = Polyline::new(vec![[0.0, 1.0], [6.0, 1.0], [4.0, 1.0], [10.0, 1.0]]).unwrap();
+        let e = err(vec![line(0.0, 10.0), turning], vec![]);
+        assert_eq!(
+            e,
+            NotRestricted::TurnsBack {
+                robot: 1,
+                vertex: 2
+            }
+        );
+        assert!(e.to_string().contains("turns back at vertex 2"), "{e}");
         let back = Polyline::new(vec![[10.0, 1.0], [0.0, 1.0]]).unwrap();
         assert!(matches!(
             err(vec![line(0.0, 10.0), back], vec![]),
