@@ -267,7 +267,8 @@ impl Answer {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Error {
     /// The start or the goal configuration breaks the connectivity asked for.
-    #[error("the {which} configuration is not {}", match connectivity {
+    #[error("the {which} configuration is not {}: {lacks}; every plan starts and ends \
+             connected, so no planner can take this scenario", match connectivity {
         Connectivity::General => "connected",
         Connectivity::Local => "locally connected (Definition 6.4.1)",
     })]
@@ -276,6 +277,9 @@ pub enum Error {
         which: &'static str,
         /// The notion it breaks.
         connectivity: Connectivity,
+        /// What it lacks, in words: the robots cut off, the neighbour links down and what
+        /// blocks them.
+        lacks: String,
     },
     /// The exact planner cannot take the world, or its solver failed.
     #[cfg(feature = "exact")]
@@ -576,6 +580,7 @@ fn check_ends(world: &World, connectivity: Connectivity) -> Result<(), Error> {
             return Err(Error::End {
                 which,
                 connectivity,
+                lacks: verifier.lacks(&x),
             });
         }
     }
@@ -692,12 +697,19 @@ mod tests {
             Request::Exact(cells::Settings::default()),
         ] {
             let error = solve(&world, &request, |_| panic!("no search")).unwrap_err();
-            assert_eq!(
-                error,
-                Error::End {
-                    which: "goal",
-                    connectivity: request.connectivity()
-                }
+            assert!(
+                matches!(&error, Error::End { which: "goal", connectivity, .. }
+                    if *connectivity == request.connectivity()),
+                "{error:?}"
+            );
+            let text = error.to_string();
+            assert!(
+                text.contains(": robots [1] are cut off from robot 0"),
+                "{text}"
+            );
+            assert!(
+                text.ends_with("so no planner can take this scenario"),
+                "{text}"
             );
         }
     }

@@ -520,6 +520,20 @@ impl Verifier<'_> {
         }
     }
 
+    /// What configuration `x` lacks to be connected under the notion, in words (the robots
+    /// cut off and, under local connectivity, the neighbour links down and their obstacles);
+    /// empty if it is connected.
+    pub(crate) fn lacks(&self, x: &[f64]) -> String {
+        let graph = self.graph_at(x);
+        if self.notion.holds(&graph) {
+            return String::new();
+        }
+        match self.outage(0.0, x.to_vec(), &graph) {
+            PlanError::Outage { cut_off, down, .. } => lost(&cut_off, &down),
+            _ => unreachable!("an outage"),
+        }
+    }
+
     /// Checks that every point of the straight piece from `x` to `y` is connected, its ends
     /// by the exact static test; returns the number of configurations tested. An outage is
     /// reported on segment 0.
