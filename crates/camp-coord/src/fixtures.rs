@@ -3,6 +3,7 @@
 use crate::experiment::Generator;
 use crate::geometry::{Polygon, Polyline};
 use crate::scenario::Corridors;
+use crate::world::World;
 
 /// A straight path along `y` from x = 0 to `length`.
 pub fn line(y: f64, length: f64) -> Polyline {
@@ -38,4 +39,11 @@ pub fn cut_corridors(paths: usize, triangles: usize) -> Generator {
         ..Corridors::default()
     })
     .expect("valid")
+}
+
+/// Two robots on y = 0 and y = 2 with the square wall [4, 5] x [0.5, 1.5] between them,
+/// robot 0's path 9 m long and robot 1's `top` m.
+pub fn walled(top: f64) -> World {
+    let paths = vec![line(0.0, 9.0), line(2.0, top)];
+    World::new(paths, vec![block(4.0, 5.0, 0.5, 1.5)]).expect("paths clear of the wall")
 }

@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 use crate::connectivity::{Connectivity, Links, pairs};
 pub use crate::plan::Outage;
 use crate::plan::TimedPlan;
-use crate::verify::{PlanError, Probe, Verifier};
+use crate::verify::{PlanError, Probe, Verifier, moves};
 use crate::world::World;
 
 /// What a least-outage plan minimises, in this order: its longest outage, then its total time
@@ -80,20 +80,11 @@ pub fn outages(plan: &TimedPlan, notion: Connectivity) -> Vec<Outage> {
             spans.push(verifier.span(&[probe], &mut Move::new(&verifier, x, x), |_| t));
         }
     }
-    // A plan of one configuration is the move that stays there.
-    let single;
-    let moves = match waypoints {
-        [only] => {
-            single = [only.clone(), only.clone()];
-            &single[..]
-        }
-        _ => waypoints,
-    };
-    for (k, pair) in moves.windows(2).enumerate() {
+    for (k, pair) in moves(waypoints).windows(2).enumerate() {
         let (x, y) = (&pair[0][..], &pair[1][..]);
         let (t0, t1) = (times[k], times.get(k + 1).copied().unwrap_or(times[k]));
         let time = |g: f64| if g >= 1.0 { t1 } else { t0 + g * (t1 - t0) };
-        let free = verifier.free_links(x, y, None).unwrap_or_default();
+        let free = verifier.free_links(x, y, None).expect("no deadline");
         let (_, runs) = verifier.failing_runs(x.len(), &free);
         let mut mv = Move::new(&verifier, x, y);
         spans.extend(runs.iter().map(|run| verifier.span(run, &mut mv, time)));
@@ -290,18 +281,11 @@ mod tests {
 
     use super::*;
     use crate::experiment::Generator;
-    use crate::fixtures::{block, line};
+    use crate::fixtures::{block, line, walled};
     use crate::geometry::Polyline;
     use crate::planner;
     use crate::scenario::{Corridors, Format, Scenario};
     use crate::verify::verify;
-
-    /// Two robots on y = 0 and y = 2 with the square wall [4, 5] x [0.5, 1.5] between them,
-    /// robot 1's path `top` m long.
-    fn walled(top: f64) -> World {
-        let paths = vec![line(0.0, 9.0), line(2.0, top)];
-        World::new(paths, vec![block(4.0, 5.0, 0.5, 1.5)]).expect("paths clear of the wall")
-    }
 
     fn timed(world: &World, waypoints: Vec<Vec<f64>>, speeds: &[f64]) -> TimedPlan {
         TimedPlan::new(world.clone(), waypoints, speeds).expect("a plan for the world")

@@ -129,6 +129,15 @@ fn lost(cut_off: &[usize], down: &[DownLink]) -> String {
     }
 }
 
+/// The waypoints whose consecutive pairs are a plan's straight moves: a plan of one
+/// configuration is the move that stays there.
+pub(crate) fn moves(waypoints: &[Vec<f64>]) -> std::borrow::Cow<'_, [Vec<f64>]> {
+    match waypoints {
+        [only] => vec![only.clone(), only.clone()].into(),
+        _ => waypoints.into(),
+    }
+}
+
 /// Checks that `waypoints` is a plan for `world` (from the start to the goal) whose every
 /// point is connected under `notion`.
 pub fn verify(
@@ -214,16 +223,7 @@ impl<'w> Verifier<'w> {
     ) -> Result<Option<Report>, PlanError> {
         check_shape(self.world, waypoints)?;
         let mut tests = 0;
-        // A plan of one configuration is the move that stays there.
-        let single;
-        let pairs = match waypoints {
-            [only] => {
-                single = [only.clone(), only.clone()];
-                &single[..]
-            }
-            _ => waypoints,
-        };
-        for (segment, pair) in pairs.windows(2).enumerate() {
+        for (segment, pair) in moves(waypoints).windows(2).enumerate() {
             match self
                 .segment_until(&pair[0], &pair[1], deadline)
                 .map_err(|e| e.on_segment(segment))?

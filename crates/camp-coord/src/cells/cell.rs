@@ -97,6 +97,15 @@ impl Cell {
             .chain(hop)
     }
 
+    /// The mask of `link` (0 for a link the cell does not have).
+    pub fn mask(&self, link: LinkId, corridors: usize) -> u64 {
+        if link < corridors {
+            self.near[link]
+        } else {
+            self.hop
+        }
+    }
+
     /// The same cell with `link`'s mask set to `mask`.
     pub fn with(&self, link: LinkId, mask: u64, corridors: usize) -> Cell {
         let mut cell = self.clone();

@@ -82,6 +82,7 @@ pub fn least_outage(
         began,
         speeds: r.order.iter().map(|&w| speeds[w]).collect(),
         cells: Vec::new(),
+        rows: Vec::new(),
         holding: [0, 1].map(|end| r.cells_at(end, world).into_iter().collect()),
         stats: LeastStats::default(),
     };
@@ -98,12 +99,7 @@ pub fn least_outage(
     };
     match search.run() {
         Ok((below, longest_s, total_s)) => {
-            let world_order = |s: &[f64]| {
-                let mut x = vec![0.0; s.len()];
-                r.order.iter().zip(s).for_each(|(&w, &v)| x[w] = v);
-                x
-            };
-            answer.waypoints = below.iter().map(|s| world_order(s)).collect();
+            answer.waypoints = below.iter().map(|s| r.world_order(s)).collect();
             *answer.waypoints.last_mut().expect("the goal") = world.goal();
             (answer.longest_s, answer.total_s) = (longest_s, total_s);
         }
@@ -137,6 +133,8 @@ struct Search<'a> {
     speeds: Vec<f64>,
     /// Every cell with an interior, with a configuration inside it.
     cells: Vec<(Cell, Witness)>,
+    /// Each cell's rows, the inequalities of its closure.
+    rows: Vec<Vec<Row>>,
     /// The cells whose closures hold the start and the goal, decided exactly.
     holding: [HashSet<Cell>; 2],
     stats: LeastStats,
@@ -169,6 +167,11 @@ impl Search<'_> {
             self.grow(cell, &slots, 0, everywhere.clone())?;
         }
         self.stats.cells = self.cells.len();
+        self.rows = self
+            .cells
+            .iter()
+            .map(|(cell, _)| self.cell_rows(cell))
+            .collect();
         let (component, meetings) = self.components()?;
         let components = component.iter().max().map_or(0, |&c| c + 1);
         self.stats.components = components;
@@ -200,17 +203,8 @@ impl Search<'_> {
                         }
                     }
                     _ => {
-                        let rows = |node: usize| -> Vec<Row> {
-                            if node < start {
-                                self.rows(&self.cells[node].0)
-                            } else {
-                                Vec::new()
-                            }
-                        };
-                        let (ra, rb) = (rows(a), rows(b));
-                        let ra = region(a, start, &ra, &ends);
-                        let rb = region(b, start, &rb, &ends);
                         self.stats.crossing_tests += 1;
+                        let (ra, rb) = (self.region(a, &ends), self.region(b, &ends));
                         crossing(ra, rb, &self.r.length, &self.speeds)?
                     }
                 };
@@ -283,10 +277,10 @@ impl Search<'_> {
         let (link, bit) = slots[decided];
         for side in 0..2 {
             self.check()?;
-            let next = cell.with(link, mask(&cell, link, corridors) | side << bit, corridors);
+            let next = cell.with(link, cell.mask(link, corridors) | side << bit, corridors);
             let rows: Vec<Row> = slots[..=decided]
                 .iter()
-                .flat_map(|&(l, b)| self.r.link(l).rows(mask(&next, l, corridors), 1 << b))
+                .flat_map(|&(l, b)| self.r.link(l).rows(next.mask(l, corridors), 1 << b))
                 .copied()
                 .collect();
             if let Some(w) = self.slack(&rows)? {
@@ -320,8 +314,7 @@ impl Search<'_> {
                     continue;
                 }
                 self.check()?;
-                let mut rows = self.rows(&self.cells[a].0);
-                rows.extend(self.rows(&self.cells[b].0));
+                let rows = [&self.rows[a][..], &self.rows[b][..]].concat();
                 if let Some(w) = self.slack(&rows)? {
                     parent[ra] = rb;
                     meetings.push((a, b, w.point));
@@ -376,8 +369,17 @@ impl Search<'_> {
         points
     }
 
+    /// Node `node` as a region: a cell's closure, or (past the cells) the start or the goal
+    /// of `ends`.
+    fn region<'a>(&'a self, node: usize, ends: &'a [Vec<f64>; 2]) -> Region<'a> {
+        match node.checked_sub(self.cells.len()) {
+            None => Region::Closure(&self.rows[node]),
+            Some(end) => Region::At(&ends[end]),
+        }
+    }
+
     /// Every row of a cell.
-    fn rows(&self, cell: &Cell) -> Vec<Row> {
+    fn cell_rows(&self, cell: &Cell) -> Vec<Row> {
         cell.links(self.r.corridors())
             .flat_map(|(l, m)| self.r.link(l).rows(m, ALL))
             .copied()
@@ -395,24 +397,6 @@ impl Search<'_> {
             Some(t) if self.began.elapsed() >= t => Err(Stop::Budget(Budget::Time)),
             _ => Ok(()),
         }
-    }
-}
-
-/// Node `node` as a region: cell `node`'s closure (its `rows`) below `cells`, else the start
-/// or the goal of `ends`.
-fn region<'a>(node: usize, cells: usize, rows: &'a [Row], ends: &'a [Vec<f64>; 2]) -> Region<'a> {
-    match node.checked_sub(cells) {
-        None => Region::Closure(rows),
-        Some(end) => Region::At(&ends[end]),
-    }
-}
-
-/// The mask of `link` in `cell`.
-fn mask(cell: &Cell, link: LinkId, corridors: usize) -> u64 {
-    if link < corridors {
-        cell.near[link]
-    } else {
-        cell.hop
     }
 }
 
@@ -465,7 +449,7 @@ mod tests {
 
     use super::*;
     use crate::connectivity::Connectivity;
-    use crate::fixtures::{block, cut_corridors, line};
+    use crate::fixtures::{block, cut_corridors, line, walled};
     use crate::outages::outages;
     use crate::plan::TimedPlan;
     use crate::verify::verify;
@@ -491,11 +475,7 @@ mod tests {
     /// `1 / min(0.75 v_0 + 0.25 v_1, 0.25 v_0 + 0.75 v_1)`.
     #[test]
     fn two_robots_pass_a_wall_in_the_closed_form_time() {
-        let world = World::new(
-            vec![line(0.0, 9.0), line(2.0, 9.0)],
-            vec![block(4.0, 5.0, 0.5, 1.5)],
-        )
-        .expect("clear");
+        let world = walled(9.0);
         for speeds in [[1.0, 1.0], [1.0, 2.0], [3.0, 0.5]] {
             let answer = solve(&world, &speeds);
             let [v0, v1] = speeds;

@@ -178,6 +178,13 @@ pub fn plan(
 }
 
 impl Restricted {
+    /// A configuration of robots from below in the world's order of robots.
+    fn world_order(&self, below: &[f64]) -> Vec<f64> {
+        let mut x = vec![0.0; below.len()];
+        self.order.iter().zip(below).for_each(|(&w, &v)| x[w] = v);
+        x
+    }
+
     /// The cells whose closures hold the start (`end` 0) or the goal (1): those whose links
     /// are all open there, with the sides found there exactly.
     pub(super) fn cells_at(&self, end: usize, world: &World) -> Vec<Cell> {
@@ -207,11 +214,6 @@ impl Outcome {
     fn finish(&mut self, path: Vec<usize>, inside: Option<Witness>, world: &World) {
         let r = &self.restricted;
         let n = r.robots();
-        let world_order = |s: &[f64]| {
-            let mut x = vec![0.0; n];
-            r.order.iter().zip(s).for_each(|(&w, &v)| x[w] = v);
-            x
-        };
         let world_links = |t: Topology| -> Vec<[usize; 2]> {
             t.links(n)
                 .into_iter()
@@ -227,7 +229,7 @@ impl Outcome {
                 .graph
                 .meeting(w[0], w[1])
                 .expect("consecutive cells meet");
-            self.waypoints.push(world_order(&meeting.point));
+            self.waypoints.push(r.world_order(&meeting.point));
             let (from, to) = (
                 self.graph.nodes[w[0]].cell.topology,
                 self.graph.nodes[w[1]].cell.topology,
@@ -250,7 +252,7 @@ impl Outcome {
             });
         }
         if let Some(w) = inside {
-            self.waypoints.push(world_order(&w.point));
+            self.waypoints.push(r.world_order(&w.point));
         }
         self.waypoints.push(world.goal());
         self.stats.cells_on_path = path.len();

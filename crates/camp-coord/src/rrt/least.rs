@@ -570,7 +570,7 @@ const MAX_REFINED: usize = 64;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fixtures::{block, line};
+    use crate::fixtures::walled;
     use crate::outages::outages;
     use crate::plan::TimedPlan;
 
@@ -601,11 +601,7 @@ mod tests {
 
     #[test]
     fn the_best_cost_only_falls_and_is_the_verifiers_measure() {
-        let world = World::new(
-            vec![line(0.0, 9.0), line(2.0, 9.0)],
-            vec![block(4.0, 5.0, 0.5, 1.5)],
-        )
-        .expect("clear");
+        let world = walled(9.0);
         let speeds = [1.0, 2.0];
         let settings = AnytimeSettings {
             time_limit: None,
