@@ -83,7 +83,7 @@ pub fn least_outage(
         speeds: r.order.iter().map(|&w| speeds[w]).collect(),
         cells: Vec::new(),
         rows: Vec::new(),
-        holding: [0, 1].map(|end| r.cells_at(end, world).into_iter().collect()),
+        holding: [0, 1].map(|end| r.cells_at(end).into_iter().collect()),
         stats: LeastStats::default(),
     };
     let mut answer = LeastOutage {
@@ -373,7 +373,7 @@ impl Search<'_> {
     /// of `ends`.
     fn region<'a>(&'a self, node: usize, ends: &'a [Vec<f64>; 2]) -> Region<'a> {
         match node.checked_sub(self.cells.len()) {
-            None => Region::Closure(&self.rows[node]),
+            None => Region::Closure(&self.rows[node], &self.cells[node].1.held),
             Some(end) => Region::At(&ends[end]),
         }
     }
@@ -388,7 +388,7 @@ impl Search<'_> {
 
     fn slack(&mut self, rows: &[Row]) -> Result<Option<Witness>, Stop> {
         self.stats.adjacency_tests += 1;
-        Ok(max_slack(rows, &self.r.length)?)
+        Ok(max_slack(rows, self.r)?)
     }
 
     /// Stops once the time limit has passed.

@@ -24,8 +24,8 @@ pub use least::{LeastOutage, LeastStats, least_outage};
 use restricted::Restricted;
 pub use restricted::{MAX_PER_LINK, NotRestricted, STRAIGHT};
 use search::Graph;
+pub use slack::SolverFailure;
 use slack::Witness;
-pub use slack::{MIN_SLACK, SolverFailure};
 
 use crate::plan::Switch;
 use crate::proof::Infeasibility;
@@ -133,10 +133,8 @@ pub fn plan(
     let began = Instant::now();
     let r = Restricted::new(world)?;
     let corridors = r.corridors();
-    let (starts, goals) = (r.cells_at(0, world), r.cells_at(1, world));
-    let goal_near = (0..corridors)
-        .map(|k| r.mask_at(r.near(k), 1, world))
-        .collect();
+    let (starts, goals) = (r.cells_at(0), r.cells_at(1));
+    let goal_near = (0..corridors).map(|k| r.mask_at(r.near(k), 1)).collect();
     let (end, graph, tests) = search::search(&r, &starts, &goals, goal_near, settings, observe)?;
     let mut outcome = Outcome {
         status: Status::Infeasible,
@@ -187,7 +185,7 @@ impl Restricted {
 
     /// The cells whose closures hold the start (`end` 0) or the goal (1): those whose links
     /// are all open there, with the sides found there exactly.
-    pub(super) fn cells_at(&self, end: usize, world: &World) -> Vec<Cell> {
+    pub(super) fn cells_at(&self, end: usize) -> Vec<Cell> {
         let corridors = self.corridors();
         Topology::all(self.robots())
             .into_iter()
@@ -198,10 +196,10 @@ impl Restricted {
                     hop: 0,
                 };
                 for k in (0..corridors).filter(|&k| topology.dropped() != Some(k)) {
-                    cell.near[k] = self.mask_at(self.near(k), end, world)?;
+                    cell.near[k] = self.mask_at(self.near(k), end)?;
                 }
                 if let Topology::Bypass { hop, .. } = topology {
-                    cell.hop = self.mask_at(self.hop(hop), end, world)?;
+                    cell.hop = self.mask_at(self.hop(hop), end)?;
                 }
                 Some(cell)
             })

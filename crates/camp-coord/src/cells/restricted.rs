@@ -8,11 +8,16 @@
 use crate::geometry::{Point, convex_hull, convex_polygons_meet, orient};
 use crate::world::World;
 
-/// How far, m, a path may stray from straight, or from parallel to robot 0's over its length,
-/// and still qualify: user coordinates carry rounding, and the cells are built in a rotated
-/// frame. It is a hundredth of the clearance [`super::MIN_SLACK`] every cell meeting keeps, so
-/// the model error cannot turn a certified configuration into an outage.
-pub const STRAIGHT: f64 = 1e-9;
+/// How far a path may stray from straight, or from parallel to robot 0's over its length, as
+/// a fraction of the longest path, and still qualify: user coordinates carry rounding. What
+/// an instance does stray is its model error, and every certified clearance exceeds it
+/// ([`Restricted::resolution`]), so the model cannot turn a certified configuration into an
+/// outage.
+pub const STRAIGHT: f64 = 1e-10;
+
+/// The rounding a row's slack carries, as a fraction of the largest coordinate: the rows are
+/// built in a rotated frame, a few ulps off.
+const ROUNDING: f64 = 1e-12;
 
 /// Why a world is not an instance of the restricted problem.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -107,7 +112,8 @@ pub enum NotRestricted {
 /// At most this many obstacles may meet one link: a cell records its side of each in a bit.
 pub const MAX_PER_LINK: usize = 64;
 
-/// One inequality `a s_i + b s_j + t <= c` of a cell, `t` the common slack.
+/// One inequality `a s_i + b s_j + t <= c` of a cell, `t` the common slack: the line of sight
+/// of link `{i, j}` passing one vertex of an obstacle on one side.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Row {
     /// The lower robot (from below) and its coefficient.
@@ -120,6 +126,10 @@ pub struct Row {
     pub b: f64,
     /// The bound.
     pub c: f64,
+    /// The obstacle, by its index in [`Restricted::obstacles`].
+    pub obstacle: usize,
+    /// Whether the line of sight passes it on the left.
+    pub left: bool,
 }
 
 impl Row {
@@ -171,6 +181,8 @@ pub struct Obstacle {
     pub corridor: Option<usize>,
     /// Its convex hull, rotated.
     pub hull: Vec<Point>,
+    /// Its vertices, as the world gives them: sides at the ends are decided on them exactly.
+    pub vertices: Vec<Point>,
 }
 
 /// A world that is an instance of the restricted problem, in the rotated frame.
@@ -186,6 +198,11 @@ pub struct Restricted {
     pub length: Vec<f64>,
     /// The obstacles.
     pub obstacles: Vec<Obstacle>,
+    /// The lengths the slack programs are solved in units of (the longest path), m.
+    pub scale: f64,
+    /// The least slack a certified configuration has, m: above the rows' rounding and the
+    /// instance's model error (how far its paths stray from straight and parallel).
+    pub resolution: f64,
     /// The near links `{k, k+1}` at `0..N-1`, then the hops `{k, k+2}`.
     links: Vec<Link>,
     /// The world's start and goal positions, unrotated, from below: the sides of the lines of
@@ -205,6 +222,9 @@ impl Restricted {
             let n = d[0].hypot(d[1]);
             [d[0] / n, d[1] / n]
         };
+        let longest = paths.iter().map(|p| p.length()).fold(0.0, f64::max);
+        let tolerance = STRAIGHT * longest;
+        let mut stray = 0.0_f64;
         for (robot, path) in paths.iter().enumerate() {
             let a = first(robot);
             let d = direction(robot);
@@ -213,7 +233,8 @@ impl Restricted {
                 let v = [w[0] - a[0], w[1] - a[1]];
                 let off_m = (d[0] * v[1] - d[1] * v[0]).abs();
                 let here = d[0] * v[0] + d[1] * v[1];
-                if off_m > STRAIGHT {
+                stray = stray.max(off_m);
+                if off_m > tolerance {
                     return Err(NotRestricted::Bent {
                         robot,
                         vertex,
@@ -230,7 +251,8 @@ impl Restricted {
         for (robot, path) in paths.iter().enumerate().skip(1) {
             let d = direction(robot);
             let (sin, cos) = (u[0] * d[1] - u[1] * d[0], u[0] * d[0] + u[1] * d[1]);
-            if sin.abs() * path.length() > STRAIGHT || cos < 0.0 {
+            stray = stray.max(sin.abs() * path.length());
+            if sin.abs() * path.length() > tolerance || cos < 0.0 {
                 return Err(NotRestricted::NotParallel {
                     robot,
                     angle_deg: sin.atan2(cos).to_degrees().abs(),
@@ -280,10 +302,17 @@ impl Restricted {
                 index,
                 corridor,
                 hull,
+                vertices: o.vertices().to_vec(),
             });
         }
         let origin: Vec<f64> = order.iter().map(|&r| rotate(first(r))[0]).collect();
         let length: Vec<f64> = order.iter().map(|&r| paths[r].length()).collect();
+        let magnitude = obstacles
+            .iter()
+            .flat_map(|o| o.hull.iter())
+            .chain(paths.iter().flat_map(|p| p.vertices()))
+            .flat_map(|p| p.map(f64::abs))
+            .fold(longest, f64::max);
         let mut restricted = Restricted {
             ends: [
                 order.iter().map(|&r| first(r)).collect(),
@@ -294,6 +323,8 @@ impl Restricted {
             origin,
             length,
             obstacles,
+            scale: longest,
+            resolution: (ROUNDING * magnitude).max(4.0 * stray),
             links: Vec::new(),
         };
         let n = restricted.robots();
@@ -386,6 +417,8 @@ impl Restricted {
                                 j: hi,
                                 b: sign * a,
                                 c: sign * (w[0] - (1.0 - a) * xi - a * xj),
+                                obstacle: o,
+                                left: sign > 0.0,
                             }
                         })
                         .collect()
@@ -444,28 +477,38 @@ impl Restricted {
     }
 
     /// The mask of `link` at the start (`end` 0) or goal (1): bit `r` set when the line of
-    /// sight passes obstacle `r` on the left; `None` when an obstacle blocks it. Exact: the
-    /// side of every vertex by the orientation predicate on the world's own coordinates, a
-    /// vertex on the line of sight (a tangency, allowed) taking no side.
-    pub fn mask_at(&self, link: &Link, end: usize, world: &World) -> Option<u64> {
+    /// sight passes obstacle `r` on the left; `None` when an obstacle blocks it. Exact, as
+    /// [`Restricted::passes`] decides.
+    pub fn mask_at(&self, link: &Link, end: usize) -> Option<u64> {
         let (p, q) = (self.ends[end][link.lo], self.ends[end][link.hi]);
         let mut mask = 0;
         for (r, &o) in link.obstacles.iter().enumerate() {
-            let polygon = &world.obstacles()[self.obstacles[o].index];
-            let (mut left, mut right) = (false, false);
-            for &w in polygon.vertices() {
-                let side = orient(p, q, w);
-                // w left of the upward line of sight means the line passes it on the right.
-                right |= side > 0.0;
-                left |= side < 0.0;
-            }
-            match (left, right) {
-                (true, true) => return None,
+            match (self.passes(p, q, o, true), self.passes(p, q, o, false)) {
+                (false, false) => return None,
                 (true, false) => mask |= 1 << r,
                 _ => {}
             }
         }
         Some(mask)
+    }
+
+    /// Whether `row` holds with its robots at the ends of their paths given (0 the start, 1
+    /// the goal), decided exactly.
+    pub fn holds_at(&self, row: &Row, [i, j]: [usize; 2]) -> bool {
+        let (p, q) = (self.ends[i][row.i], self.ends[j][row.j]);
+        self.passes(p, q, row.obstacle, row.left)
+    }
+
+    /// Whether the line of sight from `p` (the lower robot) to `q` passes obstacle `o` on the
+    /// left (or the right): exact, by the orientation predicate on the world's own
+    /// coordinates. A vertex on the line (a tangency, allowed) takes no side.
+    fn passes(&self, p: Point, q: Point, o: usize, left: bool) -> bool {
+        // w left of the upward line of sight means the line passes it on the right.
+        let sign = if left { 1.0 } else { -1.0 };
+        self.obstacles[o]
+            .vertices
+            .iter()
+            .all(|&w| sign * orient(p, q, w) <= 0.0)
     }
 }
 
@@ -507,7 +550,7 @@ mod tests {
         // At the start every line of sight passes the block on the left, at the goal on the
         // right; the rows agree with the exact sides.
         for (end, s, left) in [(0, 0.0, true), (1, 10.0, false)] {
-            assert_eq!(r.mask_at(r.near(0), end, &w), Some(u64::from(left)));
+            assert_eq!(r.mask_at(r.near(0), end), Some(u64::from(left)));
             let at = vec![s; 3];
             assert!(
                 r.near(0)

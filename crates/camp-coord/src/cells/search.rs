@@ -125,7 +125,7 @@ pub fn search(
                 .collect::<Vec<_>>(),
         );
         s.tests += 1;
-        if let Some(w) = max_slack(&s.rows, &world.length)? {
+        if let Some(w) = max_slack(&s.rows, world)? {
             let id = s.intern(cell.clone());
             s.graph.nodes[id].start = true;
             s.starts.push((id, w));
@@ -292,7 +292,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         }
         self.fill_rows(&constraints);
         self.tests += 1;
-        match max_slack(&self.rows, &self.world.length) {
+        match max_slack(&self.rows, self.world) {
             Err(e) => self.failure = Some(e),
             Ok(None) => {}
             Ok(Some(witness)) => {
@@ -350,7 +350,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         }
         self.fill_rows(&window);
         self.tests += 1;
-        let ok = match max_slack(&self.rows, &self.world.length) {
+        let ok = match max_slack(&self.rows, self.world) {
             Ok(w) => w.is_some(),
             Err(e) => {
                 self.failure = Some(e);

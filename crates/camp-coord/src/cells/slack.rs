@@ -10,23 +10,23 @@
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
 
-use super::restricted::Row;
-
-/// Cells meet when a configuration keeps every line of sight of their inequalities at least
-/// this far (horizontally, m) from every obstacle vertex. Narrower passages count as closed:
-/// the fine solve is accurate to 1e-8 of the problem's scale or better (or the planner stops
-/// with a [`SolverFailure`]), and a plan through a passage this narrow could not be told from an
-/// outage.
-pub const MIN_SLACK: f64 = 1e-7;
+use super::restricted::{Restricted, Row};
 
 /// A configuration inside a set of inequalities, with its certified slack.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Witness {
     /// The configuration, robots from below, m.
     pub point: Vec<f64>,
-    /// Its smallest slack over the rows, m (the cap when there are none).
+    /// Its smallest slack over the rows of a robot not held, m (the cap when there are none).
     pub slack: f64,
+    /// The robots it holds at an end of their paths: `held[k]` is 0 for the start, 1 for the
+    /// goal, where `point[k]` is exactly 0 or the path's length.
+    pub held: Held,
 }
+
+/// Robots held at an end of their paths, from below: `Some(0)` at the start, `Some(1)` at
+/// the goal, `None` free.
+pub type Held = Vec<Option<usize>>;
 
 /// The solver did not converge on a program that always has a solution: a numerical failure.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -38,93 +38,185 @@ pub struct SolverFailure {
     pub status: String,
 }
 
-/// Accuracy of the first, quick solve (relative gap and feasibility). Most programs are far
-/// from the threshold either way; one that is not is solved again to [`FINE`].
+/// Accuracy of the first, quick solve (relative gap and feasibility, the problem in units of
+/// the longest path). Most programs are far from zero slack either way; one that is not is
+/// solved again to [`FINE`].
 const COARSE: f64 = 1e-5;
-/// Accuracy of the second solve, well below [`MIN_SLACK`]; the solver's "almost solved" must
-/// still reach [`ALMOST`].
-const FINE: f64 = 1e-10;
+/// Accuracy of the second solve; the solver's "almost solved" must still reach [`ALMOST`].
+const FINE: f64 = 1e-11;
 /// The least accuracy of a fine solve the answer may rest on.
 const ALMOST: f64 = 1e-8;
 /// A quick solve whose optimum is above this fraction of the cap (the longest path), yet whose
-/// certified slack is not above [`MIN_SLACK`], is too close to call and is solved again finely.
+/// certified slack is not above the resolution, is too close to call and is solved again
+/// finely.
 const BORDER: f64 = -1e-3;
+/// A row whose slack at an end of the box is within this fraction of the longest path, and
+/// which shrinks as its robots leave that end, may hold them there ([`held`]).
+const NEAR: f64 = 1e-6;
 
-/// The most interior configuration of `rows` within `0 <= s <= length`, if its slack exceeds
-/// [`MIN_SLACK`]. The slack is capped at the longest path: beyond that, a larger clearance says
-/// nothing more.
-pub fn max_slack(rows: &[Row], length: &[f64]) -> Result<Option<Witness>, SolverFailure> {
-    if let Ok((witness, optimum)) = solve(rows, length, COARSE)
-        && (witness.is_some() || optimum <= BORDER * cap(length))
+/// The most interior configuration of `rows` within the box `0 <= s <= r.length`, if its
+/// certified slack exceeds [`Restricted::resolution`]. The slack is capped at the longest
+/// path: beyond that, a larger clearance says nothing more.
+///
+/// Cells are closed (a line of sight grazing an obstacle is open, as the verifier says), so
+/// where rows pin robots at the start or goal, no interior is needed: when there is none, the
+/// robots such rows hold ([`held`]) stay exactly at that end, the rows among held robots are
+/// decided exactly there ([`Restricted::holds_at`]), and the slack is sought over the rest.
+/// A grazing line of sight at an end thus keeps its robots where they are until the cell
+/// gives it up, which no threshold on a floating-point slack can decide.
+pub fn max_slack(rows: &[Row], r: &Restricted) -> Result<Option<Witness>, SolverFailure> {
+    let free = vec![None; r.robots()];
+    if let Some(w) = interior(rows, r, &free)? {
+        return Ok(Some(w));
+    }
+    let held = held(rows, r);
+    let exact = |row: &&Row| match (held[row.i], held[row.j]) {
+        (Some(a), Some(b)) => Some(r.holds_at(row, [a, b])),
+        _ => None,
+    };
+    if held == free
+        || rows
+            .iter()
+            .filter_map(|row| exact(&row))
+            .any(|holds| !holds)
+    {
+        return Ok(None);
+    }
+    interior(rows, r, &held)
+}
+
+/// The robots that rows hold at an end: a row whose slack there is about zero (within
+/// [`NEAR`]) and shrinks as each of its robots not yet held leaves that end pins them there,
+/// and so on until no row pins more. A held robot enters the other rows at its end.
+fn held(rows: &[Row], r: &Restricted) -> Held {
+    let mut held: Held = vec![None; r.robots()];
+    let band = NEAR * r.scale;
+    let at = |k: usize, end: usize| if end == 0 { 0.0 } else { r.length[k] };
+    let mut changed = true;
+    while changed {
+        changed = false;
+        for row in rows {
+            let terms = [(row.i, row.a), (row.j, row.b)];
+            if terms.iter().all(|&(k, _)| held[k].is_some()) {
+                continue;
+            }
+            for end in [0, 1] {
+                // Leaving the start raises s, leaving the goal lowers it.
+                let shrinks = |&(k, c): &(usize, f64)| held[k].is_some() || (c > 0.0) == (end == 0);
+                let mut point = vec![0.0; r.robots()];
+                for &(k, _) in &terms {
+                    point[k] = at(k, held[k].unwrap_or(end));
+                }
+                if terms.iter().all(shrinks) && row.slack(&point).abs() <= band {
+                    for &(k, _) in &terms {
+                        held[k].get_or_insert(end);
+                    }
+                    changed = true;
+                    break;
+                }
+            }
+        }
+    }
+    held
+}
+
+/// The coarse and, if needed, the fine solve of [`max_slack`] with the `held` robots fixed.
+fn interior(rows: &[Row], r: &Restricted, held: &Held) -> Result<Option<Witness>, SolverFailure> {
+    if let Ok((witness, optimum)) = solve(rows, r, held, COARSE)
+        && (witness.is_some() || optimum <= BORDER)
     {
         return Ok(witness);
     }
-    Ok(solve(rows, length, FINE)?.0)
+    Ok(solve(rows, r, held, FINE)?.0)
 }
 
-/// The cap on the slack: the longest path, or 1 m.
-fn cap(length: &[f64]) -> f64 {
-    length.iter().fold(1.0_f64, |a, &b| a.max(b))
-}
-
-/// One solve to `accuracy`: the certified witness, if any, and the solver's optimum.
+/// One solve to `accuracy`, in units of the longest path with the `held` robots as
+/// constants: the certified witness, if any, and the solver's optimum (as a fraction of the
+/// cap).
 fn solve(
     rows: &[Row],
-    length: &[f64],
+    r: &Restricted,
+    held: &Held,
     accuracy: f64,
 ) -> Result<(Option<Witness>, f64), SolverFailure> {
-    let n = length.len();
-    let cap = cap(length);
-    let t = n;
-    let m = rows.len() + 2 * n + 1;
-    let (mut i, mut j, mut v) = (
-        Vec::with_capacity(3 * m),
-        Vec::with_capacity(3 * m),
-        Vec::with_capacity(3 * m),
-    );
-    let mut b = Vec::with_capacity(m);
+    let n = r.robots();
+    let unit = r.scale;
+    let fixed = |k: usize| held[k].map(|end| if end == 0 { 0.0 } else { r.length[k] });
+    // Columns: the free robots, then the slack.
+    let mut column = vec![usize::MAX; n];
+    let mut free = Vec::new();
+    for k in (0..n).filter(|&k| held[k].is_none()) {
+        column[k] = free.len();
+        free.push(k);
+    }
+    let t = free.len();
+    let (mut i, mut j, mut v, mut b) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut entry = |row: usize, col: usize, value: f64| {
         i.push(row);
         j.push(col);
         v.push(value);
     };
-    for (r, row) in rows.iter().enumerate() {
-        entry(r, row.i, row.a);
-        entry(r, row.j, row.b);
-        entry(r, t, 1.0);
-        b.push(row.c);
+    let mut kept = Vec::with_capacity(rows.len());
+    for row in rows {
+        let mut c = row.c;
+        let mut any = false;
+        for (k, coefficient) in [(row.i, row.a), (row.j, row.b)] {
+            match fixed(k) {
+                Some(value) => c -= coefficient * value,
+                None => any = true,
+            }
+        }
+        if !any {
+            continue;
+        }
+        for (k, coefficient) in [(row.i, row.a), (row.j, row.b)] {
+            if held[k].is_none() {
+                entry(b.len(), column[k], coefficient);
+            }
+        }
+        entry(b.len(), t, 1.0);
+        b.push(c / unit);
+        kept.push(row);
     }
-    for (k, &l) in length.iter().enumerate() {
-        entry(rows.len() + 2 * k, k, -1.0);
+    for (col, &k) in free.iter().enumerate() {
+        entry(b.len(), col, -1.0);
         b.push(0.0);
-        entry(rows.len() + 2 * k + 1, k, 1.0);
-        b.push(l);
+        entry(b.len(), col, 1.0);
+        b.push(r.length[k] / unit);
     }
-    entry(m - 1, t, 1.0);
-    b.push(cap);
-    let failure = |status: String| SolverFailure {
-        rows: rows.len(),
-        status,
-    };
-    let mut q = vec![0.0; n + 1];
+    entry(b.len(), t, 1.0);
+    b.push(1.0);
+    let mut q = vec![0.0; t + 1];
     q[t] = -1.0;
-    let x = minimise(&q, (i, j, v), &b, accuracy).map_err(failure)?;
-    let point: Vec<f64> = x[..n]
-        .iter()
-        .zip(length)
-        .map(|(&s, &l)| s.clamp(0.0, l))
+    let x = minimise(&q, (i, j, v), &b, accuracy).map_err(|status| SolverFailure {
+        rows: kept.len(),
+        status,
+    })?;
+    let point: Vec<f64> = (0..n)
+        .map(|k| match fixed(k) {
+            Some(value) => value,
+            None => (x[column[k]] * unit).clamp(0.0, r.length[k]),
+        })
         .collect();
-    let slack = rows.iter().map(|r| r.slack(&point)).fold(cap, f64::min);
-    let witness = (slack > MIN_SLACK).then_some(Witness { point, slack });
+    let slack = kept
+        .iter()
+        .map(|row| row.slack(&point))
+        .fold(unit, f64::min);
+    let witness = (slack > r.resolution).then(|| Witness {
+        point,
+        slack,
+        held: held.clone(),
+    });
     Ok((witness, x[t]))
 }
 
 /// A set of configurations a crossing leaves or reaches: the closure of a cell (its rows
-/// within the box), or one configuration.
+/// within the box, with the robots its witness holds at an end kept there), or one
+/// configuration.
 #[derive(Debug, Clone, Copy)]
 pub enum Region<'a> {
-    /// The configurations that keep every row's slack at least 0.
-    Closure(&'a [Row]),
+    /// The configurations that keep every row's slack at least 0, the robots `held` fixed.
+    Closure(&'a [Row], &'a Held),
     /// This configuration, robots from below, m.
     At(&'a [f64]),
 }
@@ -141,6 +233,13 @@ pub struct Crossing {
     pub seconds: f64,
 }
 
+/// Robot `k`'s coordinate in a crossing's program: a column, or a value fixed.
+#[derive(Debug, Clone, Copy)]
+enum Term {
+    Column(usize),
+    Fixed(f64),
+}
+
 /// The least time between a configuration of region `a` and one of `b` in the box
 /// `0 <= s <= length`, each robot `r` moving at most at `speeds[r]`: the linear program
 /// `min tau` subject to both regions and `|x_r - y_r| <= speeds_r tau`. A timed move is
@@ -155,52 +254,66 @@ pub fn crossing(
     speeds: &[f64],
 ) -> Result<Crossing, SolverFailure> {
     let n = length.len();
-    let regions = [a, b];
-    // A closure's configuration is a block of variables; a given one enters as constants, so
-    // that every constraint left has room (interior-point methods need it).
+    // A closure's free robots are columns; a fixed coordinate enters as a constant, so that
+    // every constraint left has room (interior-point methods need it).
     let mut columns = 0;
-    let blocks = regions.map(|region| match region {
-        Region::Closure(_) => {
-            columns += n;
-            Some(columns - n)
-        }
-        Region::At(_) => None,
+    let terms = [a, b].map(|region| {
+        (0..n)
+            .map(|k| match region {
+                Region::At(x) => Term::Fixed(x[k]),
+                Region::Closure(_, held) => match held[k] {
+                    Some(0) => Term::Fixed(0.0),
+                    Some(_) => Term::Fixed(length[k]),
+                    None => {
+                        columns += 1;
+                        Term::Column(columns - 1)
+                    }
+                },
+            })
+            .collect::<Vec<_>>()
     });
     let tau = columns;
     let (mut i, mut j, mut v, mut bound) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let mut entry = |row: usize, col: usize, value: f64| {
-        i.push(row);
-        j.push(col);
-        v.push(value);
+    // sum coefficient * coordinate <= right, the fixed coordinates moved to the right.
+    let mut constrain = |sum: &[(Term, f64)], extra: Option<(usize, f64)>, mut right: f64| {
+        let row = bound.len();
+        let mut any = extra.is_some();
+        for &(term, coefficient) in sum {
+            match term {
+                Term::Column(col) => {
+                    i.push(row);
+                    j.push(col);
+                    v.push(coefficient);
+                    any = true;
+                }
+                Term::Fixed(value) => right -= coefficient * value,
+            }
+        }
+        if let Some((col, coefficient)) = extra {
+            i.push(row);
+            j.push(col);
+            v.push(coefficient);
+        }
+        if any {
+            bound.push(right);
+        }
     };
-    for (region, block) in regions.iter().zip(blocks) {
-        if let (Region::Closure(cell), Some(at)) = (region, block) {
+    for (region, terms) in [a, b].iter().zip(&terms) {
+        if let Region::Closure(cell, _) = region {
             for row in *cell {
-                entry(bound.len(), at + row.i, row.a);
-                entry(bound.len(), at + row.j, row.b);
-                bound.push(row.c);
+                constrain(&[(terms[row.i], row.a), (terms[row.j], row.b)], None, row.c);
             }
             for (k, &l) in length.iter().enumerate() {
-                entry(bound.len(), at + k, -1.0);
-                bound.push(0.0);
-                entry(bound.len(), at + k, 1.0);
-                bound.push(l);
+                constrain(&[(terms[k], -1.0)], None, 0.0);
+                constrain(&[(terms[k], 1.0)], None, l);
             }
         }
     }
-    // sign (x_k - y_k) - speed_k tau <= 0, a given configuration's term on the right.
+    // sign (x_k - y_k) - speed_k tau <= 0.
     for (k, &speed) in speeds.iter().enumerate() {
         for sign in [1.0, -1.0] {
-            let mut right = 0.0;
-            for (side, coefficient) in [(0, sign), (1, -sign)] {
-                match (regions[side], blocks[side]) {
-                    (_, Some(at)) => entry(bound.len(), at + k, coefficient),
-                    (Region::At(x), None) => right -= coefficient * x[k],
-                    (Region::Closure(_), None) => unreachable!("a closure has a block"),
-                }
-            }
-            entry(bound.len(), tau, -speed);
-            bound.push(right);
+            let sum = [(terms[0][k], sign), (terms[1][k], -sign)];
+            constrain(&sum, Some((tau, -speed)), 0.0);
         }
     }
     let mut q = vec![0.0; columns + 1];
@@ -208,16 +321,15 @@ pub fn crossing(
     let rows = bound.len();
     let z =
         minimise(&q, (i, j, v), &bound, FINE).map_err(|status| SolverFailure { rows, status })?;
-    let [from, to] = [0, 1].map(|side| match (regions[side], blocks[side]) {
-        (Region::At(x), _) => x.to_vec(),
-        (Region::Closure(_), at) => {
-            let at = at.expect("a closure has a block");
-            z[at..at + n]
-                .iter()
-                .zip(length)
-                .map(|(&s, &l)| s.clamp(0.0, l))
-                .collect()
-        }
+    let [from, to] = terms.map(|terms| {
+        terms
+            .iter()
+            .zip(length)
+            .map(|(&term, &l)| match term {
+                Term::Fixed(value) => value,
+                Term::Column(col) => z[col].clamp(0.0, l),
+            })
+            .collect::<Vec<f64>>()
     });
     let seconds = from
         .iter()
@@ -265,6 +377,8 @@ fn minimise(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fixtures::line;
+    use crate::world::World;
 
     /// `s_0 - s_1 + t <= c`: robot 0 at least `t - c` behind robot 1.
     fn behind(c: f64) -> Row {
@@ -274,39 +388,51 @@ mod tests {
             j: 1,
             b: -1.0,
             c,
+            obstacle: 0,
+            left: true,
         }
+    }
+
+    /// Two empty paths of `lengths` m, 1 m apart.
+    fn frame(lengths: [f64; 2]) -> Restricted {
+        let paths = vec![line(0.0, lengths[0]), line(1.0, lengths[1])];
+        Restricted::new(&World::new(paths, vec![]).unwrap()).unwrap()
+    }
+
+    /// `s_0 <= s_1 - 1` and `s_1 <= s_0 + 1 + width`: a passage `width` m wide.
+    fn passage(width: f64) -> [Row; 2] {
+        [behind(-1.0), {
+            let mut r = behind(1.0 + width);
+            (r.a, r.b) = (-1.0, 1.0);
+            r
+        }]
     }
 
     #[test]
     fn the_slack_is_the_distance_to_the_nearest_row() {
+        let r = frame([10.0, 10.0]);
         // s_0 <= s_1 - 1 and s_1 <= s_0 + 3 in [0, 10]^2: the widest gap is 1 either side.
-        let rows = [behind(-1.0), {
-            let mut r = behind(3.0);
-            (r.a, r.b) = (-1.0, 1.0);
-            r
-        }];
-        // The quick solve is accurate to COARSE, and the certified slack never exceeds the true.
-        let w = max_slack(&rows, &[10.0, 10.0]).unwrap().unwrap();
-        assert!(w.slack <= 1.0 && 1.0 - w.slack < 10.0 * COARSE, "{w:?}");
-        assert!((w.point[1] - w.point[0] - 2.0).abs() < 10.0 * COARSE);
-        // Without room, no witness: s_0 <= s_1 - 1 and s_1 <= s_0 + 1 leaves a line.
-        let rows = [behind(-1.0), {
-            let mut r = behind(1.0);
-            (r.a, r.b) = (-1.0, 1.0);
-            r
-        }];
-        assert_eq!(max_slack(&rows, &[10.0, 10.0]).unwrap(), None);
-        // A passage 1e-6 m wide (slack 5e-7) is close to the threshold: found by the fine solve.
-        let rows = [behind(-1.0), {
-            let mut r = behind(1.0 + 1e-6);
-            (r.a, r.b) = (-1.0, 1.0);
-            r
-        }];
-        let w = max_slack(&rows, &[10.0, 10.0]).unwrap().expect("open");
-        assert!(w.slack > MIN_SLACK && w.slack <= 5e-7, "{w:?}");
+        // The quick solve is accurate to COARSE of the 10 m paths, and the certified slack
+        // never exceeds the true.
+        let w = max_slack(&passage(2.0), &r).unwrap().unwrap();
+        assert!(w.slack <= 1.0 && 1.0 - w.slack < 100.0 * COARSE, "{w:?}");
+        assert!((w.point[1] - w.point[0] - 2.0).abs() < 100.0 * COARSE);
+        assert_eq!(w.held, vec![None, None]);
+        // Without room, no witness: the passage is a line.
+        assert_eq!(max_slack(&passage(0.0), &r).unwrap(), None);
+        // Passages down to 1e-8 m, a billionth of the paths, are found by the fine solve, with
+        // half their width as slack; any certified slack counts, however small.
+        for width in [1e-6, 1e-7, 1e-8] {
+            let w = max_slack(&passage(width), &r).unwrap().expect("open");
+            assert!(
+                w.slack > r.resolution && w.slack <= width / 2.0,
+                "{width}: {w:?}"
+            );
+        }
         // The box counts: robot 0 eleven metres behind robot 1 cannot be on 10 m paths.
-        assert_eq!(max_slack(&[behind(-11.0)], &[10.0, 10.0]).unwrap(), None);
-        // No rows: any configuration, at the cap.
-        assert_eq!(max_slack(&[], &[4.0, 2.0]).unwrap().unwrap().slack, 4.0);
+        assert_eq!(max_slack(&[behind(-11.0)], &r).unwrap(), None);
+        // No rows: any configuration, at the cap (the longest path).
+        let r = frame([4.0, 2.0]);
+        assert_eq!(max_slack(&[], &r).unwrap().unwrap().slack, 4.0);
     }
 }

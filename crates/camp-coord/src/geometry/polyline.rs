@@ -71,12 +71,17 @@ impl Polyline {
             .min(last)
     }
 
-    /// The point at arc length `s`, clamped to `[0, length]`.
+    /// The point at arc length `s`, clamped to `[0, length]`: at a vertex (the ends
+    /// included), exactly that vertex, so a line of sight the scenario draws grazing still
+    /// grazes there.
     pub fn at(&self, s: f64) -> Point {
         let s = s.clamp(0.0, self.length());
         let i = self.segment_at(s);
         let (a, b) = (self.vertices[i], self.vertices[i + 1]);
         let f = (s - self.lengths[i]) / (self.lengths[i + 1] - self.lengths[i]);
+        if f == 1.0 {
+            return b;
+        }
         [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]
     }
 }
