@@ -11,7 +11,7 @@ use crate::connectivity::Connectivity;
 use crate::outage::{ExactDetector, OutageDetector};
 use crate::outages::{Cost, Outage, outages};
 use crate::plan::{Method, Objective, Plan, PlanStats, PlanStatus, Switch, TimedPlan};
-use crate::proof::Infeasibility;
+use crate::proof::{Infeasibility, Unconnected};
 use crate::rrt;
 use crate::verify::{PlanError, Verified, Verifier};
 use crate::world::World;
@@ -266,21 +266,10 @@ impl Answer {
 /// Why there is no answer.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Error {
-    /// The start or the goal configuration breaks the connectivity asked for.
-    #[error("the {which} configuration is not {}: {lacks}; every plan starts and ends \
-             connected, so no planner can take this scenario", match connectivity {
-        Connectivity::General => "connected",
-        Connectivity::Local => "locally connected (Definition 6.4.1)",
-    })]
-    End {
-        /// `"start"` or `"goal"`.
-        which: &'static str,
-        /// The notion it breaks.
-        connectivity: Connectivity,
-        /// What it lacks, in words: the robots cut off, the neighbour links down and what
-        /// blocks them.
-        lacks: String,
-    },
+    /// The start or the goal breaks the connectivity asked for: the least-outage planners
+    /// start and end connected (a connected plan for such an end is infeasible instead).
+    #[error("{0}; the least-outage planners need connected ends, the outages between them")]
+    End(Unconnected),
     /// The exact planner cannot take the world, or its solver failed.
     #[cfg(feature = "exact")]
     #[error(transparent)]
@@ -300,7 +289,7 @@ impl Error {
     /// a world the exact method cannot take) rather than camp: a CLI exits 2 for it.
     pub fn is_bad_input(&self) -> bool {
         match self {
-            Error::End { .. } => true,
+            Error::End(_) => true,
             #[cfg(feature = "exact")]
             Error::Exact(e) => matches!(e, cells::Error::NotRestricted(_)),
             Error::Unverified { .. } => false,
@@ -330,7 +319,18 @@ pub fn solve_with(
 ) -> Result<Answer, Error> {
     let deadline = request.time_limit().map(|t| Instant::now() + t);
     let left = || deadline.map(|d| d.saturating_duration_since(Instant::now()));
-    check_ends(world, request.connectivity())?;
+    if let Some(end) = Unconnected::find(world, request.connectivity()) {
+        return Ok(Answer {
+            status: Status::Infeasible(Infeasibility::End(end)),
+            stats: match request {
+                Request::Rrt { .. } => Stats::Rrt(rrt::Stats::default()),
+                #[cfg(feature = "exact")]
+                Request::Exact(_) => Stats::Exact(cells::Stats::default()),
+            },
+            #[cfg(feature = "exact")]
+            cells: None,
+        });
+    }
     let verifier = Verifier::new(world, request.connectivity());
     let search = match request {
         Request::Rrt { settings, .. } => search_rrt(world, settings, left(), detector, observe),
@@ -499,7 +499,9 @@ pub fn least_outage(
     request: &Request,
     speeds: &[f64],
 ) -> Result<LeastAnswer, Error> {
-    check_ends(world, request.connectivity())?;
+    if let Some(end) = Unconnected::find(world, request.connectivity()) {
+        return Err(Error::End(end));
+    }
     let mut answer = LeastAnswer {
         waypoints: Vec::new(),
         outages: Vec::new(),
@@ -567,24 +569,6 @@ pub fn least_outage(
         answer.outages = outages(&timed, request.connectivity());
     }
     Ok(answer)
-}
-
-/// An error unless the start and the goal keep `connectivity`.
-fn check_ends(world: &World, connectivity: Connectivity) -> Result<(), Error> {
-    let verifier = Verifier::new(world, connectivity);
-    for (which, x) in [
-        ("start", vec![0.0; world.paths().len()]),
-        ("goal", world.goal()),
-    ] {
-        if !verifier.free(&x) {
-            return Err(Error::End {
-                which,
-                connectivity,
-                lacks: verifier.lacks(&x),
-            });
-        }
-    }
-    Ok(())
 }
 
 #[cfg(test)]
@@ -685,7 +669,7 @@ mod tests {
     }
 
     #[test]
-    fn a_disconnected_end_is_refused_before_any_search() {
+    fn a_disconnected_end_is_infeasible_before_any_search() {
         // The block stands between the robots at their goal.
         let world = World::new(
             vec![line(0.0, 10.0), line(1.0, 10.0)],
@@ -696,22 +680,29 @@ mod tests {
             Request::default(),
             Request::Exact(cells::Settings::default()),
         ] {
-            let error = solve(&world, &request, |_| panic!("no search")).unwrap_err();
-            assert!(
-                matches!(&error, Error::End { which: "goal", connectivity, .. }
-                    if *connectivity == request.connectivity()),
-                "{error:?}"
+            let answer = solve(&world, &request, |_| panic!("no search")).unwrap();
+            let Status::Infeasible(Infeasibility::End(end)) = &answer.status else {
+                panic!("{:?}", answer.status);
+            };
+            assert_eq!(
+                (end.which, end.connectivity),
+                ("goal", request.connectivity())
             );
-            let text = error.to_string();
+            let text = answer.plan().reason.expect("a reason");
             assert!(
-                text.contains(": robots [1] are cut off from robot 0"),
-                "{text}"
-            );
-            assert!(
-                text.ends_with("so no planner can take this scenario"),
+                text.starts_with("the goal configuration is not")
+                    && text.contains(": robots [1] are cut off from robot 0")
+                    && text.ends_with("so none keeps the connection"),
                 "{text}"
             );
         }
+        // The least-outage planners take only connected ends.
+        let error = least_outage(&world, &Request::default(), &[1.0, 1.0]).unwrap_err();
+        assert!(
+            matches!(&error, Error::End(end) if end.which == "goal"),
+            "{error:?}"
+        );
+        assert!(error.is_bad_input());
     }
 
     #[test]

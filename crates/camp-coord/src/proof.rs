@@ -6,16 +6,19 @@ use std::fmt;
 
 use serde::Serialize;
 
+use crate::connectivity::Connectivity;
+use crate::verify::Verifier;
+use crate::world::World;
+
 /// Why no plan exists, found when every cell reachable from the start has been explored.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case", tag = "kind")]
 pub enum Infeasibility {
-    /// The start configuration is not locally connected.
-    Start,
-    /// The goal configuration is not locally connected.
-    Goal,
-    /// The start is locally connected only where a line of sight grazes an obstacle, and every
-    /// move from it loses the connection.
+    /// The start or the goal breaks the connectivity asked for, and every plan starts and
+    /// ends there.
+    End(Unconnected),
+    /// The start is locally connected, but every cell that holds it is too thin there for a
+    /// certified move (narrower than the rows' rounding and the model error).
     Grazing,
     /// Neighbouring robots whose line of sight can never pass an obstacle: no reachable cell
     /// keeps the side of it the goal needs.
@@ -28,6 +31,50 @@ pub enum Infeasibility {
         /// The cells reachable from the start, none of which holds the goal.
         cells: usize,
     },
+}
+
+/// An end of every plan, the start or the goal, that breaks the connectivity asked for.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct Unconnected {
+    /// `"start"` or `"goal"`.
+    pub which: &'static str,
+    /// The notion it breaks.
+    pub connectivity: Connectivity,
+    /// What it lacks, in words: the robots cut off, and under local connectivity the
+    /// neighbour links down and what blocks them.
+    pub lacks: String,
+}
+
+impl Unconnected {
+    /// The first end of `world` that breaks `connectivity`, if any.
+    pub fn find(world: &World, connectivity: Connectivity) -> Option<Self> {
+        let verifier = Verifier::new(world, connectivity);
+        [
+            ("start", vec![0.0; world.paths().len()]),
+            ("goal", world.goal()),
+        ]
+        .into_iter()
+        .find(|(_, x)| !verifier.free(x))
+        .map(|(which, x)| Unconnected {
+            which,
+            connectivity,
+            lacks: verifier.lacks(&x),
+        })
+    }
+}
+
+impl fmt::Display for Unconnected {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let notion = match self.connectivity {
+            Connectivity::General => "connected",
+            Connectivity::Local => "locally connected (Definition 6.4.1)",
+        };
+        write!(
+            f,
+            "the {} configuration is not {notion}: {}",
+            self.which, self.lacks
+        )
+    }
 }
 
 /// Two neighbouring robots that cannot get past an obstacle: their line of sight is cut while
@@ -46,11 +93,13 @@ pub struct Block {
 impl fmt::Display for Infeasibility {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Infeasibility::Start => f.write_str("the start configuration is not locally connected"),
-            Infeasibility::Goal => f.write_str("the goal configuration is not locally connected"),
+            Infeasibility::End(end) => write!(
+                f,
+                "{end}; every plan starts and ends there, so none keeps the connection"
+            ),
             Infeasibility::Grazing => f.write_str(
-                "the start is locally connected only where a line of sight grazes an obstacle, \
-                 and every move from it loses the connection",
+                "the start is locally connected, but every cell that holds it is too thin there \
+                 to certify a move: narrower than the rounding of the planner's rows",
             ),
             Infeasibility::Order { cells } => write!(
                 f,

@@ -76,6 +76,23 @@ def test_an_infeasible_instance_comes_with_its_proof_as_data(scenarios):
         plan.timed()
 
 
+def test_an_end_out_of_connection_is_infeasible_and_a_grazing_one_is_not(scenarios):
+    # Robot 0 sees only robot 3 at the start: connected, not locally, whatever the method.
+    cut = camp.Scenario(
+        paths=[[[0, 0], [10, 0]], [[0, 1], [10, 1]], [[0, 2], [10, 2]], [[3, 3], [13, 3]]],
+        obstacles=[[[-1, 0.3], [0.2, 0.3], [0.2, 0.7], [-1, 0.7]]],
+    )
+    for method in ["rrt", "exact"]:
+        plan = camp.plan(cut, method, connectivity="local")
+        assert plan.status == "infeasible"
+        assert plan.proof["kind"] == "end" and plan.proof["which"] == "start"
+        assert plan.proof["connectivity"] == "local" and "obstacle 0" in plan.proof["lacks"]
+    # A relay that grazes a vertex at the start is open: robots 0 and 2 wait there.
+    plan = camp.plan(camp.Scenario.load(scenarios / "grazing_relay.toml"), "exact")
+    assert plan.status == "solved"
+    assert plan.waypoints[1, [0, 2]].tolist() == [0.0, 0.0]
+
+
 def test_least_outage_plans_equal_the_cli_plan_files(cli, scenarios, tmp_path):
     # Behind the wall at 1 and 2 m/s the least outage is 0.8 s; the exact method proves it.
     scenario = camp.Scenario(**WALLED)

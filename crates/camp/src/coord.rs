@@ -15,6 +15,7 @@ use camp_coord::planner::{
     self, Answer, DEFAULT_LEAST_OUTAGE_S, DEFAULT_TIME_LIMIT_S, LeastAnswer, MAX_BUDGET,
     MAX_TIME_LIMIT_S, Progress, Request, Stats, Status,
 };
+use camp_coord::proof::Infeasibility;
 use camp_coord::rrt::{Settings, Variant};
 use camp_coord::scenario::{
     CorridorError, Corridors, Field, FieldError, Format, MAX_DENSITY, MAX_TRIANGLES, MIN_LENGTH,
@@ -382,7 +383,11 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
             }
             let summary = summary(&answer);
             match summary {
-                Err(unsolved) if args.on_infeasible == OnInfeasible::LeastOutage => {
+                // An end out of connection leaves the least-outage planners nothing to do.
+                Err(unsolved)
+                    if args.on_infeasible == OnInfeasible::LeastOutage
+                        && !matches!(answer.status, Status::Infeasible(Infeasibility::End(_))) =>
+                {
                     let least = least_outage()?;
                     let mut plan = least.plan();
                     plan.reason = answer.plan().reason;

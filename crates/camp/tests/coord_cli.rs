@@ -600,6 +600,95 @@ fn instances_infeasible_by_construction_exit_3_with_the_reason() {
 }
 
 #[test]
+fn a_start_out_of_local_connection_is_infeasible_for_every_method() {
+    // Robot 0 sees robot 3 past the block, but neither neighbour: connected (a scenario must
+    // be), not locally connected.
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let text = "[[robots]]\npath = [[0.0, 0.0], [10.0, 0.0]]\n\
+                [[robots]]\npath = [[0.0, 1.0], [10.0, 1.0]]\n\
+                [[robots]]\npath = [[0.0, 2.0], [10.0, 2.0]]\n\
+                [[robots]]\npath = [[3.0, 3.0], [13.0, 3.0]]\n\
+                [[obstacles]]\npolygon = [[-1.0, 0.3], [0.2, 0.3], [0.2, 0.7], [-1.0, 0.7]]\n";
+    std::fs::write(dir.path().join("cut.toml"), text).expect("writable");
+    for extra in [
+        &["--method", "rrt", "--connectivity", "local"][..],
+        &["--method", "exact"],
+        &["--method", "exact", "--on-infeasible", "least-outage"],
+    ] {
+        let out = camp(
+            &[&["plan", "cut.toml", "-o", "p.json"], extra].concat(),
+            dir.path(),
+        );
+        assert_eq!(out.status.code(), Some(3), "{extra:?}: {}", stderr(&out));
+        let plan = written_json(dir.path(), "p.json");
+        assert_eq!(plan["status"], "infeasible", "{extra:?}");
+        let reason = plan["reason"].as_str().expect("a reason");
+        assert!(
+            reason.starts_with("the start configuration is not locally connected")
+                && reason.contains("obstacle 0")
+                && reason.ends_with("so none keeps the connection"),
+            "{extra:?}: {reason}"
+        );
+    }
+    // Asked for the least outage, which needs connected ends, it is bad input.
+    assert_bad_input(
+        dir.path(),
+        &[(
+            &[
+                "plan",
+                "cut.toml",
+                "--objective",
+                "least-outage",
+                "--method",
+                "exact",
+            ],
+            "cut.toml: the start configuration is not locally connected",
+        )],
+    );
+}
+
+#[test]
+fn a_relay_grazing_a_vertex_at_the_start_holds_its_robots_there() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let grazing = scenario("grazing_relay.toml");
+    let out = camp(
+        &[
+            "plan",
+            path_str(&grazing),
+            "--method",
+            "exact",
+            "-o",
+            "p.json",
+            "--explain",
+            "g.json",
+        ],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let graph = written_json(dir.path(), "g.json");
+    let held = serde_json::json!(["start", null, "start"]);
+    assert!(
+        graph["meetings"]
+            .as_array()
+            .is_some_and(|m| m.iter().any(|m| m["held"] == held)),
+        "{graph}"
+    );
+    let plan = written_json(dir.path(), "p.json");
+    // Robot 1 moves first while the grazing relay keeps robots 0 and 2 exactly at the start.
+    let first = plan["waypoints"][1].as_array().expect("a waypoint");
+    assert_eq!(
+        (first[0].as_f64(), first[2].as_f64()),
+        (Some(0.0), Some(0.0))
+    );
+    assert!(first[1].as_f64().is_some_and(|s| s > 0.5), "{first:?}");
+    let verdict = json(&camp(
+        &["verify", path_str(&grazing), "p.json", "--local", "--json"],
+        dir.path(),
+    ));
+    assert_eq!(verdict["connected"], true);
+}
+
+#[test]
 fn scenarios_outside_the_restricted_problem_are_refused_with_what_breaks_it() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     std::fs::write(

@@ -67,8 +67,11 @@ pub struct Meeting {
     pub to: usize,
     /// A configuration in both, robots in the world's order, m.
     pub configuration: Vec<f64>,
-    /// Its clearance, m.
+    /// Its clearance over the robots not held, m.
     pub slack_m: f64,
+    /// For each robot, `"start"` or `"goal"` where the meeting keeps it exactly at that end of
+    /// its path (a line of sight there grazes an obstacle, and moving would cut it), else null.
+    pub held: Vec<Option<&'static str>>,
 }
 
 fn world_link(r: &Restricted, [a, b]: [usize; 2]) -> [usize; 2] {
@@ -128,6 +131,10 @@ impl Explanation {
                 to: e.to,
                 configuration: order.iter().map(|&k| e.witness.point[k]).collect(),
                 slack_m: e.witness.slack,
+                held: order
+                    .iter()
+                    .map(|&k| e.witness.held[k].map(|end| ["start", "goal"][end]))
+                    .collect(),
             })
             .collect();
         Explanation {

@@ -13,7 +13,7 @@
 //! the programs' minimisers realise both: a straight crossing that passes through a third
 //! component only splits into shorter outages, which a shorter walk would already use.
 //!
-//! Exact for convex obstacles, up to the cells' [`super::MIN_SLACK`] (a passage narrower is
+//! Exact for convex obstacles, up to the slack program's resolution (a passage narrower is
 //! crossed as an outage of that width) and the programs' accuracy. The cells see an obstacle as
 //! its convex hull, so with a non-convex one the plan is only an upper bound, and no lower
 //! bound is claimed.

@@ -3,10 +3,12 @@
 //! (Definition 6.4.2), and A* over the cells that meet either finds a sequence from the start
 //! to the goal or proves in finite time that there is none (Algorithm 6.3).
 //!
-//! The plan runs through one certified configuration in each intersection of consecutive cells;
-//! straight moves between them stay inside a convex cell, so every point is locally connected,
-//! strictly inside a cell except at the start and goal (where a line of sight may graze an
-//! obstacle). "Infeasible" means no passage with a horizontal clearance above [`MIN_SLACK`].
+//! Cells are closed, as the verifier's rule has it: a line of sight grazing an obstacle is
+//! open. The plan runs through one certified configuration in each intersection of consecutive
+//! cells; straight moves between them stay inside a convex cell, so every point is locally
+//! connected. Contacts at the start and goal are decided exactly, by holding robots there
+//! ([`slack`]); elsewhere "infeasible" means no passage wider than the slack program resolves,
+//! about 1e-9 of the longest path.
 
 mod cell;
 mod explain;
@@ -27,8 +29,9 @@ use search::Graph;
 pub use slack::SolverFailure;
 use slack::Witness;
 
+use crate::connectivity::Connectivity;
 use crate::plan::Switch;
-use crate::proof::Infeasibility;
+use crate::proof::{Infeasibility, Unconnected};
 use crate::world::World;
 use search::End;
 
@@ -163,12 +166,10 @@ pub fn plan(
         }
         End::Stopped(budget) => outcome.status = Status::GaveUp(budget),
         End::Exhausted => {
-            outcome.proof = Some(Infeasibility::of(
-                &outcome.restricted,
-                &outcome.graph,
-                &starts,
-                &goals,
-            ))
+            outcome.proof = Some(match Unconnected::find(world, Connectivity::Local) {
+                Some(end) => Infeasibility::End(end),
+                None => Infeasibility::of(&outcome.restricted, &outcome.graph, &goals),
+            })
         }
     }
     outcome.stats.seconds = began.elapsed().as_secs_f64();

@@ -6,17 +6,11 @@ use super::search::Graph;
 use crate::proof::{Block, Infeasibility};
 
 impl Infeasibility {
-    /// The proof for a search that explored `graph` from `starts` without reaching `goals`.
-    /// A corridor's neighbour link changes sides of an obstacle only by being cut while it
+    /// The proof for a search that explored `graph` from the start without reaching `goals`,
+    /// the ends being locally connected. A corridor's neighbour link changes sides of an obstacle only by being cut while it
     /// passes, so an obstacle whose goal side no reachable cell reaches is one no topology can
     /// pass.
-    pub(super) fn of(r: &Restricted, graph: &Graph, starts: &[Cell], goals: &[Cell]) -> Self {
-        if starts.is_empty() {
-            return Infeasibility::Start;
-        }
-        if goals.is_empty() {
-            return Infeasibility::Goal;
-        }
+    pub(super) fn of(r: &Restricted, graph: &Graph, goals: &[Cell]) -> Self {
         if !graph.nodes.iter().any(|n| n.start) {
             return Infeasibility::Grazing;
         }
