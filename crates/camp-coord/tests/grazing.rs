@@ -10,6 +10,7 @@ use camp_coord::cells::{self, Settings, Status};
 use camp_coord::connectivity::Connectivity;
 use camp_coord::geometry::{Point, Polygon, Polyline};
 use camp_coord::outage::ExactDetector;
+use camp_coord::planner::{self, Request};
 use camp_coord::rrt::{self, Variant};
 use camp_coord::scenario::Corridors;
 use camp_coord::verify::verify;
@@ -129,6 +130,25 @@ fn a_graze_with_no_way_on_is_beyond_the_rrt_too() {
         };
         let out = rrt::plan(&mut detector, &world.goal(), &settings, |_| {});
         assert_ne!(out.status, rrt::Status::Solved, "{name}");
+    }
+}
+
+#[test]
+fn past_a_graze_with_no_way_on_the_least_outage_is_the_one_the_verifier_measures() {
+    // The exact least-outage search holds robots 0 and 2 at the grazing end too; its optimum,
+    // a lower bound on every plan's longest outage, is what the verifier measures on its plan.
+    let request = Request::Exact(Settings::default());
+    for (name, world, expected) in cases() {
+        if expected != Answer::Infeasible {
+            continue;
+        }
+        let least = planner::least_outage(&world, &request, &[1.0; 3]).expect("connected ends");
+        let bound = least.lower_bound_s.expect("convex obstacles: proven");
+        let longest = least.cost().longest_s;
+        assert!(
+            bound > 0.1 && (longest - bound).abs() < 1e-9,
+            "{name}: {longest} vs {bound}"
+        );
     }
 }
 

@@ -6,9 +6,9 @@
 //! Cells are closed, as the verifier's rule has it: a line of sight grazing an obstacle is
 //! open. The plan runs through one certified configuration in each intersection of consecutive
 //! cells; straight moves between them stay inside a convex cell, so every point is locally
-//! connected. Contacts at the start and goal are decided exactly, by holding robots there
-//! ([`slack`]); elsewhere "infeasible" means no passage wider than the slack program resolves,
-//! about 1e-9 of the longest path.
+//! connected. Contacts at the start and goal are decided exactly, by holding robots there;
+//! elsewhere "infeasible" means no passage with a clearance above the instance's resolution,
+//! about 1e-12 of its largest coordinate.
 
 mod cell;
 mod explain;

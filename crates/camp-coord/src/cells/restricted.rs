@@ -11,7 +11,7 @@ use crate::world::World;
 /// How far a path may stray from straight, or from parallel to robot 0's over its length, as
 /// a fraction of the longest path, and still qualify: user coordinates carry rounding. What
 /// an instance does stray is its model error, and every certified clearance exceeds it
-/// ([`Restricted::resolution`]), so the model cannot turn a certified configuration into an
+/// (the slack programs' resolution), so the model cannot turn a certified configuration into an
 /// outage.
 pub const STRAIGHT: f64 = 1e-10;
 

@@ -420,9 +420,9 @@ mod tests {
         assert_eq!(w.held, vec![None, None]);
         // Without room, no witness: the passage is a line.
         assert_eq!(max_slack(&passage(0.0), &r).unwrap(), None);
-        // Passages down to 1e-8 m, a billionth of the paths, are found by the fine solve, with
-        // half their width as slack; any certified slack counts, however small.
-        for width in [1e-6, 1e-7, 1e-8] {
+        // Passages down to 1e-9 m, a ten-billionth of the paths, are found by the fine solve,
+        // with half their width as slack; any certified slack above the resolution counts.
+        for width in [1e-6, 1e-8, 1e-9] {
             let w = max_slack(&passage(width), &r).unwrap().expect("open");
             assert!(
                 w.slack > r.resolution && w.slack <= width / 2.0,
