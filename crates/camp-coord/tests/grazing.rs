@@ -8,6 +8,7 @@
 
 use camp_coord::cells::{self, Settings, Status};
 use camp_coord::connectivity::Connectivity;
+use camp_coord::experiment::Generator;
 use camp_coord::geometry::{Point, Polygon, Polyline};
 use camp_coord::outage::ExactDetector;
 use camp_coord::planner::{self, Request};
@@ -15,8 +16,6 @@ use camp_coord::rrt::{self, Variant};
 use camp_coord::scenario::Corridors;
 use camp_coord::verify::verify;
 use camp_coord::world::World;
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
 /// What touches the relay's line of sight.
 #[derive(Debug, Clone, Copy)]
@@ -172,25 +171,22 @@ fn scale(k: i32) -> impl Fn(Point) -> Point {
     move |p: Point| p.map(|x| x * 10f64.powi(k))
 }
 
-/// Random corridor instances of 3 to 5 robots: generic, so rounding never decides them. Only
-/// those that stay worlds when shrunk a thousandfold: a path must keep 1e-6 m from every
-/// obstacle, a rule in metres.
+/// Random corridor instances of 3 to 5 robots, of 3 to 8 triangles of 70 % of the spacing:
+/// generic, so rounding never decides them. Only those that stay worlds when shrunk a
+/// thousandfold: a path must keep 1e-6 m from every obstacle, a rule in metres.
 fn random(count: u64) -> Vec<(String, World)> {
     (0..count)
         .filter_map(|trial| {
-            let mut rng = ChaCha8Rng::seed_from_u64(23);
-            rng.set_stream(trial);
             let paths = 3 + (trial % 3) as usize;
             let spec = Corridors {
                 paths,
-                triangles: rng.random_range(paths - 1..=2 * (paths - 1)),
-                base: [0.5, 0.7, 0.9][rng.random_range(0..3)],
+                triangles: paths + (trial % 4) as usize,
+                base: 0.7,
                 ..Corridors::default()
             };
-            let world = spec
-                .generate(&mut rng)
-                .expect("the parameters give a scenario")
-                .world()
+            let world = Generator::corridors(spec)
+                .expect("valid parameters")
+                .world(23, trial)
                 .expect("the generator draws valid worlds");
             mapped(&world, scale(-3))?;
             Some((format!("random trial {trial}"), world))

@@ -16,6 +16,12 @@ fn path_str(p: &Path) -> &str {
     p.to_str().expect("a UTF-8 path")
 }
 
+/// `camp plan SCENARIO --method exact -o p.json` with `extra` flags, in `dir`.
+fn plan_exact(scenario: &str, extra: &[&str], dir: &Path) -> std::process::Output {
+    let args = ["plan", scenario, "--method", "exact", "-o", "p.json"];
+    camp(&[&args[..], extra].concat(), dir)
+}
+
 /// The JSON file `name` a command wrote in `dir`.
 fn written_json(dir: &Path, name: &str) -> serde_json::Value {
     let text = std::fs::read_to_string(dir.join(name)).expect("the file is written");
@@ -499,18 +505,9 @@ fn field_scenarios_follow_their_flags_repeat_by_seed_and_plan() {
 fn the_exact_method_solves_fig_6_14_and_lists_its_topology_switches() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let fig = scenario("fig6_14.toml");
-    let out = camp(
-        &[
-            "plan",
-            path_str(&fig),
-            "--method",
-            "exact",
-            "-o",
-            "p.json",
-            "--explain",
-            "cells.dot",
-            "--quiet",
-        ],
+    let out = plan_exact(
+        path_str(&fig),
+        &["--explain", "cells.dot", "--quiet"],
         dir.path(),
     );
     assert!(out.status.success(), "{}", stderr(&out));
@@ -571,19 +568,7 @@ fn instances_infeasible_by_construction_exit_3_with_the_reason() {
     ];
     for (name, text, reason) in cases {
         std::fs::write(dir.path().join(name), text).expect("writable");
-        let out = camp(
-            &[
-                "plan",
-                name,
-                "--method",
-                "exact",
-                "-o",
-                "p.json",
-                "--explain",
-                "g.json",
-            ],
-            dir.path(),
-        );
+        let out = plan_exact(name, &["--explain", "g.json"], dir.path());
         assert_eq!(out.status.code(), Some(3), "{name}: {}", stderr(&out));
         assert!(
             stderr(&out).contains("infeasible, proved in"),
@@ -651,19 +636,7 @@ fn a_start_out_of_local_connection_is_infeasible_for_every_method() {
 fn a_relay_grazing_a_vertex_at_the_start_holds_its_robots_there() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let grazing = scenario("grazing_relay.toml");
-    let out = camp(
-        &[
-            "plan",
-            path_str(&grazing),
-            "--method",
-            "exact",
-            "-o",
-            "p.json",
-            "--explain",
-            "g.json",
-        ],
-        dir.path(),
-    );
+    let out = plan_exact(path_str(&grazing), &["--explain", "g.json"], dir.path());
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let graph = written_json(dir.path(), "g.json");
     let held = serde_json::json!(["start", null, "start"]);
