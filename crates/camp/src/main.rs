@@ -30,8 +30,9 @@ const EXIT_CODES: &str = "Exit codes:
   0  success
   1  any other failure (a bug in camp, a numerical failure, an error writing to stdout)
   2  bad input or usage: a file, field, flag or value camp cannot use (the message names it)
-  3  a proven negative answer: no connected plan exists (camp plan --method exact), or the
-     plan given is not connected (camp verify, camp trajectory)
+  3  a proven negative answer: no connected plan exists (camp plan --method exact, or any
+     method when the start or goal is not connected), or the plan given is not connected
+     (camp verify, camp trajectory)
   4  a budget ran out before an answer (--time-limit, --max-nodes, --max-cells)";
 
 /// Communication-aware motion planning for mobile robots (Lindhé, KTH 2012), in Rust.
