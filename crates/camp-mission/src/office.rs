@@ -215,6 +215,7 @@ impl MissionFile {
                 })
                 .collect(),
             obstacles: self.obstacles.clone(),
+            radio: None,
         };
         let world = scenario.world()?;
         let finite = |field: String, value: f64, ok: bool, expected| {

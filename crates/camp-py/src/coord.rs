@@ -83,8 +83,9 @@ impl Scenario {
                 .collect(),
             obstacles: obstacles
                 .into_iter()
-                .map(|p| camp_coord::scenario::Obstacle { polygon: p })
+                .map(camp_coord::scenario::Obstacle::opaque)
                 .collect(),
+            radio: None,
         };
         Scenario::checked(file, None)
     }

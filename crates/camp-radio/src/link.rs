@@ -3,6 +3,8 @@
 use std::f64::consts::PI;
 
 use crate::error::RadioError;
+use crate::quadrature::{self, Tolerance};
+use crate::special;
 use crate::units;
 use crate::utility::Throughput;
 
@@ -109,9 +111,99 @@ impl LinkBudget {
     }
 }
 
+/// The fade margin, dB, that the received power falls below with probability `outage`:
+/// `P(10 log10(G S) < -margin) = outage`, where the multipath gain `G` is Nakagami-`m` power
+/// of mean 1 (a Gamma variable of shape `m`) and the shadowing `S` lognormal with
+/// `shadowing_db` standard deviation in dB, independent (the composite model of Section 2.1).
+/// A link budgeted with this margin is open at least `1 - outage` of the time.
+pub fn fade_margin_db(m: f64, shadowing_db: f64, outage: f64) -> Result<f64, RadioError> {
+    RadioError::check(m >= 0.5 && m.is_finite(), "nakagami_m", m, "finite, >= 0.5")?;
+    RadioError::check(
+        (0.0..=30.0).contains(&shadowing_db),
+        "shadowing_db",
+        shadowing_db,
+        "within [0, 30] dB",
+    )?;
+    RadioError::check(
+        outage > 0.0 && outage < 1.0,
+        "outage_probability",
+        outage,
+        "within (0, 1)",
+    )?;
+    // Without shadowing, the margin is the fading's own quantile.
+    let quantile = special::inverse_gamma_regularized(m, outage, 1.0 - outage) / m;
+    let fading_margin = -10.0 * quantile.log10();
+    if shadowing_db == 0.0 {
+        return Ok(fading_margin);
+    }
+    // P(gain < -margin dB), averaging the fading's distribution over the shadowing's standard
+    // normal z: it falls as the margin grows, so bisection finds the margin that gives `outage`.
+    let below = |margin: f64| {
+        let density = |z: f64| {
+            let u = 10f64.powf((-margin - shadowing_db * z) / 10.0);
+            (-0.5 * z * z).exp() / (2.0 * PI).sqrt() * special::gamma_p(m, m * u)
+        };
+        quadrature::integrate(density, &[-9.0, -3.0, 0.0, 3.0, 9.0], Tolerance::default()).value
+    };
+    let step = 10.0 * shadowing_db;
+    let (mut lo, mut hi) = (fading_margin - step, fading_margin + step);
+    while below(lo) < outage {
+        lo -= step;
+    }
+    while below(hi) > outage {
+        hi += step;
+    }
+    while hi - lo > 1e-9 {
+        let mid = 0.5 * (lo + hi);
+        if below(mid) > outage {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(0.5 * (lo + hi))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_fade_margin_is_the_outage_quantile_of_the_composite_gain() {
+        // Rayleigh alone: P(G < u) = 1 - exp(-u), so the 1 % margin is -10 log10(-ln 0.99).
+        let rayleigh = fade_margin_db(1.0, 0.0, 0.01).unwrap();
+        assert!(
+            (rayleigh + 10.0 * (-(0.99f64).ln()).log10()).abs() < 1e-9,
+            "{rayleigh}"
+        );
+        // Lognormal shadowing alone, the limit of a nearly constant fading (m large): the
+        // margin tends to sigma Q^-1(outage) = 4 * 2.326 dB, less what the fading keeps.
+        let shadowed = fade_margin_db(1e4, 4.0, 0.01).unwrap();
+        assert!((shadowed - 4.0 * 2.326_347_874).abs() < 0.05, "{shadowed}");
+        // Both: more than either, less than their sum; a rarer outage needs more.
+        let both = fade_margin_db(1.0, 4.0, 0.01).unwrap();
+        assert!(
+            both > rayleigh && both > shadowed && both < rayleigh + shadowed,
+            "{both}"
+        );
+        assert!(fade_margin_db(1.0, 4.0, 0.001).unwrap() > both);
+        // Monte Carlo: the composite gain falls below -margin in about 1 % of 200 000 draws.
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let draws = 200_000;
+        let below = (0..draws)
+            .filter(|_| {
+                let fading_db = 10.0 * (-(1.0 - rng.random::<f64>()).ln()).log10();
+                let (u1, u2): (f64, f64) = (rng.random(), rng.random());
+                let z = (-2.0 * (1.0 - u1).ln()).sqrt() * (2.0 * PI * u2).cos();
+                fading_db + 4.0 * z < -both
+            })
+            .count();
+        // Binomial sd sqrt(0.01 * 0.99 / 2e5) = 2.2e-4: four of them.
+        let share = below as f64 / draws as f64;
+        assert!((share - 0.01).abs() < 9e-4, "{share}");
+        assert!(fade_margin_db(1.0, 4.0, 1.0).is_err() && fade_margin_db(0.2, 0.0, 0.1).is_err());
+    }
 
     #[test]
     fn free_space_loss_at_2_4_ghz() {

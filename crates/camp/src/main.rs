@@ -11,6 +11,7 @@ mod demo;
 mod flags;
 mod hybrid;
 mod length;
+mod margin;
 mod plot;
 mod progress;
 mod radio;

@@ -1,4 +1,5 @@
-//! `camp radio`: fit measured RSS traces (Table 3.3) and simulate traces to fit.
+//! `camp radio`: fit measured RSS traces (Table 3.3), simulate traces to fit, and look at the
+//! link budgets of a scenario's links by radio.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -30,6 +31,10 @@ pub enum RadioCommand {
     /// Simulate an RSS trace along a straight path over a static fading field, as CSV
     /// (`position_m,time_s,moving,rss_dbm`), e.g. to fit it back with `camp radio fit`.
     Field(FieldArgs),
+    /// Every link's budget at one configuration of a scenario with a `[radio]` section: path
+    /// loss, the walls it passes through, SNR and margin over the threshold, and whether the
+    /// links open by radio connect the group.
+    Margin(crate::margin::MarginArgs),
 }
 
 /// Arguments of `camp radio fit`.
@@ -212,6 +217,7 @@ pub fn run(command: &RadioCommand) -> Result<()> {
     match command {
         RadioCommand::Fit(args) => fit(args),
         RadioCommand::Field(args) => field(args),
+        RadioCommand::Margin(args) => crate::margin::run(args),
     }
 }
 

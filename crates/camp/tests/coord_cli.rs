@@ -662,6 +662,57 @@ fn a_relay_grazing_a_vertex_at_the_start_holds_its_robots_there() {
 }
 
 #[test]
+fn radio_margins_are_printed_per_link_and_the_planners_refuse_radio_links() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let walls = scenario("radio_walls.toml");
+    let at_start = json(&camp(
+        &["radio", "margin", path_str(&walls), "--json"],
+        dir.path(),
+    ));
+    let links = at_start["links"].as_array().expect("links");
+    assert_eq!(links.len(), 3);
+    // 0-1 through the 5 dB wall, open; 1-2 through the opaque one: infinite loss, null in JSON.
+    assert_eq!(links[0]["walls"], serde_json::json!([0]));
+    assert_eq!(links[0]["walls_db"], 5.0);
+    assert!(links[0]["margin_db"].as_f64().is_some_and(|m| m > 0.0));
+    assert_eq!(links[2]["walls"], serde_json::json!([1]));
+    assert!(links[2]["margin_db"].is_null());
+    assert_eq!(at_start["connected"], false);
+    // Past the walls everyone hears everyone; the table says so too.
+    let past = camp(
+        &["radio", "margin", path_str(&walls), "--at", "5,5,5"],
+        dir.path(),
+    );
+    let text = String::from_utf8(past.stdout).expect("UTF-8");
+    assert!(
+        text.contains("connected: yes; locally connected: yes"),
+        "{text}"
+    );
+    assert!(text.starts_with("link ") && text.contains("0-2 "), "{text}");
+    assert_bad_input(
+        dir.path(),
+        &[
+            (
+                &["radio", "margin", path_str(&walls), "--at", "5,5"],
+                "--at 5,5: 2 values for 3 robots",
+            ),
+            (
+                &["radio", "margin", path_str(&walls), "--at", "5,11,5"],
+                "robot 1 at 11 m is off its path of 10 m",
+            ),
+            (
+                &["radio", "margin", path_str(&scenario("fig6_4.toml"))],
+                "there is no [radio] section",
+            ),
+            (
+                &["plan", path_str(&walls)],
+                "links by radio ([radio]) are not planned, verified or viewed yet",
+            ),
+        ],
+    );
+}
+
+#[test]
 fn scenarios_outside_the_restricted_problem_are_refused_with_what_breaks_it() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     std::fs::write(

@@ -179,7 +179,7 @@ impl Corridors {
                         [centre[0] + radius * a.cos(), centre[1] + radius * a.sin()]
                     })
                     .collect();
-                Obstacle { polygon }
+                Obstacle::opaque(polygon)
             })
             .collect();
         Scenario {
@@ -191,6 +191,7 @@ impl Corridors {
             ),
             robots,
             obstacles,
+            radio: None,
         }
     }
 }

@@ -191,6 +191,7 @@ impl Field {
                 })
                 .collect(),
             obstacles,
+            radio: None,
         })
     }
 
@@ -223,7 +224,7 @@ impl Field {
             Polygon::new(polygon.clone())
                 .ok()
                 .filter(|o| paths.iter().all(|p| clear_of(p, o)))
-                .map(|_| Obstacle { polygon })
+                .map(|_| Obstacle::opaque(polygon))
         })
     }
 

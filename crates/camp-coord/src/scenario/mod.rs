@@ -9,7 +9,10 @@ mod field;
 use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::connectivity::Connectivity;
+use camp_radio::link::LinkBudget;
+
 use crate::geometry::{Point, Polygon, PolygonError, Polyline, PolylineError};
+use crate::radio::RadioLinks;
 pub use crate::schema::Format;
 use crate::schema::{self, MissingFields, Required};
 use crate::world::{World, WorldError};
@@ -30,6 +33,54 @@ pub struct Scenario {
     /// The obstacles; their interiors block sight.
     #[serde(default)]
     pub obstacles: Vec<Obstacle>,
+    /// Links by radio as well as by sight: the link budget (see [`Radio`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radio: Option<Radio>,
+}
+
+/// The `[radio]` section: a link is open while its mean SNR, less what its walls absorb and a
+/// fade margin, is at least `threshold_db` ([`crate::radio::RadioLinks`]). The radio defaults
+/// are the thesis' Tmote Sky (CC2420): 0 dBm at 2.4 GHz over a -96 dBm noise floor.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Radio {
+    /// Transmit power, dBm.
+    #[serde(default)]
+    pub tx_power_dbm: f64,
+    /// The carrier, Hz: the path loss at 1 m is free space's there.
+    #[serde(default = "default_frequency")]
+    pub frequency_hz: f64,
+    /// Transmit and receive antenna gains together, dB: they lower the loss at 1 m.
+    #[serde(default)]
+    pub antenna_gains_db: f64,
+    /// The path-loss exponent `n`: the loss grows by `10 n` dB per decade of distance.
+    pub path_loss_exponent: f64,
+    /// The receiver's noise floor, dBm.
+    #[serde(default = "default_noise_floor")]
+    pub noise_floor_dbm: f64,
+    /// The least SNR a link needs, dB.
+    pub threshold_db: f64,
+    /// The margin kept for shadowing and multipath, dB; or give `outage_probability`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fade_margin_db: Option<f64>,
+    /// The fade margin as the chance that a link budgeted open is faded out, with
+    /// `shadowing_db` (lognormal, default 0) and `nakagami_m` (multipath, default 1: Rayleigh).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outage_probability: Option<f64>,
+    /// The shadowing's standard deviation, dB (with `outage_probability`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shadowing_db: Option<f64>,
+    /// The Nakagami parameter of the multipath fading (with `outage_probability`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nakagami_m: Option<f64>,
+}
+
+fn default_frequency() -> f64 {
+    camp_radio::units::DEFAULT_FREQUENCY_HZ
+}
+
+fn default_noise_floor() -> f64 {
+    camp_radio::link::Transceiver::TMOTE_SKY.noise_floor_dbm
 }
 
 /// A robot: the path it follows from its first vertex to its last.
@@ -48,6 +99,19 @@ pub struct Obstacle {
     /// Its vertices, m; the last joins the first.
     #[serde(deserialize_with = "polygon")]
     pub polygon: Vec<Point>,
+    /// What a radio link loses passing through it, dB (`[radio]` only); opaque when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub attenuation_db: Option<f64>,
+}
+
+impl Obstacle {
+    /// An obstacle no radio link passes (the default).
+    pub fn opaque(polygon: Vec<Point>) -> Self {
+        Obstacle {
+            polygon,
+            attenuation_db: None,
+        }
+    }
 }
 
 /// The fields a scenario file must have (the others have defaults).
@@ -55,6 +119,7 @@ pub const REQUIRED: &Required = &[
     ("", &["robots"]),
     ("robots", &["path"]),
     ("obstacles", &["polygon"]),
+    ("radio", &["path_loss_exponent", "threshold_db"]),
 ];
 
 fn path<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Point>, D::Error> {
@@ -150,6 +215,25 @@ pub enum ScenarioError {
     /// Paths and obstacles do not make a world.
     #[error(transparent)]
     World(#[from] WorldError),
+    /// A radio field out of its range, or given where nothing uses it.
+    #[error("{field} = {value}: {expected}")]
+    Radio {
+        /// The field, as the file spells it (`radio.threshold_db`, `obstacles[2].attenuation_db`).
+        field: String,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        expected: String,
+    },
+    /// Links by radio asked of what takes links by sight only.
+    #[error(
+        "links by radio ([radio]) are not planned, verified or viewed yet, only their budgets \
+         at a configuration are (camp radio margin); remove the section to work by line of sight"
+    )]
+    RadioNotPlanned,
+    /// Link budgets asked of a scenario without a `[radio]` section.
+    #[error("there is no [radio] section: its links are by line of sight")]
+    NoRadio,
     /// The start or goal configuration is in outage, so the problem has no solution.
     #[error(
         "the {which} configuration (every robot at the {end} of its path) is disconnected: \
@@ -183,27 +267,139 @@ impl Scenario {
         toml::to_string(self).expect("a scenario of numbers and strings is valid TOML")
     }
 
-    /// The world, checked: valid paths and polygons, paths clear of obstacles, and start and
-    /// goal configurations connected (otherwise nothing can be planned, Section 6.1).
+    /// The world and its links by radio, for a scenario with a `[radio]` section: valid paths
+    /// and polygons, paths clear of obstacles, and the section's values in range. The ends
+    /// need not be connected, by sight or by radio: this is for looking at link budgets.
+    pub fn radio_world(&self) -> Result<(World, RadioLinks), ScenarioError> {
+        let radio = self.radio_links()?.ok_or(ScenarioError::NoRadio)?;
+        Ok((self.parts()?, radio))
+    }
+
+    /// The radio link model of the `[radio]` section and the obstacles' attenuations, checked:
+    /// `None` without a section (links are by sight).
+    fn radio_links(&self) -> Result<Option<RadioLinks>, ScenarioError> {
+        let bad = |field: String, value: f64, expected: &str| {
+            Err(ScenarioError::Radio {
+                field,
+                value,
+                expected: expected.into(),
+            })
+        };
+        let Some(radio) = &self.radio else {
+            return match self
+                .obstacles
+                .iter()
+                .position(|o| o.attenuation_db.is_some())
+            {
+                Some(i) => bad(
+                    format!("obstacles[{i}].attenuation_db"),
+                    self.obstacles[i].attenuation_db.unwrap_or_default(),
+                    "only links by radio use it: add a [radio] section",
+                ),
+                None => Ok(None),
+            };
+        };
+        let ranges = [
+            ("tx_power_dbm", radio.tx_power_dbm, -100.0, 100.0),
+            ("frequency_hz", radio.frequency_hz, 1e6, 1e12),
+            ("antenna_gains_db", radio.antenna_gains_db, -50.0, 50.0),
+            ("path_loss_exponent", radio.path_loss_exponent, 0.0, 10.0),
+            ("noise_floor_dbm", radio.noise_floor_dbm, -200.0, 0.0),
+            ("threshold_db", radio.threshold_db, -50.0, 100.0),
+            (
+                "fade_margin_db",
+                radio.fade_margin_db.unwrap_or_default(),
+                0.0,
+                100.0,
+            ),
+        ];
+        for (field, value, lo, hi) in ranges {
+            if !(lo..=hi).contains(&value) {
+                return bad(
+                    format!("radio.{field}"),
+                    value,
+                    &format!("must be within [{lo:e}, {hi:e}]"),
+                );
+            }
+        }
+        let fade_margin_db = match (radio.fade_margin_db, radio.outage_probability) {
+            (Some(margin), None) => margin,
+            (Some(margin), Some(_)) => {
+                return bad(
+                    "radio.fade_margin_db".into(),
+                    margin,
+                    "give it or outage_probability, not both",
+                );
+            }
+            (None, Some(p)) => camp_radio::link::fade_margin_db(
+                radio.nakagami_m.unwrap_or(1.0),
+                radio.shadowing_db.unwrap_or(0.0),
+                p,
+            )
+            .map_err(|e| match e {
+                camp_radio::RadioError::InvalidParameter {
+                    name,
+                    value,
+                    expected,
+                } => ScenarioError::Radio {
+                    field: format!("radio.{name}"),
+                    value,
+                    expected: format!("must be {expected}"),
+                },
+                other => ScenarioError::Syntax(other.to_string()),
+            })?,
+            (None, None) => {
+                if let Some(value) = radio.shadowing_db.or(radio.nakagami_m) {
+                    let field = if radio.shadowing_db.is_some() {
+                        "radio.shadowing_db"
+                    } else {
+                        "radio.nakagami_m"
+                    };
+                    return bad(
+                        field.into(),
+                        value,
+                        "sets the fade margin for outage_probability, which is missing",
+                    );
+                }
+                0.0
+            }
+        };
+        let mut attenuation_db = Vec::with_capacity(self.obstacles.len());
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let a = o.attenuation_db.unwrap_or(f64::INFINITY);
+            if a.is_nan() || a < 0.0 {
+                return bad(
+                    format!("obstacles[{i}].attenuation_db"),
+                    a,
+                    "must be at least 0 dB (inf: opaque, the default)",
+                );
+            }
+            attenuation_db.push(a);
+        }
+        let budget = LinkBudget {
+            tx_power_dbm: radio.tx_power_dbm,
+            antenna_gains_db: radio.antenna_gains_db,
+            wavelength_m: camp_radio::units::wavelength(radio.frequency_hz),
+            path_loss_exponent: radio.path_loss_exponent,
+            noise_floor_dbm: radio.noise_floor_dbm,
+            min_distance_m: 1.0,
+        };
+        Ok(Some(RadioLinks {
+            budget,
+            threshold_db: radio.threshold_db,
+            fade_margin_db,
+            attenuation_db,
+        }))
+    }
+
+    /// The world, checked: valid paths and polygons, paths clear of obstacles, links by sight
+    /// (a `[radio]` section is refused: see [`Scenario::radio_world`]), and start and goal
+    /// configurations connected (otherwise nothing can be planned, Section 6.1).
     pub fn world(&self) -> Result<World, ScenarioError> {
-        let paths = self
-            .robots
-            .iter()
-            .enumerate()
-            .map(|(index, r)| {
-                Polyline::new(r.path.clone()).map_err(|error| ScenarioError::Path { index, error })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let obstacles = self
-            .obstacles
-            .iter()
-            .enumerate()
-            .map(|(index, o)| {
-                Polygon::new(o.polygon.clone())
-                    .map_err(|error| ScenarioError::Polygon { index, error })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let world = World::new(paths, obstacles)?;
+        if self.radio_links()?.is_some() {
+            return Err(ScenarioError::RadioNotPlanned);
+        }
+        let world = self.parts()?;
         for (which, end, x) in [
             ("start", "start", vec![0.0; world.paths().len()]),
             ("goal", "end", world.goal()),
@@ -221,6 +417,28 @@ impl Scenario {
             }
         }
         Ok(world)
+    }
+
+    /// The paths and polygons, checked, as a world.
+    fn parts(&self) -> Result<World, ScenarioError> {
+        let paths = self
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(index, r)| {
+                Polyline::new(r.path.clone()).map_err(|error| ScenarioError::Path { index, error })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let obstacles = self
+            .obstacles
+            .iter()
+            .enumerate()
+            .map(|(index, o)| {
+                Polygon::new(o.polygon.clone())
+                    .map_err(|error| ScenarioError::Polygon { index, error })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(World::new(paths, obstacles)?)
     }
 }
 
@@ -253,6 +471,75 @@ polygon = [[3.0, 0.8], [4.0, 0.8], [3.5, 1.5]]
     }
 
     #[test]
+    fn a_radio_section_is_read_checked_and_kept_from_the_planners() {
+        let text = format!(
+            "{FIG_6_4}attenuation_db = 6.0\n[radio]\npath_loss_exponent = 3.0\n\
+             threshold_db = 10.0\noutage_probability = 0.01\n"
+        );
+        let s = Scenario::parse(&text, Format::Toml).unwrap();
+        let (world, radio) = s.radio_world().unwrap();
+        assert_eq!(world.obstacles().len(), 1);
+        assert_eq!(radio.attenuation_db, vec![6.0]);
+        // The Tmote Sky's defaults, and the Rayleigh 1 % margin.
+        assert_eq!(radio.budget.noise_floor_dbm, -96.0);
+        let rayleigh = -10.0 * (-(0.99f64).ln()).log10();
+        assert!((radio.fade_margin_db - rayleigh).abs() < 1e-9);
+        // It survives a round trip, and the planners refuse it rather than ignore it.
+        assert_eq!(Scenario::parse(&s.to_toml(), Format::Toml).unwrap(), s);
+        assert_eq!(s.world().unwrap_err(), ScenarioError::RadioNotPlanned);
+        let refused = |text: &str| {
+            let s = Scenario::parse(text, Format::Toml).unwrap();
+            s.radio_world().map(|_| ()).unwrap_err().to_string()
+        };
+        let radio = "[radio]\npath_loss_exponent = 3.0\nthreshold_db = 10.0\n";
+        for (extra, message) in [
+            (
+                "fade_margin_db = 5.0\noutage_probability = 0.1\n",
+                "radio.fade_margin_db = 5:",
+            ),
+            (
+                "outage_probability = 1.5\n",
+                "radio.outage_probability = 1.5:",
+            ),
+            (
+                "nakagami_m = 2.0\n",
+                "radio.nakagami_m = 2: sets the fade margin",
+            ),
+            (
+                "noise_floor_dbm = 20.0\n",
+                "radio.noise_floor_dbm = 20: must be within",
+            ),
+        ] {
+            let e = refused(&format!("{FIG_6_4}{radio}{extra}"));
+            assert!(e.starts_with(message), "{e}");
+        }
+        let e = refused(&format!("{FIG_6_4}attenuation_db = -1.0\n{radio}"));
+        assert!(
+            e.starts_with("obstacles[0].attenuation_db = -1: must be at least 0"),
+            "{e}"
+        );
+        // An attenuation without a section is refused too, naming the obstacle.
+        let s = Scenario::parse(&format!("{FIG_6_4}attenuation_db = 3.0\n"), Format::Toml);
+        let e = s.unwrap().world().unwrap_err().to_string();
+        assert!(
+            e.starts_with("obstacles[0].attenuation_db = 3: only links by radio"),
+            "{e}"
+        );
+        let missing = Scenario::parse(&format!("{FIG_6_4}[radio]\n"), Format::Toml);
+        let e = missing.unwrap_err().to_string();
+        assert!(
+            e.contains("missing path_loss_exponent") && e.contains("threshold_db"),
+            "{e}"
+        );
+        assert_eq!(
+            Scenario::parse(FIG_6_4, Format::Toml)
+                .unwrap()
+                .radio_world(),
+            Err(ScenarioError::NoRadio)
+        );
+    }
+
+    #[test]
     fn errors_name_the_field() {
         let typo = FIG_6_4.replace("polygon =", "polygn =");
         let e = Scenario::parse(&typo, Format::Toml)
@@ -277,9 +564,12 @@ polygon = [[3.0, 0.8], [4.0, 0.8], [3.5, 1.5]]
         );
         // A wall between the two starts.
         let mut s = Scenario::parse(FIG_6_4, Format::Toml).unwrap();
-        s.obstacles.push(Obstacle {
-            polygon: vec![[-1.0, 0.5], [1.0, 0.5], [1.0, 1.5], [-1.0, 1.5]],
-        });
+        s.obstacles.push(Obstacle::opaque(vec![
+            [-1.0, 0.5],
+            [1.0, 0.5],
+            [1.0, 1.5],
+            [-1.0, 1.5],
+        ]));
         assert_eq!(
             s.world().unwrap_err(),
             ScenarioError::Disconnected {
