@@ -268,7 +268,7 @@ impl Answer {
 pub enum Error {
     /// The start or the goal breaks the connectivity asked for: the least-outage planners
     /// start and end connected (a connected plan for such an end is infeasible instead).
-    #[error("{0}; the least-outage planners need connected ends, the outages between them")]
+    #[error("{0}; the least-outage planners need connected ends (outages come only between)")]
     End(Unconnected),
     /// The exact planner cannot take the world, or its solver failed.
     #[cfg(feature = "exact")]
@@ -319,7 +319,8 @@ pub fn solve_with(
 ) -> Result<Answer, Error> {
     let deadline = request.time_limit().map(|t| Instant::now() + t);
     let left = || deadline.map(|d| d.saturating_duration_since(Instant::now()));
-    if let Some(end) = Unconnected::find(world, request.connectivity()) {
+    let verifier = Verifier::new(world, request.connectivity());
+    if let Some(end) = verifier.unconnected_end() {
         return Ok(Answer {
             status: Status::Infeasible(Infeasibility::End(end)),
             stats: match request {
@@ -331,7 +332,6 @@ pub fn solve_with(
             cells: None,
         });
     }
-    let verifier = Verifier::new(world, request.connectivity());
     let search = match request {
         Request::Rrt { settings, .. } => search_rrt(world, settings, left(), detector, observe),
         #[cfg(feature = "exact")]
@@ -499,7 +499,7 @@ pub fn least_outage(
     request: &Request,
     speeds: &[f64],
 ) -> Result<LeastAnswer, Error> {
-    if let Some(end) = Unconnected::find(world, request.connectivity()) {
+    if let Some(end) = Verifier::new(world, request.connectivity()).unconnected_end() {
         return Err(Error::End(end));
     }
     let mut answer = LeastAnswer {

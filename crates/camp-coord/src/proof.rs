@@ -7,8 +7,6 @@ use std::fmt;
 use serde::Serialize;
 
 use crate::connectivity::Connectivity;
-use crate::verify::Verifier;
-use crate::world::World;
 
 /// Why no plan exists, found when every cell reachable from the start has been explored.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
@@ -17,9 +15,13 @@ pub enum Infeasibility {
     /// The start or the goal breaks the connectivity asked for, and every plan starts and
     /// ends there.
     End(Unconnected),
-    /// The start is locally connected, but every cell that holds it is too thin there for a
-    /// certified move (narrower than the rows' rounding and the model error).
-    Grazing,
+    /// The start or goal is locally connected, but no cell holds it with room to move: every
+    /// cell that holds it is thinner there than the rows' rounding and the model error, or
+    /// (with a non-convex obstacle, which the cells see as its convex hull) none does.
+    Grazing {
+        /// `"start"` or `"goal"`.
+        end: &'static str,
+    },
     /// Neighbouring robots whose line of sight can never pass an obstacle: no reachable cell
     /// keeps the side of it the goal needs.
     Impassable {
@@ -43,24 +45,6 @@ pub struct Unconnected {
     /// What it lacks, in words: the robots cut off, and under local connectivity the
     /// neighbour links down and what blocks them.
     pub lacks: String,
-}
-
-impl Unconnected {
-    /// The first end of `world` that breaks `connectivity`, if any.
-    pub fn find(world: &World, connectivity: Connectivity) -> Option<Self> {
-        let verifier = Verifier::new(world, connectivity);
-        [
-            ("start", vec![0.0; world.paths().len()]),
-            ("goal", world.goal()),
-        ]
-        .into_iter()
-        .find(|(_, x)| !verifier.free(x))
-        .map(|(which, x)| Unconnected {
-            which,
-            connectivity,
-            lacks: verifier.lacks(&x),
-        })
-    }
 }
 
 impl fmt::Display for Unconnected {
@@ -97,9 +81,11 @@ impl fmt::Display for Infeasibility {
                 f,
                 "{end}; every plan starts and ends there, so none keeps the connection"
             ),
-            Infeasibility::Grazing => f.write_str(
-                "the start is locally connected, but every cell that holds it is too thin there \
-                 to certify a move: narrower than the rounding of the planner's rows",
+            Infeasibility::Grazing { end } => write!(
+                f,
+                "the {end} is locally connected, but no cell of the exact method holds it with \
+                 room to move: they are thinner there than the rounding of their rows, or see a \
+                 non-convex obstacle as its convex hull"
             ),
             Infeasibility::Order { cells } => write!(
                 f,

@@ -20,6 +20,7 @@ use std::time::Instant;
 use crate::connectivity::{Connectivity, Links};
 use crate::geometry::{Motion, Point, Polygon, cross, orient, quadratic_roots};
 use crate::outage::RESOLUTION;
+use crate::proof::Unconnected;
 use crate::world::World;
 
 /// What a passing verification looked at.
@@ -518,6 +519,22 @@ impl Verifier<'_> {
             cut_off: (0..n).filter(|&r| reached >> r & 1 == 0).collect(),
             down,
         }
+    }
+
+    /// The first end of every plan, the start or the goal, that breaks the notion, with
+    /// what it lacks; `None` when both keep it.
+    pub fn unconnected_end(&self) -> Option<Unconnected> {
+        [
+            ("start", vec![0.0; self.world.paths().len()]),
+            ("goal", self.world.goal()),
+        ]
+        .into_iter()
+        .find(|(_, x)| !self.free(x))
+        .map(|(which, x)| Unconnected {
+            which,
+            connectivity: self.notion,
+            lacks: self.lacks(&x),
+        })
     }
 
     /// What configuration `x` lacks to be connected under the notion, in words (the robots

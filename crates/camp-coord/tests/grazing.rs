@@ -29,7 +29,7 @@ enum Contact {
 /// Three robots, paths 10 m long on y = 0, 1 and 2, robot 2's 2 m ahead. At the start the block
 /// B cuts the link 0-1 and the relay 0-2 runs along x = y, with the triangle A just right of it
 /// at `gap` (horizontal, m: 0 grazes, below 0 crosses). Robots 0 and 2 cannot move before robot
-/// 1 has passed B (at 0.5 m), which its path allows when `far`. `at_goal` mirrors the scene
+/// 1 has opened the link 0-1 past B (at 0.625 m), which its path allows when `far`. `at_goal` mirrors the scene
 /// (x to -x, paths reversed), so that all this happens at the goal. The contact's line passes
 /// through the origin, so scaling keeps a graze a graze.
 fn scene(contact: Contact, gap: f64, far: bool, at_goal: bool) -> World {

@@ -256,7 +256,7 @@ pub struct PlanArgs {
     /// When no connected plan is found (proven infeasible by the exact method, or the RRT's
     /// budget ran out): report that, or also plan for the least outage with the same method
     /// (the exit status still says the connected problem was not solved, unless that search
-    /// finds a connected plan).
+    /// finds a connected plan). A start or goal out of connection leaves nothing to plan.
     #[arg(long, value_enum, default_value_t = OnInfeasible::Report)]
     pub on_infeasible: OnInfeasible,
     /// The robots' top speeds, which time the outages of a least-outage plan.
@@ -380,6 +380,12 @@ pub fn plan(args: &PlanArgs) -> Result<()> {
                     serde_json::to_string_pretty(&explanation)? + "\n"
                 };
                 write_output(Some(path), text.as_bytes())?;
+            } else if let Some(path) = &args.explain {
+                crate::note(&format!(
+                    "warning: --explain {}: not written, no cell was explored (an end is not \
+                     connected)\n",
+                    path.display()
+                ));
             }
             let summary = summary(&answer);
             match summary {

@@ -599,12 +599,17 @@ fn a_start_out_of_local_connection_is_infeasible_for_every_method() {
         &["--method", "rrt", "--connectivity", "local"][..],
         &["--method", "exact"],
         &["--method", "exact", "--on-infeasible", "least-outage"],
+        &["--method", "exact", "--explain", "g.json"],
     ] {
         let out = camp(
             &[&["plan", "cut.toml", "-o", "p.json"], extra].concat(),
             dir.path(),
         );
         assert_eq!(out.status.code(), Some(3), "{extra:?}: {}", stderr(&out));
+        if extra.contains(&"--explain") {
+            let text = stderr(&out);
+            assert!(text.contains("--explain g.json: not written"), "{text}");
+        }
         let plan = written_json(dir.path(), "p.json");
         assert_eq!(plan["status"], "infeasible", "{extra:?}");
         let reason = plan["reason"].as_str().expect("a reason");

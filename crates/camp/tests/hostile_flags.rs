@@ -33,6 +33,7 @@ const LIMIT: Duration = Duration::from_secs(120);
 fn base(path: &str) -> Option<Vec<&'static str>> {
     let args: &[&'static str] = match path {
         "radio fit" => &["trace.csv"],
+        "radio margin" => &["radio_walls.toml"],
         "radio field" | "stopping thresholds" | "stopping simulate" | "stopping pdf" => &[],
         "stopping curve" => &["--trials", "20", "--cases", "0,1A"],
         "timed policy" | "timed step" => &[],
@@ -149,7 +150,9 @@ fn run_bounded(args: &[String], dir: &Path) -> (Option<i32>, String, Duration) {
 fn every_numeric_flag_refuses_or_survives_hostile_values() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
-    std::fs::copy(root.join("fig6_4.toml"), dir.path().join("fig6_4.toml")).expect("a scenario");
+    for name in ["fig6_4.toml", "radio_walls.toml"] {
+        std::fs::copy(root.join(name), dir.path().join(name)).expect("a scenario");
+    }
     for setup in [
         &["plan", "fig6_4.toml", "-o", "plan.json"][..],
         &["radio", "field", "--length", "20", "-o", "trace.csv"],

@@ -70,7 +70,7 @@ pub struct Meeting {
     /// Its clearance over the robots not held, m.
     pub slack_m: f64,
     /// For each robot, `"start"` or `"goal"` where the meeting keeps it exactly at that end of
-    /// its path (a line of sight there grazes an obstacle, and moving would cut it), else null.
+    /// its path (a line of sight there grazes an obstacle, or clears it by a hair), else null.
     pub held: Vec<Option<&'static str>>,
 }
 

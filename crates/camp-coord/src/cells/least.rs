@@ -51,7 +51,7 @@ pub struct LeastOutage {
 pub struct LeastStats {
     /// Wall time, s.
     pub seconds: f64,
-    /// Cells with an interior: every cell of the decomposition.
+    /// Cells that the slack program finds nonempty: every cell of the decomposition.
     pub cells: usize,
     /// Components of free space they form.
     pub components: usize,
@@ -131,7 +131,7 @@ struct Search<'a> {
     began: Instant,
     /// Top speeds, robots from below.
     speeds: Vec<f64>,
-    /// Every cell with an interior, with a configuration inside it.
+    /// Every nonempty cell, with a configuration inside it.
     cells: Vec<(Cell, Witness)>,
     /// Each cell's rows, the inequalities of its closure.
     rows: Vec<Vec<Row>>,
@@ -253,7 +253,7 @@ impl Search<'_> {
     }
 
     /// Decides the cell's sides slot by slot (a link's obstacles in the order the robots meet
-    /// them), keeping only sides whose rows so far have an interior: a mask whose first sides
+    /// them), keeping only sides whose rows so far hold somewhere: a mask whose first sides
     /// cannot hold together has no completion that can. `witness` is inside the rows decided.
     fn grow(
         &mut self,

@@ -7,8 +7,8 @@
 //! open. The plan runs through one certified configuration in each intersection of consecutive
 //! cells; straight moves between them stay inside a convex cell, so every point is locally
 //! connected. Contacts at the start and goal are decided exactly, by holding robots there;
-//! elsewhere "infeasible" means no passage with a clearance above the instance's resolution,
-//! about 1e-12 of its largest coordinate.
+//! elsewhere "infeasible" means no passage with a clearance the slack programs certify above
+//! the instance's resolution, about 1e-14 of its largest coordinate.
 
 mod cell;
 mod explain;
@@ -31,7 +31,8 @@ use slack::Witness;
 
 use crate::connectivity::Connectivity;
 use crate::plan::Switch;
-use crate::proof::{Infeasibility, Unconnected};
+use crate::proof::Infeasibility;
+use crate::verify::Verifier;
 use crate::world::World;
 use search::End;
 
@@ -166,7 +167,8 @@ pub fn plan(
         }
         End::Stopped(budget) => outcome.status = Status::GaveUp(budget),
         End::Exhausted => {
-            outcome.proof = Some(match Unconnected::find(world, Connectivity::Local) {
+            let verifier = Verifier::new(world, Connectivity::Local);
+            outcome.proof = Some(match verifier.unconnected_end() {
                 Some(end) => Infeasibility::End(end),
                 None => Infeasibility::of(&outcome.restricted, &outcome.graph, &goals),
             })

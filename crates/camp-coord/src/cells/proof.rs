@@ -7,12 +7,15 @@ use crate::proof::{Block, Infeasibility};
 
 impl Infeasibility {
     /// The proof for a search that explored `graph` from the start without reaching `goals`,
-    /// the ends being locally connected. A corridor's neighbour link changes sides of an obstacle only by being cut while it
-    /// passes, so an obstacle whose goal side no reachable cell reaches is one no topology can
-    /// pass.
+    /// the ends being locally connected. A corridor's neighbour link changes sides of an
+    /// obstacle only by being cut while it passes, so an obstacle whose goal side no reachable
+    /// cell reaches is one no topology can pass.
     pub(super) fn of(r: &Restricted, graph: &Graph, goals: &[Cell]) -> Self {
         if !graph.nodes.iter().any(|n| n.start) {
-            return Infeasibility::Grazing;
+            return Infeasibility::Grazing { end: "start" };
+        }
+        if goals.is_empty() {
+            return Infeasibility::Grazing { end: "goal" };
         }
         let n = r.robots();
         let mut blocks = Vec::new();

@@ -9,15 +9,15 @@ use crate::geometry::{Point, convex_hull, convex_polygons_meet, orient};
 use crate::world::World;
 
 /// How far a path may stray from straight, or from parallel to robot 0's over its length, as
-/// a fraction of the longest path, and still qualify: user coordinates carry rounding. What
-/// an instance does stray is its model error, and every certified clearance exceeds it
-/// (the slack programs' resolution), so the model cannot turn a certified configuration into an
-/// outage.
+/// a fraction of the longest path (beyond the coordinates' rounding), and still qualify: user
+/// coordinates carry rounding. What an instance does stray is its model error, and every
+/// certified clearance exceeds its effect on a line of sight (the slack programs'
+/// resolution), so the model cannot turn a certified configuration into an outage.
 pub const STRAIGHT: f64 = 1e-10;
 
 /// The rounding a row's slack carries, as a fraction of the largest coordinate: the rows are
-/// built in a rotated frame, a few ulps off.
-const ROUNDING: f64 = 1e-12;
+/// built in a rotated frame, some tens of ulps off at most.
+const ROUNDING: f64 = 1e-14;
 
 /// Why a world is not an instance of the restricted problem.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -223,7 +223,14 @@ impl Restricted {
             [d[0] / n, d[1] / n]
         };
         let longest = paths.iter().map(|p| p.length()).fold(0.0, f64::max);
-        let tolerance = STRAIGHT * longest;
+        let magnitude = world
+            .obstacles()
+            .iter()
+            .flat_map(|o| o.vertices())
+            .chain(paths.iter().flat_map(|p| p.vertices()))
+            .flat_map(|p| p.map(f64::abs))
+            .fold(longest, f64::max);
+        let tolerance = STRAIGHT * longest + ROUNDING * magnitude;
         let mut stray = 0.0_f64;
         for (robot, path) in paths.iter().enumerate() {
             let a = first(robot);
@@ -307,12 +314,17 @@ impl Restricted {
         }
         let origin: Vec<f64> = order.iter().map(|&r| rotate(first(r))[0]).collect();
         let length: Vec<f64> = order.iter().map(|&r| paths[r].length()).collect();
-        let magnitude = obstacles
-            .iter()
-            .flat_map(|o| o.hull.iter())
-            .chain(paths.iter().flat_map(|p| p.vertices()))
-            .flat_map(|p| p.map(f64::abs))
-            .fold(longest, f64::max);
+        // A robot off its model position by `stray` moves a line of sight at an obstacle's
+        // height by up to `stray` times one plus the line's slant (along over across).
+        let along = (0..order.len())
+            .map(|k| origin[k] + length[k])
+            .fold(f64::NEG_INFINITY, f64::max)
+            - origin.iter().copied().fold(f64::INFINITY, f64::min);
+        let gap = offset
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min);
+        let slant = if gap.is_finite() { along / gap } else { 0.0 };
         let mut restricted = Restricted {
             ends: [
                 order.iter().map(|&r| first(r)).collect(),
@@ -324,7 +336,7 @@ impl Restricted {
             length,
             obstacles,
             scale: longest,
-            resolution: (ROUNDING * magnitude).max(4.0 * stray),
+            resolution: (ROUNDING * magnitude).max(4.0 * stray * (1.0 + slant)),
             links: Vec::new(),
         };
         let n = restricted.robots();

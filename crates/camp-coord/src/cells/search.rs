@@ -68,7 +68,7 @@ struct Search<'a, F> {
     ids: HashMap<Cell, usize>,
     /// Neighbours found when each node was expanded.
     adjacent: Vec<Vec<usize>>,
-    /// Whether a window of constraints has an interior (a cheap necessary condition).
+    /// Whether a window of constraints holds somewhere (a cheap necessary condition).
     alone: HashMap<Vec<Constraint>, bool>,
     starts: Vec<(usize, Witness)>,
     goals: HashSet<Cell>,
@@ -326,7 +326,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             })
     }
 
-    /// A necessary condition for `constraints` to have an interior, on few links so that it
+    /// A necessary condition for `constraints` to hold somewhere, on few links so that it
     /// recurs across cells and is cached: the links among the robots that `free` and the hops
     /// touching it span must have one.
     fn window(&mut self, free: LinkId, constraints: &[Constraint]) -> bool {

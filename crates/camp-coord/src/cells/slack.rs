@@ -1,11 +1,13 @@
-//! Whether cells meet: a linear program over both cells' rows (docs/coord.md). The cells'
-//! inequalities (6.2) are strict, so their common interior is tested by maximising a slack `t`
-//! shared by every line-of-sight row over the box of configurations, and it is nonempty when
-//! `t > 0`.
-//! The program is always feasible (`t` may be negative) and bounded (`t <= CAP`), so the
-//! solver never has to prove infeasibility, which is where interior-point methods are weakest.
-//! The answer is certified: the maximiser is clamped into the box and its slack recomputed
-//! from the rows, so a meeting claimed is a configuration that really is inside both cells.
+//! Whether cells meet: a linear program over both cells' rows (docs/coord.md). Cells are
+//! closed (6.2 with grazing allowed), and their common part is tested by maximising a slack
+//! `t` shared by every line-of-sight row over the box of configurations: it is nonempty when
+//! `t` is certified above the instance's resolution, or, with no such interior, when robots
+//! held at an end leave room for the others ([`max_slack`]).
+//! The program is always feasible (`t` may be negative) and bounded (`t` at most the longest
+//! path), so the solver never has to prove infeasibility, which is where interior-point
+//! methods are weakest. The answer is certified: the maximiser is clamped into the box and its
+//! slack recomputed from the rows, so a meeting claimed is a configuration that really is
+//! inside both cells.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
@@ -70,16 +72,11 @@ pub fn max_slack(rows: &[Row], r: &Restricted) -> Result<Option<Witness>, Solver
         return Ok(Some(w));
     }
     let held = held(rows, r);
-    let exact = |row: &&Row| match (held[row.i], held[row.j]) {
-        (Some(a), Some(b)) => Some(r.holds_at(row, [a, b])),
-        _ => None,
+    let holds = |row: &Row| match (held[row.i], held[row.j]) {
+        (Some(a), Some(b)) => r.holds_at(row, [a, b]),
+        _ => true,
     };
-    if held == free
-        || rows
-            .iter()
-            .filter_map(|row| exact(&row))
-            .any(|holds| !holds)
-    {
+    if held == free || !rows.iter().all(holds) {
         return Ok(None);
     }
     interior(rows, r, &held)
@@ -91,7 +88,6 @@ pub fn max_slack(rows: &[Row], r: &Restricted) -> Result<Option<Witness>, Solver
 fn held(rows: &[Row], r: &Restricted) -> Held {
     let mut held: Held = vec![None; r.robots()];
     let band = NEAR * r.scale;
-    let at = |k: usize, end: usize| if end == 0 { 0.0 } else { r.length[k] };
     let mut changed = true;
     while changed {
         changed = false;
@@ -105,7 +101,7 @@ fn held(rows: &[Row], r: &Restricted) -> Held {
                 let shrinks = |&(k, c): &(usize, f64)| held[k].is_some() || (c > 0.0) == (end == 0);
                 let mut point = vec![0.0; r.robots()];
                 for &(k, _) in &terms {
-                    point[k] = at(k, held[k].unwrap_or(end));
+                    point[k] = at_end(held[k].unwrap_or(end), r.length[k]);
                 }
                 if terms.iter().all(shrinks) && row.slack(&point).abs() <= band {
                     for &(k, _) in &terms {
@@ -118,6 +114,12 @@ fn held(rows: &[Row], r: &Restricted) -> Held {
         }
     }
     held
+}
+
+/// A robot's distance along its path of `length` at `end`: 0 at the start, the length at the
+/// goal.
+fn at_end(end: usize, length: f64) -> f64 {
+    if end == 0 { 0.0 } else { length }
 }
 
 /// The coarse and, if needed, the fine solve of [`max_slack`] with the `held` robots fixed.
@@ -141,7 +143,7 @@ fn solve(
 ) -> Result<(Option<Witness>, f64), SolverFailure> {
     let n = r.robots();
     let unit = r.scale;
-    let fixed = |k: usize| held[k].map(|end| if end == 0 { 0.0 } else { r.length[k] });
+    let fixed = |k: usize| held[k].map(|end| at_end(end, r.length[k]));
     // Columns: the free robots, then the slack.
     let mut column = vec![usize::MAX; n];
     let mut free = Vec::new();
@@ -262,8 +264,7 @@ pub fn crossing(
             .map(|k| match region {
                 Region::At(x) => Term::Fixed(x[k]),
                 Region::Closure(_, held) => match held[k] {
-                    Some(0) => Term::Fixed(0.0),
-                    Some(_) => Term::Fixed(length[k]),
+                    Some(end) => Term::Fixed(at_end(end, length[k])),
                     None => {
                         columns += 1;
                         Term::Column(columns - 1)
@@ -351,7 +352,8 @@ fn minimise(
     let (m, n) = (b.len(), q.len());
     let a = CscMatrix::new_from_triplets(m, n, i, j, v);
     let p = CscMatrix::zeros((n, n));
-    // The rows are already in metres (or seconds), so equilibration only costs time.
+    // The rows are already in units of one scale (the longest path, or seconds), so
+    // equilibration only costs time.
     let settings = DefaultSettings {
         verbose: false,
         tol_gap_abs: accuracy,

@@ -620,12 +620,16 @@ polygon = [[3.0, 0.8], [4.0, 0.8], [3.5, 1.5]]
             "robots" => "robots = [{path = [[0.0, 0.0], [1.0, 0.0]]}]\n",
             "path" => "path = [[0.0, 0.0], [1.0, 0.0]]",
             "polygon" => "polygon = []",
+            "path_loss_exponent" => "path_loss_exponent = 3.0\n",
+            "threshold_db" => "threshold_db = 10.0\n",
             other => panic!("no text for {other}"),
         };
         let full = format!(
-            "{}obstacles = [{{{}}}]\n",
+            "{}obstacles = [{{{}}}]\n[radio]\n{}{}",
             text_of("robots"),
-            text_of("polygon")
+            text_of("polygon"),
+            text_of("path_loss_exponent"),
+            text_of("threshold_db")
         );
         assert_eq!(
             schema::matches_serde::<Scenario>(REQUIRED, &full, text_of),
