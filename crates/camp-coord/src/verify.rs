@@ -529,26 +529,22 @@ impl Verifier<'_> {
             ("goal", self.world.goal()),
         ]
         .into_iter()
-        .find(|(_, x)| !self.free(x))
-        .map(|(which, x)| Unconnected {
-            which,
-            connectivity: self.notion,
-            lacks: self.lacks(&x),
+        .find_map(|(which, x)| {
+            let graph = self.graph_at(&x);
+            if self.notion.holds(&graph) {
+                return None;
+            }
+            // What it lacks, in words: the robots cut off and, under local connectivity, the
+            // neighbour links down and their obstacles.
+            let PlanError::Outage { cut_off, down, .. } = self.outage(0.0, x, &graph) else {
+                unreachable!("an outage")
+            };
+            Some(Unconnected {
+                which,
+                connectivity: self.notion,
+                lacks: lost(&cut_off, &down),
+            })
         })
-    }
-
-    /// What configuration `x` lacks to be connected under the notion, in words (the robots
-    /// cut off and, under local connectivity, the neighbour links down and their obstacles);
-    /// empty if it is connected.
-    pub(crate) fn lacks(&self, x: &[f64]) -> String {
-        let graph = self.graph_at(x);
-        if self.notion.holds(&graph) {
-            return String::new();
-        }
-        match self.outage(0.0, x.to_vec(), &graph) {
-            PlanError::Outage { cut_off, down, .. } => lost(&cut_off, &down),
-            _ => unreachable!("an outage"),
-        }
     }
 
     /// Checks that every point of the straight piece from `x` to `y` is connected, its ends

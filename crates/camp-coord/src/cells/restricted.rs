@@ -198,8 +198,6 @@ pub struct Restricted {
     pub length: Vec<f64>,
     /// The obstacles.
     pub obstacles: Vec<Obstacle>,
-    /// The lengths the slack programs are solved in units of (the longest path), m.
-    pub scale: f64,
     /// The least slack a certified configuration has, m: above the rows' rounding and the
     /// instance's model error (how far its paths stray from straight and parallel).
     pub resolution: f64,
@@ -258,8 +256,9 @@ impl Restricted {
         for (robot, path) in paths.iter().enumerate().skip(1) {
             let d = direction(robot);
             let (sin, cos) = (u[0] * d[1] - u[1] * d[0], u[0] * d[0] + u[1] * d[1]);
-            stray = stray.max(sin.abs() * path.length());
-            if sin.abs() * path.length() > tolerance || cos < 0.0 {
+            let off_m = sin.abs() * path.length();
+            stray = stray.max(off_m);
+            if off_m > tolerance || cos < 0.0 {
                 return Err(NotRestricted::NotParallel {
                     robot,
                     angle_deg: sin.atan2(cos).to_degrees().abs(),
@@ -335,7 +334,6 @@ impl Restricted {
             origin,
             length,
             obstacles,
-            scale: longest,
             resolution: (ROUNDING * magnitude).max(4.0 * stray * (1.0 + slant)),
             links: Vec::new(),
         };
@@ -349,6 +347,11 @@ impl Restricted {
             restricted.links.push(link);
         }
         Ok(restricted)
+    }
+
+    /// The length the slack programs are solved in units of: the longest path, m.
+    pub fn scale(&self) -> f64 {
+        self.length.iter().copied().fold(0.0, f64::max)
     }
 
     /// The number of robots.

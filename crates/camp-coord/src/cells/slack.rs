@@ -87,7 +87,9 @@ pub fn max_slack(rows: &[Row], r: &Restricted) -> Result<Option<Witness>, Solver
 /// and so on until no row pins more. A held robot enters the other rows at its end.
 fn held(rows: &[Row], r: &Restricted) -> Held {
     let mut held: Held = vec![None; r.robots()];
-    let band = NEAR * r.scale;
+    let band = NEAR * r.scale();
+    // Only the entries of a row's robots are read.
+    let mut point = vec![0.0; r.robots()];
     let mut changed = true;
     while changed {
         changed = false;
@@ -99,7 +101,6 @@ fn held(rows: &[Row], r: &Restricted) -> Held {
             for end in [0, 1] {
                 // Leaving the start raises s, leaving the goal lowers it.
                 let shrinks = |&(k, c): &(usize, f64)| held[k].is_some() || (c > 0.0) == (end == 0);
-                let mut point = vec![0.0; r.robots()];
                 for &(k, _) in &terms {
                     point[k] = at_end(held[k].unwrap_or(end), r.length[k]);
                 }
@@ -141,63 +142,41 @@ fn solve(
     held: &Held,
     accuracy: f64,
 ) -> Result<(Option<Witness>, f64), SolverFailure> {
-    let n = r.robots();
-    let unit = r.scale;
-    let fixed = |k: usize| held[k].map(|end| at_end(end, r.length[k]));
-    // Columns: the free robots, then the slack.
-    let mut column = vec![usize::MAX; n];
-    let mut free = Vec::new();
-    for k in (0..n).filter(|&k| held[k].is_none()) {
-        column[k] = free.len();
-        free.push(k);
-    }
-    let t = free.len();
-    let (mut i, mut j, mut v, mut b) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let mut entry = |row: usize, col: usize, value: f64| {
-        i.push(row);
-        j.push(col);
-        v.push(value);
-    };
+    let unit = r.scale();
+    let mut columns = 0;
+    let terms = Term::of(held, &r.length, &mut columns);
+    let t = Term::Column(columns);
+    let mut program = Program::new(unit);
+    // The rows among held robots were decided exactly; each other row keeps the slack.
     let mut kept = Vec::with_capacity(rows.len());
     for row in rows {
-        let mut c = row.c;
-        let mut any = false;
-        for (k, coefficient) in [(row.i, row.a), (row.j, row.b)] {
-            match fixed(k) {
-                Some(value) => c -= coefficient * value,
-                None => any = true,
-            }
+        if held[row.i].is_none() || held[row.j].is_none() {
+            program.constrain(
+                &[(terms[row.i], row.a), (terms[row.j], row.b), (t, 1.0)],
+                row.c,
+            );
+            kept.push(row);
         }
-        if !any {
-            continue;
-        }
-        for (k, coefficient) in [(row.i, row.a), (row.j, row.b)] {
-            if held[k].is_none() {
-                entry(b.len(), column[k], coefficient);
-            }
-        }
-        entry(b.len(), t, 1.0);
-        b.push(c / unit);
-        kept.push(row);
     }
-    for (col, &k) in free.iter().enumerate() {
-        entry(b.len(), col, -1.0);
-        b.push(0.0);
-        entry(b.len(), col, 1.0);
-        b.push(r.length[k] / unit);
+    for (k, &l) in r.length.iter().enumerate() {
+        program.constrain(&[(terms[k], -1.0)], 0.0);
+        program.constrain(&[(terms[k], 1.0)], l);
     }
-    entry(b.len(), t, 1.0);
-    b.push(1.0);
-    let mut q = vec![0.0; t + 1];
-    q[t] = -1.0;
-    let x = minimise(&q, (i, j, v), &b, accuracy).map_err(|status| SolverFailure {
-        rows: kept.len(),
-        status,
-    })?;
-    let point: Vec<f64> = (0..n)
-        .map(|k| match fixed(k) {
-            Some(value) => value,
-            None => (x[column[k]] * unit).clamp(0.0, r.length[k]),
+    program.constrain(&[(t, 1.0)], unit);
+    let mut q = vec![0.0; columns + 1];
+    q[columns] = -1.0;
+    let x = program
+        .minimise(&q, accuracy)
+        .map_err(|status| SolverFailure {
+            rows: kept.len(),
+            status,
+        })?;
+    let point: Vec<f64> = terms
+        .iter()
+        .zip(&r.length)
+        .map(|(&term, &l)| match term {
+            Term::Fixed(value) => value,
+            Term::Column(col) => (x[col] * unit).clamp(0.0, l),
         })
         .collect();
     let slack = kept
@@ -209,7 +188,81 @@ fn solve(
         slack,
         held: held.clone(),
     });
-    Ok((witness, x[t]))
+    Ok((witness, x[columns]))
+}
+
+/// A robot's coordinate in a program: a column, or a value fixed (in the problem's units
+/// before [`Program::new`]'s scaling).
+#[derive(Debug, Clone, Copy)]
+enum Term {
+    Column(usize),
+    Fixed(f64),
+}
+
+impl Term {
+    /// Each robot's term: fixed at its end where `held`, else the next of `columns`.
+    fn of(held: &Held, length: &[f64], columns: &mut usize) -> Vec<Term> {
+        held.iter()
+            .zip(length)
+            .map(|(end, &l)| match *end {
+                Some(end) => Term::Fixed(at_end(end, l)),
+                None => {
+                    *columns += 1;
+                    Term::Column(*columns - 1)
+                }
+            })
+            .collect()
+    }
+}
+
+/// A linear program `A x <= b` being written row by row, with the fixed terms moved to the
+/// right and every bound divided by `unit`.
+struct Program {
+    unit: f64,
+    triplets: (Vec<usize>, Vec<usize>, Vec<f64>),
+    bound: Vec<f64>,
+}
+
+impl Program {
+    fn new(unit: f64) -> Self {
+        Program {
+            unit,
+            triplets: (Vec::new(), Vec::new(), Vec::new()),
+            bound: Vec::new(),
+        }
+    }
+
+    /// Adds `sum coefficient * term <= right`, unless no term of it is a column: a constant
+    /// row, which the caller has decided.
+    fn constrain(&mut self, sum: &[(Term, f64)], mut right: f64) {
+        let row = self.bound.len();
+        let mut any = false;
+        for &(term, coefficient) in sum {
+            match term {
+                Term::Column(col) => {
+                    let (i, j, v) = &mut self.triplets;
+                    i.push(row);
+                    j.push(col);
+                    v.push(coefficient);
+                    any = true;
+                }
+                Term::Fixed(value) => right -= coefficient * value,
+            }
+        }
+        if any {
+            self.bound.push(right / self.unit);
+        }
+    }
+
+    /// The rows written so far.
+    fn rows(&self) -> usize {
+        self.bound.len()
+    }
+
+    /// The minimiser of `q . x`, solved to `accuracy`.
+    fn minimise(self, q: &[f64], accuracy: f64) -> Result<Vec<f64>, String> {
+        minimise(q, self.triplets, &self.bound, accuracy)
+    }
 }
 
 /// A set of configurations a crossing leaves or reaches: the closure of a cell (its rows
@@ -235,13 +288,6 @@ pub struct Crossing {
     pub seconds: f64,
 }
 
-/// Robot `k`'s coordinate in a crossing's program: a column, or a value fixed.
-#[derive(Debug, Clone, Copy)]
-enum Term {
-    Column(usize),
-    Fixed(f64),
-}
-
 /// The least time between a configuration of region `a` and one of `b` in the box
 /// `0 <= s <= length`, each robot `r` moving at most at `speeds[r]`: the linear program
 /// `min tau` subject to both regions and `|x_r - y_r| <= speeds_r tau`. A timed move is
@@ -255,73 +301,41 @@ pub fn crossing(
     length: &[f64],
     speeds: &[f64],
 ) -> Result<Crossing, SolverFailure> {
-    let n = length.len();
     // A closure's free robots are columns; a fixed coordinate enters as a constant, so that
     // every constraint left has room (interior-point methods need it).
     let mut columns = 0;
-    let terms = [a, b].map(|region| {
-        (0..n)
-            .map(|k| match region {
-                Region::At(x) => Term::Fixed(x[k]),
-                Region::Closure(_, held) => match held[k] {
-                    Some(end) => Term::Fixed(at_end(end, length[k])),
-                    None => {
-                        columns += 1;
-                        Term::Column(columns - 1)
-                    }
-                },
-            })
-            .collect::<Vec<_>>()
+    let terms = [a, b].map(|region| match region {
+        Region::At(x) => x.iter().map(|&v| Term::Fixed(v)).collect(),
+        Region::Closure(_, held) => Term::of(held, length, &mut columns),
     });
-    let tau = columns;
-    let (mut i, mut j, mut v, mut bound) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    // sum coefficient * coordinate <= right, the fixed coordinates moved to the right.
-    let mut constrain = |sum: &[(Term, f64)], extra: Option<(usize, f64)>, mut right: f64| {
-        let row = bound.len();
-        let mut any = extra.is_some();
-        for &(term, coefficient) in sum {
-            match term {
-                Term::Column(col) => {
-                    i.push(row);
-                    j.push(col);
-                    v.push(coefficient);
-                    any = true;
-                }
-                Term::Fixed(value) => right -= coefficient * value,
-            }
-        }
-        if let Some((col, coefficient)) = extra {
-            i.push(row);
-            j.push(col);
-            v.push(coefficient);
-        }
-        if any {
-            bound.push(right);
-        }
-    };
+    let tau = Term::Column(columns);
+    let mut program = Program::new(1.0);
     for (region, terms) in [a, b].iter().zip(&terms) {
         if let Region::Closure(cell, _) = region {
             for row in *cell {
-                constrain(&[(terms[row.i], row.a), (terms[row.j], row.b)], None, row.c);
+                program.constrain(&[(terms[row.i], row.a), (terms[row.j], row.b)], row.c);
             }
             for (k, &l) in length.iter().enumerate() {
-                constrain(&[(terms[k], -1.0)], None, 0.0);
-                constrain(&[(terms[k], 1.0)], None, l);
+                program.constrain(&[(terms[k], -1.0)], 0.0);
+                program.constrain(&[(terms[k], 1.0)], l);
             }
         }
     }
     // sign (x_k - y_k) - speed_k tau <= 0.
     for (k, &speed) in speeds.iter().enumerate() {
         for sign in [1.0, -1.0] {
-            let sum = [(terms[0][k], sign), (terms[1][k], -sign)];
-            constrain(&sum, Some((tau, -speed)), 0.0);
+            program.constrain(
+                &[(terms[0][k], sign), (terms[1][k], -sign), (tau, -speed)],
+                0.0,
+            );
         }
     }
     let mut q = vec![0.0; columns + 1];
-    q[tau] = 1.0;
-    let rows = bound.len();
-    let z =
-        minimise(&q, (i, j, v), &bound, FINE).map_err(|status| SolverFailure { rows, status })?;
+    q[columns] = 1.0;
+    let rows = program.rows();
+    let z = program
+        .minimise(&q, FINE)
+        .map_err(|status| SolverFailure { rows, status })?;
     let [from, to] = terms.map(|terms| {
         terms
             .iter()

@@ -9,7 +9,7 @@ mod field;
 use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::connectivity::Connectivity;
-use camp_radio::link::LinkBudget;
+use camp_radio::link::{LinkBudget, Transceiver};
 
 use crate::geometry::{Point, Polygon, PolygonError, Polyline, PolylineError};
 use crate::radio::RadioLinks;
@@ -80,7 +80,7 @@ fn default_frequency() -> f64 {
 }
 
 fn default_noise_floor() -> f64 {
-    camp_radio::link::Transceiver::TMOTE_SKY.noise_floor_dbm
+    Transceiver::TMOTE_SKY.noise_floor_dbm
 }
 
 /// A robot: the path it follows from its first vertex to its last.
@@ -349,14 +349,13 @@ impl Scenario {
                 other => ScenarioError::Syntax(other.to_string()),
             })?,
             (None, None) => {
-                if let Some(value) = radio.shadowing_db.or(radio.nakagami_m) {
-                    let field = if radio.shadowing_db.is_some() {
-                        "radio.shadowing_db"
-                    } else {
-                        "radio.nakagami_m"
-                    };
+                let unused = [
+                    ("shadowing_db", radio.shadowing_db),
+                    ("nakagami_m", radio.nakagami_m),
+                ];
+                if let Some((field, Some(value))) = unused.into_iter().find(|(_, v)| v.is_some()) {
                     return bad(
-                        field.into(),
+                        format!("radio.{field}"),
                         value,
                         "sets the fade margin for outage_probability, which is missing",
                     );
@@ -376,14 +375,15 @@ impl Scenario {
             }
             attenuation_db.push(a);
         }
-        let budget = LinkBudget {
+        let transceiver = Transceiver {
+            frequency_hz: radio.frequency_hz,
             tx_power_dbm: radio.tx_power_dbm,
-            antenna_gains_db: radio.antenna_gains_db,
-            wavelength_m: camp_radio::units::wavelength(radio.frequency_hz),
-            path_loss_exponent: radio.path_loss_exponent,
             noise_floor_dbm: radio.noise_floor_dbm,
-            min_distance_m: 1.0,
+            ..Transceiver::TMOTE_SKY
         };
+        let mut budget = LinkBudget::new(&transceiver, radio.path_loss_exponent)
+            .expect("the exponent is within its range, checked above");
+        budget.antenna_gains_db = radio.antenna_gains_db;
         Ok(Some(RadioLinks {
             budget,
             threshold_db: radio.threshold_db,
