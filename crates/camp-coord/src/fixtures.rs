@@ -1,7 +1,10 @@
 //! Small worlds the unit tests share.
 
+use camp_radio::link::{LinkBudget, Transceiver};
+
 use crate::experiment::Generator;
 use crate::geometry::{Polygon, Polyline};
+use crate::radio::RadioLinks;
 use crate::scenario::Corridors;
 use crate::world::World;
 
@@ -46,4 +49,16 @@ pub fn cut_corridors(paths: usize, triangles: usize) -> Generator {
 pub fn walled(top: f64) -> World {
     let paths = vec![line(0.0, 9.0), line(2.0, top)];
     World::new(paths, vec![block(4.0, 5.0, 0.5, 1.5)]).expect("paths clear of the wall")
+}
+
+/// The CC2420 in free space (exponent 2), its threshold set so that links reach `range_m` in
+/// the open: a 10 dB wall divides the range by sqrt(10).
+pub fn radio(range_m: f64, attenuation_db: Vec<f64>) -> RadioLinks {
+    let budget = LinkBudget::new(&Transceiver::TMOTE_SKY, 2.0).expect("a valid exponent");
+    RadioLinks {
+        threshold_db: budget.snr_db(range_m),
+        budget,
+        fade_margin_db: 0.0,
+        attenuation_db,
+    }
 }

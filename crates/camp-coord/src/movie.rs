@@ -1,5 +1,6 @@
-//! What a viewer animates: robots moving along their paths in frames, every line of sight with
-//! the exact times it opens and closes, and for two or three robots the configuration space.
+//! What a viewer animates: robots moving along their paths in frames, every link (by sight or
+//! by radio) with the exact times it opens and closes, and for two or three robots the
+//! configuration space.
 //!
 //! Robots move in straight lines at constant speed between frames (a plan's frames include
 //! every waypoint and every path vertex a robot passes, so linear interpolation between them is
@@ -13,6 +14,7 @@ use crate::connectivity::{Connectivity, pairs};
 use crate::geometry::Point;
 use crate::outages::Outage;
 use crate::plan::TimedPlan;
+use crate::radio::RadioLinks;
 use crate::verify::Verifier;
 use crate::world::World;
 
@@ -31,8 +33,11 @@ pub struct Movie {
     pub times: Vec<f64>,
     /// `positions[frame][robot]`, m; straight lines at constant speed in between.
     pub positions: Vec<Vec<Point>>,
-    /// Every pair of robots, with the times its line of sight changes.
+    /// Every pair of robots, with the times its link changes.
     pub links: Vec<LinkTrack>,
+    /// Links by radio: how to draw their margins.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub radio: Option<RadioView>,
     /// The configuration-space view, for two or three robots following a plan.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cspace: Option<CSpace>,
@@ -68,13 +73,41 @@ pub struct Readout {
     pub values: Vec<f64>,
 }
 
-/// One pair of robots' line of sight over time.
+/// One pair of robots' link over time.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LinkTrack {
     /// The two robots.
     pub robots: [usize; 2],
     /// `(time_s, open)`: the state from that time on; the first entry is at time 0.
     pub changes: Vec<(f64, bool)>,
+    /// By radio, `(time_s, dB)`: what the obstacles between the two absorb from that time on
+    /// (JSON `null` through an opaque one); the first entry is at time 0. Empty by sight.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub walls_db: Vec<(f64, f64)>,
+}
+
+/// What a viewer needs to draw each radio link's margin over its threshold: at distance `d`
+/// through walls absorbing `W` dB it is `margin_at_db - 10 n log10(max(d, d0) / d0) - W`.
+#[derive(Debug, Clone, Serialize)]
+pub struct RadioView {
+    /// The margin of a link of `min_distance_m` through no wall, dB.
+    pub margin_at_db: f64,
+    /// `n`.
+    pub path_loss_exponent: f64,
+    /// `d0`, below which the loss stops growing, m.
+    pub min_distance_m: f64,
+}
+
+impl RadioView {
+    /// The view of `radio`'s margins.
+    pub fn of(radio: &RadioLinks) -> Self {
+        let d0 = radio.budget.min_distance_m;
+        RadioView {
+            margin_at_db: radio.budget.snr_db(d0) - radio.fade_margin_db - radio.threshold_db,
+            path_loss_exponent: radio.budget.path_loss_exponent,
+            min_distance_m: d0,
+        }
+    }
 }
 
 /// The plan in configuration space, over the C-obstacles sampled on a grid.
@@ -122,6 +155,7 @@ impl Movie {
                 .map(|o| o.vertices().to_vec())
                 .collect(),
             links: link_tracks(world, &times, &positions),
+            radio: world.radio().map(RadioView::of),
             times,
             positions,
             cspace,
@@ -164,23 +198,30 @@ pub fn frames(plan: &TimedPlan) -> Vec<f64> {
     times
 }
 
-/// Each pair's line of sight along frames of straight moves past `world`'s obstacles: its
-/// state at the first frame, then every time it closes or opens, exactly.
+/// Each pair's link along frames of straight moves past `world`'s obstacles: its state at the
+/// first frame, then every time it closes or opens, exactly, and by radio every time its
+/// walls change.
 pub fn link_tracks(world: &World, times: &[f64], positions: &[Vec<Point>]) -> Vec<LinkTrack> {
     let verifier = Verifier::new(world, Connectivity::General);
     let n = positions.first().map_or(0, Vec::len);
     let last = positions.len().saturating_sub(1);
     pairs(n)
         .map(|[i, j]| {
-            let mut changes: Vec<(f64, bool)> = Vec::new();
+            let (mut changes, mut walls_db) = (Vec::<(f64, bool)>::new(), Vec::new());
             // A lone frame is a move that stays there.
             for k in 0..last.max(1) {
                 let next = (k + 1).min(last);
-                let free = verifier.free_along(
+                let ends = (
                     [positions[k][i], positions[next][i]],
                     [positions[k][j], positions[next][j]],
                 );
+                let free = verifier.free_along(ends.0, ends.1);
                 let (t0, dt) = (times[k], times[next] - times[k]);
+                for (g, db) in verifier.walls_along(ends.0, ends.1) {
+                    if walls_db.last().is_none_or(|&(_, was)| was != db) {
+                        walls_db.push((t0 + g * dt, db));
+                    }
+                }
                 let mut set = |g: f64, open: bool| {
                     if changes.last().is_none_or(|&(_, was)| was != open) {
                         changes.push((t0 + g * dt, open));
@@ -197,6 +238,7 @@ pub fn link_tracks(world: &World, times: &[f64], positions: &[Vec<Point>]) -> Ve
             LinkTrack {
                 robots: [i, j],
                 changes,
+                walls_db,
             }
         })
         .collect()

@@ -89,7 +89,7 @@ pub fn outages(plan: &TimedPlan, notion: Connectivity) -> Vec<Outage> {
         let mut mv = Move::new(&verifier, x, y);
         spans.extend(runs.iter().map(|run| verifier.span(run, &mut mv, time)));
     }
-    merge(spans)
+    merge(spans, plan.world().radio().is_some())
 }
 
 /// What `camp verify --json` and Python's `camp.verify` say of a plan: the verifier's verdict
@@ -248,7 +248,7 @@ impl Verifier<'_> {
 }
 
 /// The spans as outages in time order, those that overlap or touch merged.
-fn merge(mut spans: Vec<Span>) -> Vec<Outage> {
+fn merge(mut spans: Vec<Span>, by_radio: bool) -> Vec<Outage> {
     spans.sort_by(|a, b| a.from.total_cmp(&b.from).then(a.to.total_cmp(&b.to)));
     let mut merged: Vec<Span> = Vec::new();
     for span in spans {
@@ -270,6 +270,7 @@ fn merge(mut spans: Vec<Span>) -> Vec<Outage> {
             cut_off: s.cut_off.into_iter().collect(),
             down: s.down.into_iter().collect(),
             obstacles: s.obstacles.into_iter().collect(),
+            by_radio,
         })
         .collect()
 }

@@ -190,6 +190,10 @@ pub struct Outage {
     /// over a stretch of positive length wherever it lasts, at the instant itself for one of
     /// duration 0.
     pub obstacles: Vec<usize>,
+    /// Whether links are by radio: then those links are down because their budget through
+    /// those obstacles (or through none, out of range) falls short. Absent by sight.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub by_radio: bool,
 }
 
 impl std::fmt::Display for Outage {
@@ -208,10 +212,13 @@ impl std::fmt::Display for Outage {
         }
         let links: Vec<String> = self.down.iter().map(|[i, j]| format!("{i}-{j}")).collect();
         write!(f, "; links {} down", links.join(", "))?;
-        match self.obstacles.as_slice() {
-            [] => write!(f, " (grazing)"),
-            [k] => write!(f, ", blocked by obstacle {k}"),
-            ks => write!(f, ", blocked by obstacles {ks:?}"),
+        match (self.by_radio, self.obstacles.as_slice()) {
+            (false, []) => write!(f, " (grazing)"),
+            (false, [k]) => write!(f, ", blocked by obstacle {k}"),
+            (false, ks) => write!(f, ", blocked by obstacles {ks:?}"),
+            (true, []) => write!(f, ", out of radio range"),
+            (true, [k]) => write!(f, ", short of their radio budget through obstacle {k}"),
+            (true, ks) => write!(f, ", short of their radio budget through obstacles {ks:?}"),
         }
     }
 }

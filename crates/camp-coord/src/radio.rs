@@ -12,8 +12,7 @@ use camp_radio::link::LinkBudget;
 use serde::Serialize;
 
 use crate::connectivity::Links;
-use crate::geometry::Point;
-use crate::world::World;
+use crate::geometry::{Point, Polygon};
 
 /// A radio link model over a world's obstacles.
 #[derive(Debug, Clone, PartialEq)]
@@ -55,20 +54,18 @@ impl LinkMargin {
 }
 
 impl RadioLinks {
-    /// The budget of every link among robots at `positions` in `world`, in the order
+    /// The budget of every link among robots at `positions` past `obstacles`, in the order
     /// `0-1, 0-2, ..., 1-2, ...`.
-    pub fn margins(&self, world: &World, positions: &[Point]) -> Vec<LinkMargin> {
+    pub fn margins(&self, obstacles: &[Polygon], positions: &[Point]) -> Vec<LinkMargin> {
         let mut out = Vec::new();
         for i in 0..positions.len() {
             for j in i + 1..positions.len() {
                 let (a, b) = (positions[i], positions[j]);
-                let walls: Vec<usize> = (0..world.obstacles().len())
-                    .filter(|&o| world.obstacles()[o].blocks(a, b))
+                let walls: Vec<usize> = (0..obstacles.len())
+                    .filter(|&o| obstacles[o].blocks(a, b))
                     .collect();
-                let walls_db = walls
-                    .iter()
-                    .fold(0.0, |sum, &o| sum + self.attenuation_db[o]);
-                let distance_m = (b[0] - a[0]).hypot(b[1] - a[1]);
+                let walls_db = self.walls_db(walls.iter().copied());
+                let distance_m = distance(a, b);
                 let snr_db = self.budget.snr_db(distance_m) - walls_db - self.fade_margin_db;
                 out.push(LinkMargin {
                     robots: [i, j],
@@ -84,13 +81,36 @@ impl RadioLinks {
         out
     }
 
-    /// The open links among robots at `positions` in `world`.
-    pub fn links(&self, world: &World, positions: &[Point]) -> Links {
+    /// The open links among robots at `positions` past `obstacles`.
+    pub fn links(&self, obstacles: &[Polygon], positions: &[Point]) -> Links {
         let mut links = Links::empty(positions.len());
-        for m in self.margins(world, positions).iter().filter(|m| m.open()) {
+        for m in self
+            .margins(obstacles, positions)
+            .iter()
+            .filter(|m| m.open())
+        {
             links.insert(m.robots[0], m.robots[1]);
         }
         links
+    }
+
+    /// What the obstacles `walls` absorb together, dB.
+    pub fn walls_db(&self, walls: impl IntoIterator<Item = usize>) -> f64 {
+        walls
+            .into_iter()
+            .fold(0.0, |sum, o| sum + self.attenuation_db[o])
+    }
+
+    /// Whether a link of `distance_m` through walls absorbing `walls_db` is open: the one
+    /// test of a link's budget, which [`RadioLinks::margins`] and every method along moves
+    /// share, as they share the line-of-sight predicate.
+    pub fn open(&self, distance_m: f64, walls_db: f64) -> bool {
+        self.budget.snr_db(distance_m) - walls_db - self.fade_margin_db - self.threshold_db >= 0.0
+    }
+
+    /// Whether `obstacle` is opaque: no link through it is open.
+    pub fn opaque(&self, obstacle: usize) -> bool {
+        self.attenuation_db[obstacle] == f64::INFINITY
     }
 
     /// The longest open link whose walls absorb `walls_db`, m: infinite without path loss
@@ -109,11 +129,17 @@ impl RadioLinks {
     }
 }
 
+/// The distance between `a` and `b`, m, as every link budget measures it.
+pub fn distance(a: Point, b: Point) -> f64 {
+    (b[0] - a[0]).hypot(b[1] - a[1])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::connectivity::pairs;
     use crate::fixtures::{block, line};
+    use crate::world::World;
     use camp_radio::link::Transceiver;
     use rand::{RngExt, SeedableRng};
 
@@ -136,7 +162,7 @@ mod tests {
         )
         .unwrap();
         let radio = model(3.0, vec![10.0]);
-        let through = radio.margins(&world, &[[3.0, 0.0], [7.0, 2.0]]);
+        let through = radio.margins(world.obstacles(), &[[3.0, 0.0], [7.0, 2.0]]);
         assert_eq!(through[0].walls, vec![0]);
         assert_eq!(through[0].walls_db, 10.0);
         // The closed form: 0 dBm - 40.05 dB - 30 log10(d) - 10 dB + 96 dB - 10 dB.
@@ -175,7 +201,8 @@ mod tests {
                 .map(|&l| rng.random_range(0.0..=l))
                 .collect();
             let positions = world.positions(&x);
-            let (radio_links, sight) = (radio.links(&world, &positions), world.links(&x));
+            let (radio_links, sight) =
+                (radio.links(world.obstacles(), &positions), world.links(&x));
             assert_eq!(radio_links, sight, "{x:?}");
             cut += pairs(n).filter(|&[i, j]| !sight.has(i, j)).count();
         }

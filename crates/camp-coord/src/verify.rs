@@ -11,9 +11,13 @@
 //! between every two consecutive ends, and each waypoint by the exact static test. Outages
 //! narrower than [`RESOLUTION`] of a segment are rounding (see there) and pass.
 //!
+//! By radio ([`crate::radio`]) a link's walls are fixed between two of the line-of-sight roots,
+//! and so is its range: the roots of `|b(g) - a(g)|^2 = range^2` there cut the intervals too,
+//! and each stretch's state is the link budget at its middle.
+//!
 //! It assumes nothing the detector assumes (no convex-vertex reasoning, no culling, no
 //! special cases for robots touching obstacles) and shares with it only the robots' motion
-//! along their paths and the notion of connectivity.
+//! along their paths, the notion of connectivity and the link budget's test.
 
 use std::time::Instant;
 
@@ -21,6 +25,7 @@ use crate::connectivity::{Connectivity, Links};
 use crate::geometry::{Motion, Point, Polygon, cross, orient, quadratic_roots};
 use crate::outage::RESOLUTION;
 use crate::proof::Unconnected;
+use crate::radio::{RadioLinks, distance};
 use crate::world::World;
 
 /// What a passing verification looked at.
@@ -97,9 +102,12 @@ pub enum PlanError {
 pub struct DownLink {
     /// The two robots.
     pub robots: [usize; 2],
-    /// The obstacles whose interiors the line of sight crosses (none when it only grazes one
-    /// at an instant of a change).
+    /// The obstacles whose interiors the line of sight crosses (by sight, none when it only
+    /// grazes one at an instant of a change).
     pub obstacles: Vec<usize>,
+    /// Whether links are by radio: then it is down because its budget through those
+    /// obstacles (or through none, out of range) falls short.
+    pub by_radio: bool,
 }
 
 /// What an outage breaks, in words.
@@ -108,10 +116,15 @@ fn lost(cut_off: &[usize], down: &[DownLink]) -> String {
         .iter()
         .map(|d| {
             let [i, j] = d.robots;
-            match d.obstacles.as_slice() {
-                [] => format!("{i}-{j} (grazing an obstacle)"),
-                [k] => format!("{i}-{j} (blocked by obstacle {k})"),
-                ks => format!("{i}-{j} (blocked by obstacles {ks:?})"),
+            match (d.by_radio, d.obstacles.as_slice()) {
+                (false, []) => format!("{i}-{j} (grazing an obstacle)"),
+                (false, [k]) => format!("{i}-{j} (blocked by obstacle {k})"),
+                (false, ks) => format!("{i}-{j} (blocked by obstacles {ks:?})"),
+                (true, []) => format!("{i}-{j} (out of radio range)"),
+                (true, [k]) => format!("{i}-{j} (short of its radio budget through obstacle {k})"),
+                (true, ks) => {
+                    format!("{i}-{j} (short of its radio budget through obstacles {ks:?})")
+                }
             }
         })
         .collect();
@@ -427,6 +440,34 @@ fn sees(solids: &[Solid], a: Point, b: Point) -> bool {
     solids.iter().all(|s| s.misses(a, b))
 }
 
+/// A stretch `(g0, g1)` of a move over which a link's two robots move affinely, as the
+/// motions.
+type Piece = (f64, f64, [Motion; 2]);
+
+/// The one piece of two points moving straight, from `a[0]` to `a[1]` and from `b[0]` to
+/// `b[1]`, and where they are at each fraction.
+fn straight(a: [Point; 2], b: [Point; 2]) -> ([Piece; 1], impl Fn(f64) -> [Point; 2]) {
+    let motion = |[p, q]: [Point; 2]| Motion {
+        a: p,
+        b: [q[0] - p[0], q[1] - p[1]],
+    };
+    let ends = [motion(a), motion(b)];
+    ([(0.0, 1.0, ends)], move |g| [ends[0].at(g), ends[1].at(g)])
+}
+
+/// Every fraction, from 0 to 1 ascending, where the line of sight between ends moving
+/// through `pieces` may start or stop missing `solids`, with the pieces' ends.
+fn sight_cuts(solids: &[Solid], pieces: &[Piece]) -> Vec<f64> {
+    let (mut cuts, mut conditions) = (vec![0.0, 1.0], Vec::new());
+    for (g0, g1, [ma, mb]) in pieces {
+        cuts.push(*g0);
+        changes(solids, [ma, mb], (*g0, *g1), &mut conditions, &mut cuts);
+    }
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup();
+    cuts
+}
+
 /// Pushes to `out` every fraction in the open `(g0, g1)` where the line of sight between ends
 /// moving as `ma` and `mb` may start or stop missing `solids`: the roots of the polynomials
 /// whose signs decide it (`conditions` is scratch).
@@ -448,29 +489,101 @@ fn changes(
 }
 
 impl Verifier<'_> {
-    fn sees(&self, a: Point, b: Point) -> bool {
-        sees(&self.solids, a, b)
+    /// Whether robots at `a` and `b` are linked past `solids`: they see each other or, in a
+    /// world of links by `radio` (whose `solids` are all the obstacles), their budget through
+    /// the obstacles they see each other through is met.
+    fn linked(&self, solids: &[Solid], radio: Option<&RadioLinks>, a: Point, b: Point) -> bool {
+        match radio {
+            None => sees(solids, a, b),
+            Some(radio) => radio.open(distance(a, b), self.walls_db(radio, a, b)),
+        }
     }
 
-    /// The closed intervals of fractions in `[0, 1]` over which the line of sight between two
-    /// points moving straight, one from `a[0]` to `a[1]` and the other from `b[0]` to `b[1]`,
-    /// misses every obstacle, by the same exact test as a plan's: a blockage however short is
-    /// kept, an isolated instant of sight is not.
+    /// What the obstacles between `a` and `b` absorb, dB, by `radio`.
+    fn walls_db(&self, radio: &RadioLinks, a: Point, b: Point) -> f64 {
+        radio.walls_db((0..self.solids.len()).filter(|&k| !self.solids[k].misses(a, b)))
+    }
+
+    /// The closed intervals of fractions in `[0, 1]` over which the link between two points
+    /// moving straight, one from `a[0]` to `a[1]` and the other from `b[0]` to `b[1]`, is
+    /// open, by the same exact test as a plan's: a closure however short is kept, an isolated
+    /// instant of an open link is not.
     pub fn free_along(&self, a: [Point; 2], b: [Point; 2]) -> Vec<[f64; 2]> {
-        let motion = |[p, q]: [Point; 2]| Motion {
-            a: p,
-            b: [q[0] - p[0], q[1] - p[1]],
+        let (pieces, at) = straight(a, b);
+        self.open_intervals(&self.solids, self.world.radio(), &pieces, at)
+    }
+
+    /// By radio, what the obstacles between two points moving straight as in
+    /// [`Verifier::free_along`] absorb, dB: `(g, loss)` from each fraction `g` where it
+    /// changes, the first at 0. Empty by sight.
+    pub fn walls_along(&self, a: [Point; 2], b: [Point; 2]) -> Vec<(f64, f64)> {
+        let Some(radio) = self.world.radio() else {
+            return Vec::new();
         };
-        let (ma, mb) = (motion(a), motion(b));
-        let mut cuts = vec![0.0, 1.0];
-        changes(
-            &self.solids,
-            [&ma, &mb],
-            (0.0, 1.0),
-            &mut Vec::new(),
-            &mut cuts,
-        );
-        free_intervals(&mut cuts, |g| self.sees(ma.at(g), mb.at(g)))
+        let (pieces, at) = straight(a, b);
+        let mut out: Vec<(f64, f64)> = Vec::new();
+        for (g0, walls_db, _) in self.walls(&self.solids, radio, &pieces, at) {
+            if out.last().is_none_or(|&(_, last)| last != walls_db) {
+                out.push((g0, walls_db));
+            }
+        }
+        out
+    }
+
+    /// The stretches of `[0, 1]` between consecutive instants where the line of sight between
+    /// ends moving through `pieces` (ascending, covering `[0, 1]`) may start or stop missing
+    /// one of `solids` (the roots of the polynomials that decide it), each as its start, what
+    /// the obstacles across it absorb by `radio` (fixed over it), and its end.
+    fn walls(
+        &self,
+        solids: &[Solid],
+        radio: &RadioLinks,
+        pieces: &[Piece],
+        at: impl Fn(f64) -> [Point; 2],
+    ) -> Vec<(f64, f64, f64)> {
+        let cuts = sight_cuts(solids, pieces);
+        cuts.windows(2)
+            .map(|w| {
+                let [a, b] = at(0.5 * (w[0] + w[1]));
+                (w[0], self.walls_db(radio, a, b), w[1])
+            })
+            .collect()
+    }
+
+    /// The closed intervals of `[0, 1]` over which the link between ends moving affinely
+    /// through `pieces` (ascending, covering `[0, 1]`), at `at(g)` exactly, is open past
+    /// `solids`, by sight or by `radio`.
+    ///
+    /// Its state changes only where the line of sight starts or stops missing one of `solids`
+    /// and, by radio, where the distance between the ends crosses the range that the walls
+    /// between two such instants leave: a root of `|b(g) - a(g)|^2 = range^2`.
+    fn open_intervals(
+        &self,
+        solids: &[Solid],
+        radio: Option<&RadioLinks>,
+        pieces: &[Piece],
+        at: impl Fn(f64) -> [Point; 2],
+    ) -> Vec<[f64; 2]> {
+        let mut cuts = sight_cuts(solids, pieces);
+        if let Some(radio) = radio {
+            for (lo, walls_db, hi) in self.walls(solids, radio, pieces, &at) {
+                let range = radio.range_m(walls_db);
+                let mid = 0.5 * (lo + hi);
+                let piece = pieces.iter().find(|p| p.0 <= mid && mid <= p.1);
+                if let (Some((_, _, [ma, mb])), true) = (piece, range > 0.0 && range.is_finite()) {
+                    let d0 = [mb.a[0] - ma.a[0], mb.a[1] - ma.a[1]];
+                    let d1 = [mb.b[0] - ma.b[0], mb.b[1] - ma.b[1]];
+                    let dot = |u: Point, v: Point| u[0] * v[0] + u[1] * v[1];
+                    let c0 = dot(d0, d0) - range * range;
+                    let roots = quadratic_roots(c0, 2.0 * dot(d0, d1), dot(d1, d1));
+                    cuts.extend(roots.filter(|&g| g > lo && g < hi));
+                }
+            }
+        }
+        free_intervals(&mut cuts, |g| {
+            let [a, b] = at(g);
+            self.linked(solids, radio, a, b)
+        })
     }
 
     /// The obstacles whose interiors the segment `a b` crosses.
@@ -487,7 +600,7 @@ impl Verifier<'_> {
         let mut graph = Links::empty(n);
         for i in 0..n {
             for j in i + 1..n {
-                if self.sees(positions[i], positions[j]) {
+                if self.linked(&self.solids, self.world.radio(), positions[i], positions[j]) {
                     graph.insert(i, j);
                 }
             }
@@ -507,6 +620,7 @@ impl Verifier<'_> {
                 .map(|i| DownLink {
                     robots: [i, i + 1],
                     obstacles: self.blockers(p[i], p[i + 1]),
+                    by_radio: self.world.radio().is_some(),
                 })
                 .collect()
         } else {
@@ -598,7 +712,8 @@ impl Verifier<'_> {
                 if deadline.is_some_and(|d| Instant::now() >= d) {
                     return None;
                 }
-                let intervals = self.link_free(&self.solids, x, &d, [i, j], &breaks);
+                let model = (&self.solids[..], self.world.radio());
+                let intervals = self.link_free(model, x, &d, [i, j], &breaks);
                 free.push((i, j, intervals));
             }
         }
@@ -618,11 +733,11 @@ impl Verifier<'_> {
     }
 
     /// The closed intervals of fractions of the move from `x` by `d` over which robots `i`
-    /// and `j` see each other past `solids` (all the obstacles, or some), given every robot's
-    /// `breaks`.
+    /// and `j` are linked past `solids` (all the obstacles, or some), by sight or by `radio`,
+    /// given every robot's `breaks`.
     fn link_free(
         &self,
-        solids: &[Solid],
+        (solids, radio): (&[Solid], Option<&RadioLinks>),
         x: &[f64],
         d: &[f64],
         [i, j]: [usize; 2],
@@ -633,37 +748,34 @@ impl Verifier<'_> {
         cuts.extend(&breaks[i]);
         cuts.extend(&breaks[j]);
         cuts.sort_by(f64::total_cmp);
-        let (mut roots, mut conditions) = (Vec::new(), Vec::new());
-        for piece in cuts.windows(2) {
-            let (g0, g1) = (piece[0], piece[1]);
-            if g1 <= g0 {
-                continue;
-            }
-            let mid = 0.5 * (g0 + g1);
-            let ma = paths[i].motion(x[i], d[i], mid);
-            let mb = paths[j].motion(x[j], d[j], mid);
-            changes(solids, [&ma, &mb], (g0, g1), &mut conditions, &mut roots);
-        }
-        roots.extend(cuts);
-        let sees_at = |g: f64| {
-            let a = paths[i].at(x[i] + g * d[i]);
-            let b = paths[j].at(x[j] + g * d[j]);
-            sees(solids, a, b)
-        };
-        free_intervals(&mut roots, sees_at)
+        let pieces: Vec<Piece> = cuts
+            .windows(2)
+            .filter(|w| w[1] > w[0])
+            .map(|w| {
+                let mid = 0.5 * (w[0] + w[1]);
+                let ends = [
+                    paths[i].motion(x[i], d[i], mid),
+                    paths[j].motion(x[j], d[j], mid),
+                ];
+                (w[0], w[1], ends)
+            })
+            .collect();
+        self.open_intervals(solids, radio, &pieces, |g| {
+            [paths[i].at(x[i] + g * d[i]), paths[j].at(x[j] + g * d[j])]
+        })
     }
 
     /// The closed intervals of fractions of the move from `x` by `d` (its robots' `breaks`)
     /// over which obstacle `k` alone leaves the line of sight of `link` free, exactly (from its
-    /// own polynomials' roots): it blocks the link somewhere in an open stretch unless one
-    /// interval covers it.
+    /// own polynomials' roots): it blocks the link's sight somewhere in an open stretch unless
+    /// one interval covers it (by radio too: the link passes through it there).
     pub(crate) fn free_past(
         &self,
         k: usize,
         (x, d, breaks): (&[f64], &[f64], &[Vec<f64>]),
         link: [usize; 2],
     ) -> Vec<[f64; 2]> {
-        self.link_free(&self.solids[k..=k], x, d, link, breaks)
+        self.link_free((&self.solids[k..=k], None), x, d, link, breaks)
     }
 
     /// The runs of probes along a straight piece, from free intervals `free` of its links
@@ -841,7 +953,8 @@ mod tests {
                     down,
                     &vec![DownLink {
                         robots: [0, 1],
-                        obstacles: vec![0]
+                        obstacles: vec![0],
+                        by_radio: false,
                     }]
                 );
                 assert!(

@@ -3,12 +3,14 @@
 
 use crate::connectivity::{Connectivity, Links, MAX_ROBOTS};
 use crate::geometry::{Aabb, Point, Polygon, Polyline};
+use crate::radio::RadioLinks;
 
-/// Paths and obstacles.
+/// Paths and obstacles, and what links two robots: line of sight, or a radio link budget.
 #[derive(Debug, Clone, PartialEq)]
 pub struct World {
     paths: Vec<Polyline>,
     obstacles: Vec<Polygon>,
+    radio: Option<RadioLinks>,
 }
 
 /// Why paths and obstacles do not make a world.
@@ -41,6 +43,14 @@ pub enum WorldError {
         segment: usize,
         /// The obstacle, from 0.
         obstacle: usize,
+    },
+    /// A radio model whose attenuations do not match the obstacles one to one.
+    #[error("the radio model has {got} obstacle attenuations for {obstacles} obstacles")]
+    Attenuations {
+        /// Attenuations given.
+        got: usize,
+        /// Obstacles in the world.
+        obstacles: usize,
     },
 }
 
@@ -102,7 +112,30 @@ impl World {
                 }
             }
         }
-        Ok(World { paths, obstacles })
+        Ok(World {
+            paths,
+            obstacles,
+            radio: None,
+        })
+    }
+
+    /// The same world with links by `radio` instead of by sight.
+    pub fn with_radio(self, radio: RadioLinks) -> Result<Self, WorldError> {
+        if radio.attenuation_db.len() != self.obstacles.len() {
+            return Err(WorldError::Attenuations {
+                got: radio.attenuation_db.len(),
+                obstacles: self.obstacles.len(),
+            });
+        }
+        Ok(World {
+            radio: Some(radio),
+            ..self
+        })
+    }
+
+    /// The radio model of its links, `None` when they are by line of sight.
+    pub fn radio(&self) -> Option<&RadioLinks> {
+        self.radio.as_ref()
     }
 
     /// The paths, one per robot.
@@ -139,9 +172,13 @@ impl World {
         self.paths.iter().zip(x).map(|(p, &s)| p.at(s)).collect()
     }
 
-    /// The links of `G_C(x)`.
+    /// The links of `G_C(x)`: by sight, or by the radio model.
     pub fn links(&self, x: &[f64]) -> Links {
-        Links::of(&self.positions(x), &self.obstacles)
+        let positions = self.positions(x);
+        match &self.radio {
+            None => Links::of(&positions, &self.obstacles),
+            Some(radio) => radio.links(&self.obstacles, &positions),
+        }
     }
 
     /// Whether `x` is free (not in outage) under `notion`.

@@ -1,15 +1,22 @@
-//! The exact outage detector against the independent verifier, on random worlds and moves.
+//! The exact outage detector against the independent verifier and dense sampling, on random
+//! worlds and moves, with links by sight and by radio.
 //!
 //! Worlds are built on a half-metre grid so that the cases an exact method must get right are
 //! common: sight lines through several obstacle vertices at once, obstacle edges collinear with
-//! each other and with robots, robots standing still or passing path vertices together.
+//! each other and with robots, robots standing still or passing path vertices together. By
+//! radio, ranges of 3 m are tangent to every move that brings two robots abreast on
+//! neighbouring paths (3 m apart).
 
 use camp_coord::connectivity::Connectivity;
 use camp_coord::geometry::{Point, Polygon, Polyline};
-use camp_coord::outage::{ExactDetector, OutageDetector, along};
+use camp_coord::outage::{ExactDetector, OutageDetector, Reach, along};
+use camp_coord::radio::RadioLinks;
 use camp_coord::verify::{PlanError, Verifier};
 use camp_coord::world::World;
+use camp_radio::link::{LinkBudget, Transceiver};
 use proptest::prelude::*;
+use proptest::strategy::ValueTree;
+use proptest::test_runner::TestRunner;
 
 /// How far the obstacles' grid is shifted from the paths' grid. Without it, two robots'
 /// segments can lie on one line through an obstacle vertex: the sight line then slides along
@@ -122,7 +129,12 @@ proptest! {
     }
 }
 
-/// Checks one answer of the detector against the verifier; returns where it stopped.
+/// Samples per move of the dense check: the connected stretch is tested at this many points
+/// and the outage's first stretch at an eighth as many.
+const SAMPLES: usize = 64;
+
+/// Checks one answer of the detector against the verifier and against the static test at
+/// dense samples; returns where it stopped.
 fn check_move(
     detector: &mut ExactDetector<'_>,
     verifier: &Verifier<'_>,
@@ -135,6 +147,42 @@ fn check_move(
     along(x, y, reach.fraction, &mut end);
     if let Err(e) = verifier.segment(x, &end) {
         prop_assert!(false, "{:?} -> {:?} reached {:?}, but: {}", x, y, reach, e);
+    }
+    let mut at = vec![0.0; n];
+    let sample = |g: f64, at: &mut Vec<f64>| {
+        along(x, y, g, at);
+        verifier.free(at)
+    };
+    for k in 0..=SAMPLES {
+        let g = reach.fraction * k as f64 / SAMPLES as f64;
+        prop_assert!(
+            sample(g, &mut at),
+            "{:?} -> {:?}: {:?} is not free at {}",
+            x,
+            y,
+            reach,
+            g
+        );
+    }
+    if let Reach {
+        outage: Some([start, stop]),
+        ..
+    } = reach
+    {
+        let inside =
+            (1..SAMPLES / 8).map(|k| start + (stop - start) * k as f64 / (SAMPLES / 8) as f64);
+        if stop - start > 1e-6 {
+            for g in inside {
+                prop_assert!(
+                    !sample(g, &mut at),
+                    "{:?} -> {:?}: {:?} is free at {}",
+                    x,
+                    y,
+                    reach,
+                    g
+                );
+            }
+        }
     }
     match reach.outage {
         None => prop_assert_eq!(reach.fraction, 1.0),
@@ -181,5 +229,154 @@ fn the_verifier_finds_the_outage_the_detector_stops_at() {
     assert!(
         start <= fraction && fraction <= stop,
         "{fraction} in {start}..{stop}"
+    );
+}
+
+/// Links by the CC2420's budget at path-loss `exponent`, reaching `range_m` in the open (with
+/// no path loss: through walls of up to 5 dB, at any range), obstacle `k` absorbing
+/// `walls[k]` dB.
+fn radio(exponent: f64, range_m: f64, walls: Vec<f64>) -> RadioLinks {
+    let budget = LinkBudget::new(&Transceiver::TMOTE_SKY, exponent).expect("a valid exponent");
+    let threshold_db = if exponent == 0.0 {
+        budget.snr_db(1.0) - 5.0
+    } else {
+        budget.snr_db(range_m)
+    };
+    RadioLinks {
+        budget,
+        threshold_db,
+        fade_margin_db: 0.0,
+        attenuation_db: walls,
+    }
+}
+
+/// A random world linked by a random radio: ranges from shorter than the paths' spacing to
+/// longer than the world, walls from transparent to opaque.
+fn radio_world() -> impl Strategy<Value = World> {
+    let exponent = prop_oneof![Just(0.0), Just(2.0), Just(3.5)];
+    let range = prop_oneof![Just(1.5), Just(3.0), Just(4.5), Just(7.0), Just(12.0)];
+    let wall = prop_oneof![
+        Just(0.0),
+        Just(2.0),
+        Just(6.0),
+        Just(15.0),
+        Just(f64::INFINITY)
+    ];
+    (world(), exponent, range, proptest::collection::vec(wall, 4)).prop_map(
+        |(world, exponent, range, walls)| {
+            let walls = walls[..world.obstacles().len()].to_vec();
+            world
+                .with_radio(radio(exponent, range, walls))
+                .expect("one attenuation per obstacle")
+        },
+    )
+}
+
+/// The moves of the radio agreement test, each checked by the verifier and by dense sampling.
+const RADIO_MOVES: usize = 100_000;
+
+#[test]
+fn by_radio_the_detector_agrees_with_the_verifier_and_dense_sampling() {
+    let mut runner = TestRunner::deterministic();
+    let (mut moves, mut stopped, mut worlds) = (0, 0, 0);
+    while moves < RADIO_MOVES {
+        let world = radio_world()
+            .new_tree(&mut runner)
+            .expect("a world")
+            .current();
+        worlds += 1;
+        let n = world.paths().len();
+        let notion = if worlds % 4 == 0 {
+            Connectivity::Local
+        } else {
+            Connectivity::General
+        };
+        let verifier = Verifier::new(&world, notion);
+        let mut detector = ExactDetector::new(&world, notion);
+        let mut draw = || {
+            let f = fractions(n)
+                .new_tree(&mut runner)
+                .expect("fractions")
+                .current();
+            scaled(&world, &f)
+        };
+        for _ in 0..25 {
+            let candidates: Vec<Vec<f64>> = (0..8).map(|_| draw()).collect();
+            for x in &candidates {
+                assert_eq!(detector.free(x), verifier.free(x), "static tests at {x:?}");
+            }
+            let Some(x) = candidates.into_iter().find(|x| verifier.free(x)) else {
+                continue;
+            };
+            let (y, z) = (draw(), draw());
+            let end = check_move(&mut detector, &verifier, &x, &y)
+                .unwrap_or_else(|e| panic!("{world:?}: {e}"));
+            let last = check_move(&mut detector, &verifier, &end, &z)
+                .unwrap_or_else(|e| panic!("{world:?}: {e}"));
+            stopped += usize::from(end != y) + usize::from(last != z);
+            moves += 2;
+        }
+    }
+    // Outages must be common, or the test would not test their detection.
+    assert!(
+        stopped > moves / 5,
+        "{stopped} of {moves} moves stopped, over {worlds} worlds"
+    );
+}
+
+#[test]
+fn opaque_walls_and_no_path_loss_give_exactly_the_answers_by_sight() {
+    let mut runner = TestRunner::deterministic();
+    let (mut stopped, mut compared) = (0, 0);
+    for case in 0..2000 {
+        let sight = world().new_tree(&mut runner).expect("a world").current();
+        let walls = vec![f64::INFINITY; sight.obstacles().len()];
+        let by_radio = sight
+            .clone()
+            .with_radio(radio(0.0, 1.0, walls))
+            .expect("one attenuation per obstacle");
+        let notion = if case % 4 == 0 {
+            Connectivity::Local
+        } else {
+            Connectivity::General
+        };
+        let (mut a, mut b) = (
+            ExactDetector::new(&sight, notion),
+            ExactDetector::new(&by_radio, notion),
+        );
+        let (va, vb) = (
+            Verifier::new(&sight, notion),
+            Verifier::new(&by_radio, notion),
+        );
+        let n = sight.paths().len();
+        for _ in 0..25 {
+            let x = scaled(
+                &sight,
+                &fractions(n).new_tree(&mut runner).expect("x").current(),
+            );
+            let y = scaled(
+                &sight,
+                &fractions(n).new_tree(&mut runner).expect("y").current(),
+            );
+            assert_eq!(a.free(&x), b.free(&x), "{x:?}");
+            if !a.free(&x) {
+                continue;
+            }
+            compared += 1;
+            let (ra, rb) = (a.reach(&x, &y), b.reach(&x, &y));
+            assert_eq!(ra.fraction, rb.fraction, "{x:?} -> {y:?}");
+            assert_eq!(ra.outage.map(|o| o[0]), rb.outage.map(|o| o[0]));
+            stopped += usize::from(ra.outage.is_some());
+            let fraction = |r: Result<usize, PlanError>| match r {
+                Ok(_) => None,
+                Err(PlanError::Outage { fraction, .. }) => Some(fraction),
+                Err(e) => panic!("{e}"),
+            };
+            assert_eq!(fraction(va.segment(&x, &y)), fraction(vb.segment(&x, &y)));
+        }
+    }
+    assert!(
+        compared > 10_000 && stopped > compared / 5,
+        "{stopped} of {compared} moves stopped"
     );
 }

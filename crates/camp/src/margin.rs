@@ -46,9 +46,10 @@ struct Margins {
 pub fn run(args: &MarginArgs) -> Result<()> {
     let scenario = read_scenario(&args.scenario)?;
     let source = args.scenario.display();
-    let (world, radio) = scenario
+    let world = scenario
         .radio_world()
         .map_err(|e| BadInput(format!("{source}: {e}")))?;
+    let radio = world.radio().expect("a radio world");
     let goal = world.goal();
     let configuration = match args.at.as_str() {
         "start" => vec![0.0; goal.len()],
@@ -56,8 +57,8 @@ pub fn run(args: &MarginArgs) -> Result<()> {
         list => configuration(list, &goal)?,
     };
     let positions = world.positions(&configuration);
-    let links = radio.margins(&world, &positions);
-    let graph = radio.links(&world, &positions);
+    let links = radio.margins(world.obstacles(), &positions);
+    let graph = world.links(&configuration);
     let margins = Margins {
         configuration,
         fade_margin_db: radio.fade_margin_db,

@@ -667,9 +667,9 @@ fn a_relay_grazing_a_vertex_at_the_start_holds_its_robots_there() {
 }
 
 #[test]
-fn radio_margins_are_printed_per_link_and_the_planners_refuse_radio_links() {
+fn radio_margins_are_printed_per_link_and_radio_links_are_planned_and_verified() {
     let dir = tempfile::tempdir().expect("a temporary folder");
-    let walls = scenario("radio_walls.toml");
+    let (walls, office) = (scenario("radio_walls.toml"), scenario("radio_office.toml"));
     let at_start = json(&camp(
         &["radio", "margin", path_str(&walls), "--json"],
         dir.path(),
@@ -711,10 +711,32 @@ fn radio_margins_are_printed_per_link_and_the_planners_refuse_radio_links() {
             ),
             (
                 &["plan", path_str(&walls)],
-                "links by radio ([radio]) are not planned, verified or viewed yet",
+                "robots [2] cannot reach by radio robot 0",
+            ),
+            (
+                &["plan", path_str(&office), "--method", "exact"],
+                "its links are by radio ([radio]); the exact method decides links by line of \
+                 sight only",
             ),
         ],
     );
+    // Planned by radio, the plan verifies; a plan by sight alone leaves robot 1 out of range.
+    let plan = camp(&["plan", path_str(&office), "-o", "radio.json"], dir.path());
+    assert!(plan.status.success(), "{}", stderr(&plan));
+    let verify = |plan: &str| camp(&["verify", path_str(&office), plan, "--json"], dir.path());
+    assert_eq!(json(&verify("radio.json"))["connected"], true);
+    let by_sight = std::fs::read_to_string(&office)
+        .expect("readable")
+        .replace("attenuation_db = 5.0\n", "");
+    let by_sight = &by_sight[..by_sight.find("[radio]").expect("a radio section")];
+    std::fs::write(dir.path().join("sight.toml"), by_sight).expect("writable");
+    let plan = camp(&["plan", "sight.toml", "-o", "sight.json"], dir.path());
+    assert!(plan.status.success(), "{}", stderr(&plan));
+    let verdict = verify("sight.json");
+    assert_eq!(verdict.status.code(), Some(3), "{}", stderr(&verdict));
+    let verdict: serde_json::Value = serde_json::from_slice(&verdict.stdout).expect("JSON");
+    let outages = verdict["outages"].as_array().expect("outages");
+    assert!(outages.iter().all(|o| o["by_radio"] == true), "{verdict}");
 }
 
 #[test]

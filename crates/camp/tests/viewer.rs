@@ -209,6 +209,42 @@ fn check_page(browser: &mut Browser, world: &World, waypoints: Vec<Vec<f64>>, pa
     seen
 }
 
+/// By radio, every link's label is its margin as `camp-coord` computes it at eleven instants,
+/// to the label's 0.1 dB (empty through an opaque wall).
+fn check_margins(browser: &mut Browser, world: &World, waypoints: &[Vec<f64>]) {
+    let n = world.paths().len();
+    let timed = TimedPlan::new(world.clone(), waypoints.to_vec(), &vec![1.0; n]).expect("a plan");
+    let radio = world.radio().expect("links by radio");
+    let mut labelled = 0;
+    for k in 0..=10 {
+        let t = timed.duration() * f64::from(k) / 10.0;
+        show(browser, t);
+        let labels = browser.eval(
+            "[...document.querySelectorAll('text[id^=margin-]')].map(e => [e.id, e.textContent])",
+        );
+        let x = configuration(waypoints, timed.times(), t);
+        let margins = radio.margins(world.obstacles(), &world.positions(&x));
+        let labels = labels.as_array().expect("a list");
+        assert_eq!(labels.len(), margins.len());
+        for (label, m) in labels.iter().zip(&margins) {
+            let [i, j] = m.robots;
+            assert_eq!(label[0], format!("margin-{i}-{j}"));
+            let text = label[1].as_str().expect("a label");
+            if m.margin_db.is_finite() {
+                let shown: f64 = text.trim_end_matches(" dB").parse().expect("a number");
+                assert!(
+                    (shown - m.margin_db).abs() <= 0.051,
+                    "{i}-{j} at {t}: {text} vs {m:?}"
+                );
+                labelled += 1;
+            } else {
+                assert_eq!(text, "", "{i}-{j} at {t}: through an opaque wall");
+            }
+        }
+    }
+    assert!(labelled > 20, "{labelled} margins labelled");
+}
+
 fn path_str(p: &Path) -> &str {
     p.to_str().expect("a UTF-8 path")
 }
@@ -220,8 +256,9 @@ fn the_viewer_animates_plans_of_both_planners_in_chromium() {
     };
     let dir = tempfile::tempdir().expect("a temporary folder");
     // (scenario, planner flags or none for the unplanned motion)
-    let runs: [(&str, Option<&[&str]>); 4] = [
+    let runs: [(&str, Option<&[&str]>); 5] = [
         ("fig6_4.toml", Some(&["--seed", "1", "--shortcut"])),
+        ("radio_office.toml", Some(&["--seed", "1"])),
         ("fig6_14.toml", Some(&["--method", "exact"])),
         ("two_robots.toml", Some(&["--seed", "1"])),
         ("fig6_4.toml", None),
@@ -256,7 +293,7 @@ fn the_viewer_animates_plans_of_both_planners_in_chromium() {
         let out = camp(&view, dir.path());
         assert!(out.status.success(), "{}", common::stderr(&out));
 
-        let seen = check_page(&mut browser, &world, waypoints, &page);
+        let seen = check_page(&mut browser, &world, waypoints.clone(), &page);
         let robots = world.paths().len();
         if robots > 2 {
             assert!(seen.flips > 0, "{name}: no link changed state on the page");
@@ -264,6 +301,9 @@ fn the_viewer_animates_plans_of_both_planners_in_chromium() {
                 seen.located > 0,
                 "{name}: the page's data has no link changes"
             );
+        }
+        if world.radio().is_some() {
+            check_margins(&mut browser, &world, &waypoints);
         }
         // Plans keep the group connected; the unplanned motion of Fig 6.4 does not.
         assert_eq!(seen.disconnected, flags.is_none(), "{name}");

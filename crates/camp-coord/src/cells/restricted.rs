@@ -22,6 +22,12 @@ const ROUNDING: f64 = 1e-14;
 /// Why a world is not an instance of the restricted problem.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NotRestricted {
+    /// Links by a radio budget, which its cells (bounded by lines of sight) do not follow.
+    #[error(
+        "its links are by radio ([radio]); the exact method decides links by line of sight \
+         only: plan with the RRT (--method rrt)"
+    )]
+    Radio,
     /// A path with a vertex off the line between its ends.
     #[error(
         "robot {robot}'s path is not straight: vertex {vertex} is {off_m} m off the line \
@@ -211,6 +217,9 @@ pub struct Restricted {
 impl Restricted {
     /// The restricted instance `world` is, or what keeps it from being one.
     pub fn new(world: &World) -> Result<Self, NotRestricted> {
+        if world.radio().is_some() {
+            return Err(NotRestricted::Radio);
+        }
         let paths = world.paths();
         let first = |r: usize| paths[r].vertices()[0];
         let last = |r: usize| *paths[r].vertices().last().expect("a path has two vertices");

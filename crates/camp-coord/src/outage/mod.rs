@@ -24,6 +24,11 @@
 //! so costs about a spanning tree of open links, and an outage the links across the cut,
 //! each usually settled by one blocking obstacle. The answers are those of following every
 //! link against every obstacle (tested against that, and the verifier).
+//!
+//! **By radio** ([`crate::radio`]) a link is open while its budget through the obstacles it
+//! passes is met. Its walls change only at its pairs' events, and between two of them it is
+//! open within a range, so a link not behind an opaque obstacle is followed by its timeline:
+//! those events, and the instants between them where its distance crosses the range.
 
 mod events;
 #[cfg(test)]
@@ -34,6 +39,7 @@ use std::collections::BinaryHeap;
 
 use crate::connectivity::{Candidates, Connectivity, Links, pairs};
 use crate::geometry::{Aabb, Point, convex_hull, convex_polygons_meet};
+use crate::radio::{RadioLinks, distance};
 use crate::world::World;
 use events::{Move, Piece, pair_events};
 
@@ -107,6 +113,8 @@ pub const RESOLUTION: f64 = 1e-12;
 #[derive(Debug)]
 struct Scene<'w> {
     world: &'w World,
+    /// The links' radio model; by sight when `None`.
+    radio: Option<&'w RadioLinks>,
     notion: Connectivity,
     links: Vec<Link>,
     /// `link_of[i * n + j]`: the link between robots `i` and `j`, if it matters.
@@ -166,6 +174,7 @@ impl<'w> Scene<'w> {
             .collect();
         Scene {
             world,
+            radio: world.radio(),
             notion,
             links,
             link_of,
@@ -190,13 +199,26 @@ impl<'w> Scene<'w> {
         self.open_between(l, positions[link.i], positions[link.j])
     }
 
-    /// Whether link `l` is open between its robots at `a` and `b`.
+    /// Whether link `l` is open between its robots at `a` and `b`: by sight, or by its radio
+    /// budget through the obstacles it passes.
     fn open_between(&self, l: usize, a: Point, b: Point) -> bool {
         let link = &self.links[l];
         let sight = Aabb::around([a, b]);
-        link.can_block
+        let mut walls = link
+            .can_block
             .iter()
-            .all(|&k| !self.boxes[k].meets(&sight) || !self.world.obstacles()[k].blocks(a, b))
+            .copied()
+            .filter(|&k| self.boxes[k].meets(&sight) && self.world.obstacles()[k].blocks(a, b));
+        match self.radio {
+            None => walls.next().is_none(),
+            Some(radio) => radio.open(distance(a, b), radio.walls_db(walls)),
+        }
+    }
+
+    /// Whether no link through obstacle `k` is open: every obstacle by sight, the opaque ones
+    /// by radio.
+    fn opaque(&self, k: usize) -> bool {
+        self.radio.is_none_or(|radio| radio.opaque(k))
     }
 
     /// Whether robots at `positions` are connected, testing only the links that decide it,
@@ -248,11 +270,18 @@ enum Follow {
     No,
     /// Open: every pair of it is followed, none blocks.
     Open,
-    /// Blocked: only the pair of its witness, an obstacle that blocks it, is followed (its
-    /// stamp alone is current), until the pair's next event; no pair when both robots stay
-    /// put, for the whole move.
+    /// Blocked: only the pair of its witness, an opaque obstacle that blocks it, is followed
+    /// (its stamp alone is current), until the pair's next event; no pair when both robots
+    /// stay put, for the whole move.
     Closed,
+    /// By radio, through no opaque obstacle: only its timeline is followed, a pair of no
+    /// obstacle ([`TIMELINE`]) whose events are all the link's, with its range's, and whose
+    /// state is the link's.
+    Radio,
 }
+
+/// The obstacle of a link's timeline pair.
+const TIMELINE: u32 = u32::MAX;
 
 /// A link and an obstacle that its swept box meets, along the current move.
 #[derive(Debug, Clone, Copy)]
@@ -294,12 +323,16 @@ struct Sweep {
 struct Tracks {
     motion: Move,
     follow: Vec<Follow>,
-    /// Per followed link: its pairs, `pairs[range.0..range.1]`, and its pieces.
+    /// Per followed link: its pairs, `pairs[range.0..range.1]`, its pieces, and by radio its
+    /// timeline pair once made.
     link_pairs: Vec<(u32, u32)>,
     link_pieces: Vec<(u32, u32)>,
+    timeline: Vec<Option<u32>>,
     pieces: Vec<Piece>,
     pairs: Vec<Pair>,
     event_g: Vec<f64>,
+    /// Scratch for a timeline's cuts.
+    cuts: Vec<f64>,
     /// Each followed pair's next event: (fraction as ordered bits, pair, stamp).
     queue: BinaryHeap<Reverse<(u64, u32, u32)>>,
     found: Vec<f64>,
@@ -315,6 +348,8 @@ impl Tracks {
         self.follow.resize(scene.links.len(), Follow::No);
         self.link_pairs.resize(scene.links.len(), (0, 0));
         self.link_pieces.resize(scene.links.len(), (0, 0));
+        self.timeline.clear();
+        self.timeline.resize(scene.links.len(), None);
         self.pieces.clear();
         self.pairs.clear();
         self.event_g.clear();
@@ -356,9 +391,9 @@ impl Tracks {
         self.settle(scene, l, g)
     }
 
-    /// Finds link `l`'s state just after `g`: a pair that blocks it, tried first where the
-    /// sight line at `g` meets the obstacle's box, or else every pair clear; returns whether
-    /// it is open.
+    /// Finds link `l`'s state just after `g`: a pair of an opaque obstacle that blocks it,
+    /// tried first where the sight line at `g` meets the obstacle's box, or else by sight
+    /// every pair clear, by radio its timeline; returns whether it is open.
     fn settle(&mut self, scene: &Scene, l: usize, g: f64) -> bool {
         let (first, end) = self.link_pairs[l];
         let link = &scene.links[l];
@@ -370,53 +405,147 @@ impl Tracks {
         'search: for near in [true, false] {
             for p in first..end {
                 let obstacle = self.pairs[p as usize].obstacle as usize;
-                if scene.boxes[obstacle].meets(&sight) == near && self.blocks_after(scene, p, g) {
+                if scene.opaque(obstacle)
+                    && scene.boxes[obstacle].meets(&sight) == near
+                    && self.blocks_after(scene, p, g)
+                {
                     witness = Some(p);
                     break 'search;
                 }
             }
         }
-        match witness {
-            Some(w) => self.close(l, w),
-            None => {
+        match (witness, scene.radio) {
+            (Some(w), _) => {
+                self.follow_only(l, w, Follow::Closed);
+                false
+            }
+            (None, None) => {
                 self.follow[l] = Follow::Open;
                 (first..end).for_each(|p| self.schedule(p));
+                true
+            }
+            (None, Some(_)) => {
+                let t = self.timeline(l);
+                let open = !self.blocks_after(scene, t, g);
+                self.follow_only(l, t, Follow::Radio);
+                open
             }
         }
-        witness.is_none()
     }
 
-    /// Marks link `l` blocked by pair `w`'s obstacle, following only that pair.
-    fn close(&mut self, l: usize, w: u32) {
+    /// Follows link `l` by pair `w` alone, as `follow` says.
+    fn follow_only(&mut self, l: usize, w: u32, follow: Follow) {
         let (first, end) = self.link_pairs[l];
-        for p in first..end {
+        for p in (first..end).chain(self.timeline[l]) {
             self.pairs[p as usize].stamp += 1;
         }
-        self.follow[l] = Follow::Closed;
+        self.follow[l] = follow;
         self.schedule(w);
     }
 
-    /// Whether pair `p`'s obstacle blocks its link just after `g`, by the exact test in the
-    /// middle of the pair's interval between events there (remembered until its next event);
-    /// leaves its cursor at its first event after `g`.
+    /// Link `l`'s timeline pair, made on first use.
+    fn timeline(&mut self, l: usize) -> u32 {
+        *self.timeline[l].get_or_insert_with(|| {
+            self.pairs.push(Pair {
+                link: l as u32,
+                obstacle: TIMELINE,
+                events: None,
+                cursor: 0,
+                blocking: false,
+                stamp: 0,
+            });
+            (self.pairs.len() - 1) as u32
+        })
+    }
+
+    /// Leaves in `found`, ascending, the events of link `l`'s timeline: every event of its
+    /// pairs and the ends of its pieces, where its walls may change, and between two of
+    /// those where its distance crosses the range the walls there leave.
+    fn timeline_events(&mut self, scene: &Scene, radio: &RadioLinks, l: usize) {
+        let (first, end) = self.link_pairs[l];
+        let mut cuts = std::mem::take(&mut self.cuts);
+        cuts.clear();
+        for p in first..end {
+            let (a, b) = self.events(scene, p);
+            cuts.extend_from_slice(&self.event_g[a as usize..b as usize]);
+        }
+        let (from, to) = self.link_pieces[l];
+        let pieces = &self.pieces[from as usize..to as usize];
+        cuts.extend(pieces.iter().map(|p| p.g0).filter(|&g| g > 0.0));
+        cuts.sort_unstable_by(f64::total_cmp);
+        cuts.dedup();
+        let link = &scene.links[l];
+        let obstacles = scene.world.obstacles();
+        self.found.clear();
+        let mut lo = 0.0;
+        for hi in cuts.iter().copied().chain([1.0]) {
+            let mid = 0.5 * (lo + hi);
+            let a = self.motion.position(scene.world, link.i, mid);
+            let b = self.motion.position(scene.world, link.j, mid);
+            let walls = (first..end)
+                .map(|p| self.pairs[p as usize].obstacle as usize)
+                .filter(|&k| obstacles[k].blocks(a, b));
+            let range = radio.range_m(radio.walls_db(walls));
+            if range > 0.0
+                && range.is_finite()
+                && let Some(piece) = pieces.iter().find(|p| p.g0 <= mid && mid <= p.g1)
+            {
+                piece.range_events((lo, hi), range, &mut self.found);
+            }
+            if hi < 1.0 {
+                self.found.push(hi);
+            }
+            lo = hi;
+        }
+        self.cuts = cuts;
+    }
+
+    /// Whether pair `p`'s obstacle blocks its link just after `g` (a timeline pair: whether
+    /// the link is closed), by the exact test in the middle of the pair's interval between
+    /// events there (remembered until its next event); leaves its cursor at its first event
+    /// after `g`.
     fn blocks_after(&mut self, scene: &Scene, p: u32, g: f64) -> bool {
         let pair = self.pairs[p as usize];
-        let link = &scene.links[pair.link as usize];
-        let k = pair.obstacle as usize;
-        let (from, to) = match pair.events {
-            Some((from, to)) => {
-                let next = self.event_g[from as usize..to as usize]
-                    .get((pair.cursor - from) as usize)
-                    .copied()
-                    .unwrap_or(1.0);
-                if g < next {
-                    return pair.blocking;
-                }
-                (from, to)
+        if let Some((from, to)) = pair.events {
+            let next = self.event_g[from as usize..to as usize]
+                .get((pair.cursor - from) as usize)
+                .copied()
+                .unwrap_or(1.0);
+            if g < next {
+                return pair.blocking;
             }
-            None => {
+        }
+        let (from, to) = self.events(scene, p);
+        let events = &self.event_g[from as usize..to as usize];
+        let c = events.partition_point(|&e| e <= g);
+        let lo = if c > 0 { events[c - 1] } else { 0.0 };
+        let hi = events.get(c).copied().unwrap_or(1.0);
+        let mid = 0.5 * (lo + hi);
+        let l = pair.link as usize;
+        let a = self.motion.position(scene.world, scene.links[l].i, mid);
+        let b = self.motion.position(scene.world, scene.links[l].j, mid);
+        let blocking = match pair.obstacle {
+            TIMELINE => !scene.open_between(l, a, b),
+            k => scene.world.obstacles()[k as usize].blocks(a, b),
+        };
+        let pair = &mut self.pairs[p as usize];
+        (pair.cursor, pair.blocking) = (from + c as u32, blocking);
+        blocking
+    }
+
+    /// Pair `p`'s events, `event_g[from..to]`, computed on first use.
+    fn events(&mut self, scene: &Scene, p: u32) -> (u32, u32) {
+        let pair = self.pairs[p as usize];
+        if let Some(range) = pair.events {
+            return range;
+        }
+        let l = pair.link as usize;
+        let (from, to) = self.link_pieces[l];
+        match (pair.obstacle, scene.radio) {
+            (TIMELINE, Some(radio)) => self.timeline_events(scene, radio, l),
+            (k, _) => {
+                let k = k as usize;
                 self.found.clear();
-                let (from, to) = self.link_pieces[pair.link as usize];
                 pair_events(
                     &self.pieces[from as usize..to as usize],
                     &scene.world.obstacles()[k],
@@ -424,24 +553,13 @@ impl Tracks {
                     &mut self.found,
                 );
                 self.found.sort_unstable_by(f64::total_cmp);
-                let from = self.event_g.len() as u32;
-                self.event_g.extend_from_slice(&self.found);
-                let range = (from, self.event_g.len() as u32);
-                self.pairs[p as usize].events = Some(range);
-                range
             }
-        };
-        let events = &self.event_g[from as usize..to as usize];
-        let c = events.partition_point(|&e| e <= g);
-        let lo = if c > 0 { events[c - 1] } else { 0.0 };
-        let hi = events.get(c).copied().unwrap_or(1.0);
-        let mid = 0.5 * (lo + hi);
-        let a = self.motion.position(scene.world, link.i, mid);
-        let b = self.motion.position(scene.world, link.j, mid);
-        let blocking = scene.world.obstacles()[k].blocks(a, b);
-        let pair = &mut self.pairs[p as usize];
-        (pair.cursor, pair.blocking) = (from + c as u32, blocking);
-        blocking
+        }
+        let start = self.event_g.len() as u32;
+        self.event_g.extend_from_slice(&self.found);
+        let range = (start, self.event_g.len() as u32);
+        self.pairs[p as usize].events = Some(range);
+        range
     }
 
     /// Queues pair `p`'s next event, voiding any older entry.
@@ -480,13 +598,21 @@ impl Tracks {
             let (i, j) = (scene.links[l].i, scene.links[l].j);
             match (self.follow[l], self.blocks_after(scene, p, g)) {
                 (Follow::Open, true) => {
-                    self.close(l, p);
+                    self.follow_only(l, p, Follow::Closed);
                     open.remove(i, j);
                 }
                 (Follow::Closed, false) => {
                     if self.settle(scene, l, g) {
                         open.insert(i, j);
                     }
+                }
+                (Follow::Radio, closed) => {
+                    if closed {
+                        open.remove(i, j);
+                    } else {
+                        open.insert(i, j);
+                    }
+                    self.schedule(p);
                 }
                 _ => self.schedule(p),
             }
@@ -643,7 +769,7 @@ impl OutageDetector for ExactDetector<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fixtures::{block, line};
+    use crate::fixtures::{block, line, radio};
 
     #[test]
     fn two_robots_stop_where_the_block_cuts_their_line_of_sight() {
@@ -727,5 +853,47 @@ mod tests {
             5,
             "three neighbour and two next-neighbour links"
         );
+    }
+
+    #[test]
+    fn by_radio_a_move_stops_where_the_range_its_walls_leave_runs_out() {
+        // Robot 0 drives along y = 0, robot 1 waits at (0, 2): linked while within 2.5 m, so
+        // while x <= 1.5. Through a 10 dB wall the range falls to 2.5 / sqrt(10) < 2.
+        let paths = vec![line(0.0, 10.0), line(2.0, 10.0)];
+        let open = World::new(paths.clone(), vec![])
+            .unwrap()
+            .with_radio(radio(2.5, vec![]))
+            .unwrap();
+        let mut detector = ExactDetector::new(&open, Connectivity::General);
+        let reach = detector.reach(&[0.0, 0.0], &[10.0, 0.0]);
+        let [start, _] = reach.outage.unwrap();
+        assert!((start - 0.15).abs() < 1e-12, "{reach:?}");
+        // Side by side the link is open all the way, and comes back as robot 1 catches up.
+        let reach = detector.reach(&[0.0, 0.0], &[10.0, 10.0]);
+        assert_eq!(reach.fraction, 1.0, "{reach:?}");
+        let reach = detector.reach(&[5.0, 0.0], &[5.0, 10.0]);
+        let [start, end] = reach.outage.unwrap();
+        assert!(
+            (start - 0.0).abs() < 1e-12 && end <= 0.35 + 1e-12,
+            "{reach:?}"
+        );
+        // A wall between the paths at 4 < x < 6: abreast they lose each other there, unless it
+        // absorbs little enough.
+        for (attenuation_db, outage) in [(10.0, true), (1.0, false), (f64::INFINITY, true)] {
+            let world = World::new(paths.clone(), vec![block(4.0, 6.0, 0.5, 1.5)])
+                .unwrap()
+                .with_radio(radio(2.5, vec![attenuation_db]))
+                .unwrap();
+            let mut detector = ExactDetector::new(&world, Connectivity::General);
+            let reach = detector.reach(&[0.0, 0.0], &[10.0, 10.0]);
+            assert_eq!(
+                reach.outage.is_some(),
+                outage,
+                "{attenuation_db}: {reach:?}"
+            );
+            if outage {
+                assert!((reach.outage.unwrap()[0] - 0.4).abs() < 1e-12, "{reach:?}");
+            }
+        }
     }
 }

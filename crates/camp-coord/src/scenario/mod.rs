@@ -225,25 +225,21 @@ pub enum ScenarioError {
         /// What it must be.
         expected: String,
     },
-    /// Links by radio asked of what takes links by sight only.
-    #[error(
-        "links by radio ([radio]) are not planned, verified or viewed yet, only their budgets \
-         at a configuration are (camp radio margin); remove the section to work by line of sight"
-    )]
-    RadioNotPlanned,
     /// Link budgets asked of a scenario without a `[radio]` section.
     #[error("there is no [radio] section: its links are by line of sight")]
     NoRadio,
     /// The start or goal configuration is in outage, so the problem has no solution.
     #[error(
         "the {which} configuration (every robot at the {end} of its path) is disconnected: \
-         robots {cut_off:?} cannot see robot 0 or anyone who does"
+         robots {cut_off:?} cannot {link} robot 0 or anyone who does"
     )]
     Disconnected {
         /// "start" or "goal".
         which: &'static str,
         /// "start" or "end".
         end: &'static str,
+        /// How robots link: "see", or "reach by radio".
+        link: &'static str,
         /// The robots cut off from robot 0.
         cut_off: Vec<usize>,
     },
@@ -267,12 +263,42 @@ impl Scenario {
         toml::to_string(self).expect("a scenario of numbers and strings is valid TOML")
     }
 
-    /// The world and its links by radio, for a scenario with a `[radio]` section: valid paths
-    /// and polygons, paths clear of obstacles, and the section's values in range. The ends
-    /// need not be connected, by sight or by radio: this is for looking at link budgets.
-    pub fn radio_world(&self) -> Result<(World, RadioLinks), ScenarioError> {
-        let radio = self.radio_links()?.ok_or(ScenarioError::NoRadio)?;
-        Ok((self.parts()?, radio))
+    /// The world of a scenario with a `[radio]` section, its links by radio: valid paths and
+    /// polygons, paths clear of obstacles, and the section's values in range. The ends need
+    /// not be connected: this is for looking at link budgets.
+    pub fn radio_world(&self) -> Result<World, ScenarioError> {
+        let world = self.layout()?;
+        world.radio().ok_or(ScenarioError::NoRadio)?;
+        Ok(world)
+    }
+
+    /// The paths, the obstacles and the links' model, checked, whether the ends are connected
+    /// or not.
+    fn layout(&self) -> Result<World, ScenarioError> {
+        let paths = self
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(index, r)| {
+                Polyline::new(r.path.clone()).map_err(|error| ScenarioError::Path { index, error })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let obstacles = self
+            .obstacles
+            .iter()
+            .enumerate()
+            .map(|(index, o)| {
+                Polygon::new(o.polygon.clone())
+                    .map_err(|error| ScenarioError::Polygon { index, error })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let world = World::new(paths, obstacles)?;
+        Ok(match self.radio_links()? {
+            None => world,
+            Some(radio) => world
+                .with_radio(radio)
+                .expect("the section has one attenuation per obstacle"),
+        })
     }
 
     /// The radio link model of the `[radio]` section and the obstacles' attenuations, checked:
@@ -393,13 +419,10 @@ impl Scenario {
     }
 
     /// The world, checked: valid paths and polygons, paths clear of obstacles, links by sight
-    /// (a `[radio]` section is refused: see [`Scenario::radio_world`]), and start and goal
-    /// configurations connected (otherwise nothing can be planned, Section 6.1).
+    /// or by the `[radio]` section, and start and goal configurations connected by them
+    /// (otherwise nothing can be planned, Section 6.1).
     pub fn world(&self) -> Result<World, ScenarioError> {
-        if self.radio_links()?.is_some() {
-            return Err(ScenarioError::RadioNotPlanned);
-        }
-        let world = self.parts()?;
+        let world = self.layout()?;
         for (which, end, x) in [
             ("start", "start", vec![0.0; world.paths().len()]),
             ("goal", "end", world.goal()),
@@ -410,6 +433,11 @@ impl Scenario {
                 return Err(ScenarioError::Disconnected {
                     which,
                     end,
+                    link: if world.radio().is_some() {
+                        "reach by radio"
+                    } else {
+                        "see"
+                    },
                     cut_off: (0..links.robots())
                         .filter(|&r| reached >> r & 1 == 0)
                         .collect(),
@@ -417,28 +445,6 @@ impl Scenario {
             }
         }
         Ok(world)
-    }
-
-    /// The paths and polygons, checked, as a world.
-    fn parts(&self) -> Result<World, ScenarioError> {
-        let paths = self
-            .robots
-            .iter()
-            .enumerate()
-            .map(|(index, r)| {
-                Polyline::new(r.path.clone()).map_err(|error| ScenarioError::Path { index, error })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let obstacles = self
-            .obstacles
-            .iter()
-            .enumerate()
-            .map(|(index, o)| {
-                Polygon::new(o.polygon.clone())
-                    .map_err(|error| ScenarioError::Polygon { index, error })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(World::new(paths, obstacles)?)
     }
 }
 
@@ -471,22 +477,23 @@ polygon = [[3.0, 0.8], [4.0, 0.8], [3.5, 1.5]]
     }
 
     #[test]
-    fn a_radio_section_is_read_checked_and_kept_from_the_planners() {
+    fn a_radio_section_is_read_checked_and_links_the_world() {
         let text = format!(
             "{FIG_6_4}attenuation_db = 6.0\n[radio]\npath_loss_exponent = 3.0\n\
              threshold_db = 10.0\noutage_probability = 0.01\n"
         );
         let s = Scenario::parse(&text, Format::Toml).unwrap();
-        let (world, radio) = s.radio_world().unwrap();
+        let world = s.radio_world().unwrap();
+        let radio = world.radio().unwrap();
         assert_eq!(world.obstacles().len(), 1);
         assert_eq!(radio.attenuation_db, vec![6.0]);
         // The Tmote Sky's defaults, and the Rayleigh 1 % margin.
         assert_eq!(radio.budget.noise_floor_dbm, -96.0);
         let rayleigh = -10.0 * (-(0.99f64).ln()).log10();
         assert!((radio.fade_margin_db - rayleigh).abs() < 1e-9);
-        // It survives a round trip, and the planners refuse it rather than ignore it.
+        // It survives a round trip, and the planners' world links by it.
         assert_eq!(Scenario::parse(&s.to_toml(), Format::Toml).unwrap(), s);
-        assert_eq!(s.world().unwrap_err(), ScenarioError::RadioNotPlanned);
+        assert_eq!(s.world().unwrap().radio(), Some(radio));
         let refused = |text: &str| {
             let s = Scenario::parse(text, Format::Toml).unwrap();
             s.radio_world().map(|_| ()).unwrap_err().to_string()
@@ -575,6 +582,7 @@ polygon = [[3.0, 0.8], [4.0, 0.8], [3.5, 1.5]]
             ScenarioError::Disconnected {
                 which: "start",
                 end: "start",
+                link: "see",
                 cut_off: vec![1]
             }
         );
