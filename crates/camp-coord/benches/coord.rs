@@ -1,7 +1,7 @@
 //! Chapter 6's computations: outage queries on the 7-robot, 19-obstacle scenario, whole RRT
 //! solves of both example scenarios, exact solves of Figs 6.14 and 6.15's sizes, the detector
 //! against the team's size (5, 15 and 50 robots), and the RRT tree's NEAREST at 15 and 50
-//! robots.
+//! robots. (By radio against by sight: `examples/radio_cost.rs`.)
 
 use std::hint::black_box;
 

@@ -119,6 +119,10 @@ impl Coordinator for RrtCoordinator {
             })
             .collect::<Result<Vec<_>, _>>()?;
         let world = World::new(paths, office.world.obstacles().to_vec())?;
+        let world = match office.world.radio() {
+            Some(radio) => world.with_radio(radio.clone())?,
+            None => world,
+        };
         let request = Request::Rrt {
             settings: self.settings.clone(),
             connectivity: Connectivity::General,

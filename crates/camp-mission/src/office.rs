@@ -67,9 +67,12 @@ pub struct MissionFile {
     pub tracking_bound_m: f64,
     /// The robots.
     pub robots: Vec<MissionRobot>,
-    /// The walls: their interiors block sight.
+    /// The walls: their interiors block sight (and by radio absorb their `attenuation_db`).
     #[serde(default)]
     pub obstacles: Vec<Obstacle>,
+    /// Links among the robots by radio, as a scenario's `[radio]` section gives them; by line
+    /// of sight without it.
+    pub links: Option<scenario::Radio>,
 }
 
 /// One robot of a mission file.
@@ -95,6 +98,7 @@ pub const REQUIRED: &Required = &[
     ("", &["base_station", "robots"]),
     ("robots", &["path"]),
     ("obstacles", &["polygon"]),
+    ("links", &["path_loss_exponent", "threshold_db"]),
 ];
 
 fn base_station<'de, D: Deserializer<'de>>(d: D) -> Result<Point, D::Error> {
@@ -215,9 +219,21 @@ impl MissionFile {
                 })
                 .collect(),
             obstacles: self.obstacles.clone(),
-            radio: None,
+            radio: self.links.clone(),
         };
-        let world = scenario.world()?;
+        // The scenario's `[radio]` is this file's `[links]`.
+        let world = scenario.world().map_err(|e| match e {
+            ScenarioError::Radio {
+                field,
+                value,
+                expected,
+            } => ScenarioError::Radio {
+                field: field.replacen("radio.", "links.", 1),
+                value,
+                expected: expected.replace("[radio]", "[links]"),
+            },
+            other => other,
+        })?;
         let finite = |field: String, value: f64, ok: bool, expected| {
             if value.is_finite() && ok {
                 Ok(())
@@ -425,6 +441,17 @@ mod tests {
                 "path[0]: a point is [x, y] in metres, got 3 numbers",
             ),
         ];
+        let links = "\n[links]\npath_loss_exponent = 3.0\nthreshold_db = 500.0\n";
+        let cases = cases.into_iter().chain([
+            (
+                format!("{OFFICE}{links}"),
+                "links.threshold_db = 500: must be within",
+            ),
+            (
+                OFFICE.replacen("4.1]]", "4.1]]\nattenuation_db = 5.0", 1),
+                "obstacles[0].attenuation_db = 5: only links by radio use it: add a [links] section",
+            ),
+        ]);
         for (text, message) in cases {
             let error = MissionFile::parse(&text)
                 .and_then(|m| m.office())
@@ -453,13 +480,17 @@ mod tests {
             "robots" => "robots = [{path = [[0.0, 0.0], [1.0, 0.0]]}]\n",
             "path" => "path = [[0.0, 0.0], [1.0, 0.0]]",
             "polygon" => "polygon = []",
+            "path_loss_exponent" => "path_loss_exponent = 3.0\n",
+            "threshold_db" => "threshold_db = 10.0\n",
             other => panic!("no text for {other}"),
         };
         let full = format!(
-            "{}{}obstacles = [{{{}}}]\n",
+            "{}{}obstacles = [{{{}}}]\n[links]\n{}{}",
             text_of("base_station"),
             text_of("robots"),
-            text_of("polygon")
+            text_of("polygon"),
+            text_of("path_loss_exponent"),
+            text_of("threshold_db")
         );
         assert_eq!(
             schema::matches_serde::<MissionFile>(REQUIRED, &full, text_of),

@@ -3,6 +3,7 @@
 
 use camp_coord::connectivity::Connectivity;
 use camp_coord::verify::Verifier;
+use camp_coord::world::World;
 use camp_mission::layers::{FileRoutes, RrtCoordinator};
 use camp_mission::mission::{BaseController, Mission, Outcome};
 use camp_mission::office::MissionFile;
@@ -109,6 +110,21 @@ fn in_the_office_the_tracking_bound_alone_does_not_keep_the_team_connected() {
         bound_only.iter().any(|&n| n > 0),
         "standing within the bound never broke a line of sight: {bound_only:?}"
     );
+}
+
+#[test]
+fn in_the_office_with_links_by_radio_every_step_is_connected_by_radio_not_by_sight() {
+    let mission = mission(include_str!("../../../scenarios/office_radio.toml"));
+    let world = mission.reference.world();
+    assert!(world.radio().is_some(), "the plan's world links by radio");
+    for kind in BaseController::ALL {
+        let outcome = mission.run(kind).expect("runs");
+        assert_eq!(disconnected_steps(&mission, &outcome), 0, "{kind}");
+    }
+    // The plan talks through plasterboard: by sight alone it is cut.
+    let sight = World::new(world.paths().to_vec(), world.obstacles().to_vec()).expect("a world");
+    let by_sight = Verifier::new(&sight, Connectivity::General).plan(mission.reference.waypoints());
+    assert!(by_sight.is_err(), "{by_sight:?}");
 }
 
 #[test]

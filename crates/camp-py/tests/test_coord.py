@@ -135,6 +135,26 @@ def test_verify_agrees_with_the_cli(cli, scenarios, tmp_path):
     assert verdict == json.loads(cli.run("verify", path, file, "--json", check=False).stdout)
 
 
+def test_links_by_radio_plan_and_verify_as_the_cli_does(cli, scenarios, tmp_path):
+    path = scenarios / "radio_office.toml"
+    scenario = camp.Scenario.load(path)
+    # Abreast at x = 7: robots 0 and 1 talk through the 5 dB wall (3 m, within its 4.3 m
+    # range); robots 0 and 2 are 6 m apart through it, too far.
+    assert scenario.links([7, 7, 7]) == [(0, 1), (1, 2)]
+    plan = camp.plan(scenario, seed=1)
+    assert plan.status == "solved"
+    theirs = cli.run("plan", path, "--seed", "1", "--no-timing", "--quiet").stdout
+    assert plan.to_json(timing=False) == theirs
+    file = tmp_path / "plan.json"
+    file.write_text(plan.to_json())
+    assert camp.verify(scenario, plan) == cli.json("verify", path, file)
+    # Robot 1 far ahead of the others: out of range.
+    dash = np.array([np.zeros(3), [0.0, 10.0, 0.0], scenario.lengths])
+    verdict = camp.verify(scenario, dash)
+    assert verdict["connected"] is False
+    assert all(o["by_radio"] for o in verdict["outages"])
+
+
 def test_verify_measures_the_outages_as_the_cli_does(cli, tmp_path):
     # The line from (t, 0) to (t, 2) crosses the wall for 4 < t < 5 at 1 m/s, 2 < t < 2.5 at
     # 2 m/s; with robot 1 at twice robot 0's speed on a path twice as long, for 16/7 < t < 4.

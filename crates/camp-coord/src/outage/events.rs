@@ -92,29 +92,25 @@ pub(super) struct Piece {
 
 impl Piece {
     /// Where the link starts or stops being longer than `range` (positive, finite) in the
-    /// open `(lo, hi)` within this piece: the distance is closest at `g*`, where it is
-    /// `d_min = |cross(D0, D1)| / |D1|` for the link's vector `D0 + g D1`, and equals the range
-    /// at `g* +- sqrt(range^2 - d_min^2) / |D1|`. Written about the closest approach, the
-    /// roots keep their accuracy where the range is tangent to the move (a double root).
-    pub fn range_events(&self, (lo, hi): (f64, f64), range: f64, out: &mut Vec<f64>) {
+    /// open `(lo, hi)` within this piece, ascending: the distance is closest at `g*`, where it
+    /// is `d_min = |cross(D0, D1)| / |D1|` for the link's vector `D0 + g D1`, and equals the
+    /// range at `g* +- sqrt(range^2 - d_min^2) / |D1|`. Written about the closest approach,
+    /// the roots keep their accuracy where the range is tangent to the move (a double root).
+    pub fn range_events(&self, (lo, hi): (f64, f64), range: f64) -> [Option<f64>; 2] {
         let [mi, mj] = self.ends;
         let d0 = [mj.a[0] - mi.a[0], mj.a[1] - mi.a[1]];
         let d1 = [mj.b[0] - mi.b[0], mj.b[1] - mi.b[1]];
         let speed = d1[0].hypot(d1[1]);
         if speed == 0.0 {
-            return;
+            return [None; 2];
         }
         let closest = -(d0[0] * d1[0] + d0[1] * d1[1]) / (speed * speed);
         let d_min = cross(d0, d1).abs() / speed;
         if d_min > range {
-            return;
+            return [None; 2];
         }
         let half = ((range - d_min) * (range + d_min)).sqrt() / speed;
-        for g in [closest - half, closest + half] {
-            if g > lo && g < hi {
-                out.push(g);
-            }
-        }
+        [closest - half, closest + half].map(|g| (g > lo && g < hi).then_some(g))
     }
 }
 

@@ -33,6 +33,7 @@
 mod events;
 #[cfg(test)]
 mod reference;
+mod timeline;
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -42,6 +43,7 @@ use crate::geometry::{Aabb, Point, convex_hull, convex_polygons_meet};
 use crate::radio::{RadioLinks, distance};
 use crate::world::World;
 use events::{Move, Piece, pair_events};
+use timeline::Timeline;
 
 /// How far a straight move from `x` towards `y` stays connected.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -274,9 +276,8 @@ enum Follow {
     /// (its stamp alone is current), until the pair's next event; no pair when both robots
     /// stay put, for the whole move.
     Closed,
-    /// By radio, through no opaque obstacle: only its timeline is followed, a pair of no
-    /// obstacle ([`TIMELINE`]) whose events are all the link's, with its range's, and whose
-    /// state is the link's.
+    /// By radio, through no opaque obstacle: only its timeline is followed ([`timeline`]), a
+    /// pair of no obstacle ([`TIMELINE`]) whose events are the instants the link flips.
     Radio,
 }
 
@@ -324,15 +325,18 @@ struct Tracks {
     motion: Move,
     follow: Vec<Follow>,
     /// Per followed link: its pairs, `pairs[range.0..range.1]`, its pieces, and by radio its
-    /// timeline pair once made.
+    /// timeline pair once made (whose `cursor` is its index in `timelines`).
     link_pairs: Vec<(u32, u32)>,
     link_pieces: Vec<(u32, u32)>,
     timeline: Vec<Option<u32>>,
     pieces: Vec<Piece>,
     pairs: Vec<Pair>,
     event_g: Vec<f64>,
-    /// Scratch for a timeline's cuts.
-    cuts: Vec<f64>,
+    /// The timelines of the links followed by radio, with their cuts and their pairs'
+    /// states.
+    timelines: Vec<Timeline>,
+    cuts: Vec<(f64, u32)>,
+    blocking: Vec<bool>,
     /// Each followed pair's next event: (fraction as ordered bits, pair, stamp).
     queue: BinaryHeap<Reverse<(u64, u32, u32)>>,
     found: Vec<f64>,
@@ -350,6 +354,9 @@ impl Tracks {
         self.link_pieces.resize(scene.links.len(), (0, 0));
         self.timeline.clear();
         self.timeline.resize(scene.links.len(), None);
+        self.timelines.clear();
+        self.cuts.clear();
+        self.blocking.clear();
         self.pieces.clear();
         self.pairs.clear();
         self.event_g.clear();
@@ -416,94 +423,35 @@ impl Tracks {
         }
         match (witness, scene.radio) {
             (Some(w), _) => {
-                self.follow_only(l, w, Follow::Closed);
+                self.follow_only(scene, l, w, Follow::Closed);
                 false
             }
             (None, None) => {
                 self.follow[l] = Follow::Open;
-                (first..end).for_each(|p| self.schedule(p));
+                (first..end).for_each(|p| self.schedule(scene, p));
                 true
             }
-            (None, Some(_)) => {
-                let t = self.timeline(l);
-                let open = !self.blocks_after(scene, t, g);
-                self.follow_only(l, t, Follow::Radio);
-                open
+            (None, Some(radio)) => {
+                let (t, closed) = self.timeline(scene, radio, l, g);
+                self.follow_only(scene, l, t, Follow::Radio);
+                !closed
             }
         }
     }
 
     /// Follows link `l` by pair `w` alone, as `follow` says.
-    fn follow_only(&mut self, l: usize, w: u32, follow: Follow) {
+    fn follow_only(&mut self, scene: &Scene, l: usize, w: u32, follow: Follow) {
         let (first, end) = self.link_pairs[l];
         for p in (first..end).chain(self.timeline[l]) {
             self.pairs[p as usize].stamp += 1;
         }
         self.follow[l] = follow;
-        self.schedule(w);
+        self.schedule(scene, w);
     }
 
-    /// Link `l`'s timeline pair, made on first use.
-    fn timeline(&mut self, l: usize) -> u32 {
-        *self.timeline[l].get_or_insert_with(|| {
-            self.pairs.push(Pair {
-                link: l as u32,
-                obstacle: TIMELINE,
-                events: None,
-                cursor: 0,
-                blocking: false,
-                stamp: 0,
-            });
-            (self.pairs.len() - 1) as u32
-        })
-    }
-
-    /// Leaves in `found`, ascending, the events of link `l`'s timeline: every event of its
-    /// pairs and the ends of its pieces, where its walls may change, and between two of
-    /// those where its distance crosses the range the walls there leave.
-    fn timeline_events(&mut self, scene: &Scene, radio: &RadioLinks, l: usize) {
-        let (first, end) = self.link_pairs[l];
-        let mut cuts = std::mem::take(&mut self.cuts);
-        cuts.clear();
-        for p in first..end {
-            let (a, b) = self.events(scene, p);
-            cuts.extend_from_slice(&self.event_g[a as usize..b as usize]);
-        }
-        let (from, to) = self.link_pieces[l];
-        let pieces = &self.pieces[from as usize..to as usize];
-        cuts.extend(pieces.iter().map(|p| p.g0).filter(|&g| g > 0.0));
-        cuts.sort_unstable_by(f64::total_cmp);
-        cuts.dedup();
-        let link = &scene.links[l];
-        let obstacles = scene.world.obstacles();
-        self.found.clear();
-        let mut lo = 0.0;
-        for hi in cuts.iter().copied().chain([1.0]) {
-            let mid = 0.5 * (lo + hi);
-            let a = self.motion.position(scene.world, link.i, mid);
-            let b = self.motion.position(scene.world, link.j, mid);
-            let walls = (first..end)
-                .map(|p| self.pairs[p as usize].obstacle as usize)
-                .filter(|&k| obstacles[k].blocks(a, b));
-            let range = radio.range_m(radio.walls_db(walls));
-            if range > 0.0
-                && range.is_finite()
-                && let Some(piece) = pieces.iter().find(|p| p.g0 <= mid && mid <= p.g1)
-            {
-                piece.range_events((lo, hi), range, &mut self.found);
-            }
-            if hi < 1.0 {
-                self.found.push(hi);
-            }
-            lo = hi;
-        }
-        self.cuts = cuts;
-    }
-
-    /// Whether pair `p`'s obstacle blocks its link just after `g` (a timeline pair: whether
-    /// the link is closed), by the exact test in the middle of the pair's interval between
-    /// events there (remembered until its next event); leaves its cursor at its first event
-    /// after `g`.
+    /// Whether pair `p`'s obstacle blocks its link just after `g`, by the exact test in the
+    /// middle of the pair's interval between events there (remembered until its next event);
+    /// leaves its cursor at its first event after `g`.
     fn blocks_after(&mut self, scene: &Scene, p: u32, g: f64) -> bool {
         let pair = self.pairs[p as usize];
         if let Some((from, to)) = pair.events {
@@ -524,16 +472,14 @@ impl Tracks {
         let l = pair.link as usize;
         let a = self.motion.position(scene.world, scene.links[l].i, mid);
         let b = self.motion.position(scene.world, scene.links[l].j, mid);
-        let blocking = match pair.obstacle {
-            TIMELINE => !scene.open_between(l, a, b),
-            k => scene.world.obstacles()[k as usize].blocks(a, b),
-        };
+        let blocking = scene.world.obstacles()[pair.obstacle as usize].blocks(a, b);
         let pair = &mut self.pairs[p as usize];
         (pair.cursor, pair.blocking) = (from + c as u32, blocking);
         blocking
     }
 
-    /// Pair `p`'s events, `event_g[from..to]`, computed on first use.
+    /// Pair `p`'s events, `event_g[from..to]`, computed on first use (a timeline's are made
+    /// with it), for [`Tracks::blocks_after`] to test its state by.
     fn events(&mut self, scene: &Scene, p: u32) -> (u32, u32) {
         let pair = self.pairs[p as usize];
         if let Some(range) = pair.events {
@@ -541,20 +487,15 @@ impl Tracks {
         }
         let l = pair.link as usize;
         let (from, to) = self.link_pieces[l];
-        match (pair.obstacle, scene.radio) {
-            (TIMELINE, Some(radio)) => self.timeline_events(scene, radio, l),
-            (k, _) => {
-                let k = k as usize;
-                self.found.clear();
-                pair_events(
-                    &self.pieces[from as usize..to as usize],
-                    &scene.world.obstacles()[k],
-                    &scene.convex[k],
-                    &mut self.found,
-                );
-                self.found.sort_unstable_by(f64::total_cmp);
-            }
-        }
+        let k = pair.obstacle as usize;
+        self.found.clear();
+        pair_events(
+            &self.pieces[from as usize..to as usize],
+            &scene.world.obstacles()[k],
+            &scene.convex[k],
+            &mut self.found,
+        );
+        self.found.sort_unstable_by(f64::total_cmp);
         let start = self.event_g.len() as u32;
         self.event_g.extend_from_slice(&self.found);
         let range = (start, self.event_g.len() as u32);
@@ -562,8 +503,11 @@ impl Tracks {
         range
     }
 
-    /// Queues pair `p`'s next event, voiding any older entry.
-    fn schedule(&mut self, p: u32) {
+    /// Queues pair `p`'s next event (a timeline's next flip), voiding any older entry.
+    fn schedule(&mut self, scene: &Scene, p: u32) {
+        if let (TIMELINE, Some(radio)) = (self.pairs[p as usize].obstacle, scene.radio) {
+            return self.schedule_flip(scene, radio, p);
+        }
         let pair = &mut self.pairs[p as usize];
         pair.stamp += 1;
         let (_, to) = pair.events.expect("a followed pair's events are known");
@@ -596,9 +540,18 @@ impl Tracks {
             }
             let l = self.pairs[p as usize].link as usize;
             let (i, j) = (scene.links[l].i, scene.links[l].j);
+            if self.follow[l] == Follow::Radio {
+                if self.flip(p) {
+                    open.remove(i, j);
+                } else {
+                    open.insert(i, j);
+                }
+                self.schedule(scene, p);
+                continue;
+            }
             match (self.follow[l], self.blocks_after(scene, p, g)) {
                 (Follow::Open, true) => {
-                    self.follow_only(l, p, Follow::Closed);
+                    self.follow_only(scene, l, p, Follow::Closed);
                     open.remove(i, j);
                 }
                 (Follow::Closed, false) => {
@@ -606,15 +559,7 @@ impl Tracks {
                         open.insert(i, j);
                     }
                 }
-                (Follow::Radio, closed) => {
-                    if closed {
-                        open.remove(i, j);
-                    } else {
-                        open.insert(i, j);
-                    }
-                    self.schedule(p);
-                }
-                _ => self.schedule(p),
+                _ => self.schedule(scene, p),
             }
         }
     }
