@@ -779,8 +779,8 @@ fn summary(answer: &Answer) -> std::result::Result<String, Unsolved> {
         ))),
         (Status::GaveUp { budget, .. }, Stats::Rrt(s)) => Err(Unsolved::GaveUp(format!(
             "gave up after {} nodes and {seconds:.1} s ({} budget) without reaching the goal; \
-             the RRT cannot tell a hard problem from an unsolvable one (for parallel paths, try \
-             --method exact)",
+             the RRT cannot tell a hard problem from an unsolvable one (for parallel paths and \
+             links by sight, try --method exact)",
             s.nodes,
             budget.name()
         ))),

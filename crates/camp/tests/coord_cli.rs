@@ -737,6 +737,38 @@ fn radio_margins_are_printed_per_link_and_radio_links_are_planned_and_verified()
     let verdict: serde_json::Value = serde_json::from_slice(&verdict.stdout).expect("JSON");
     let outages = verdict["outages"].as_array().expect("outages");
     assert!(outages.iter().all(|o| o["by_radio"] == true), "{verdict}");
+    // Through 30 dB walls no plan stays connected; the least-outage plan's outages are the
+    // verifier's, by radio.
+    let thick = std::fs::read_to_string(&office)
+        .expect("readable")
+        .replace("attenuation_db = 5.0", "attenuation_db = 30.0");
+    std::fs::write(dir.path().join("thick.toml"), thick).expect("writable");
+    let least = camp(
+        &[
+            "plan",
+            "thick.toml",
+            "--objective",
+            "least-outage",
+            "--speeds",
+            "1,1,1",
+            "--max-nodes",
+            "300",
+            "-o",
+            "least.json",
+        ],
+        dir.path(),
+    );
+    assert!(least.status.success(), "{}", stderr(&least));
+    let plan = written_json(dir.path(), "least.json");
+    assert_eq!(plan["status"], "least_outage");
+    let verdict = camp(
+        &["verify", "thick.toml", "least.json", "--json"],
+        dir.path(),
+    );
+    let verdict: Value = serde_json::from_slice(&verdict.stdout).expect("JSON");
+    assert_eq!(verdict["outages"], plan["outages"]);
+    let outages = plan["outages"].as_array().expect("outages");
+    assert!(!outages.is_empty() && outages.iter().all(|o| o["by_radio"] == true));
 }
 
 #[test]
