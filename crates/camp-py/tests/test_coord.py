@@ -136,7 +136,7 @@ def test_verify_agrees_with_the_cli(cli, scenarios, tmp_path):
 
 
 def test_links_by_radio_plan_and_verify_as_the_cli_does(cli, scenarios, tmp_path):
-    path = scenarios / "radio_office.toml"
+    path = scenarios / "radio_relay.toml"
     scenario = camp.Scenario.load(path)
     # Abreast at x = 7: robots 0 and 1 talk through the 5 dB wall (3 m, within its 4.3 m
     # range); robots 0 and 2 are 6 m apart through it, too far.

@@ -669,7 +669,7 @@ fn a_relay_grazing_a_vertex_at_the_start_holds_its_robots_there() {
 #[test]
 fn radio_margins_are_printed_per_link_and_radio_links_are_planned_and_verified() {
     let dir = tempfile::tempdir().expect("a temporary folder");
-    let (walls, office) = (scenario("radio_walls.toml"), scenario("radio_office.toml"));
+    let (walls, office) = (scenario("radio_walls.toml"), scenario("radio_relay.toml"));
     let at_start = json(&camp(
         &["radio", "margin", path_str(&walls), "--json"],
         dir.path(),

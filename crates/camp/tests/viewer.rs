@@ -258,7 +258,7 @@ fn the_viewer_animates_plans_of_both_planners_in_chromium() {
     // (scenario, planner flags or none for the unplanned motion)
     let runs: [(&str, Option<&[&str]>); 5] = [
         ("fig6_4.toml", Some(&["--seed", "1", "--shortcut"])),
-        ("radio_office.toml", Some(&["--seed", "1"])),
+        ("radio_relay.toml", Some(&["--seed", "1"])),
         ("fig6_14.toml", Some(&["--method", "exact"])),
         ("two_robots.toml", Some(&["--seed", "1"])),
         ("fig6_4.toml", None),
