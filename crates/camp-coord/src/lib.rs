@@ -10,8 +10,8 @@
 //! proves infeasibility, and [`planner`], the one entry point to both that verifies what they
 //! find. Plans, their files and timed trajectories are in [`plan`], what a viewer animates of
 //! them in [`movie`], and the experiments of Figs 6.8-6.11 and Section 6.4 in [`experiment`].
-//! Links are by line of sight; [`radio`] also decides them by a link budget through walls (on
-//! camp-radio's model), so far at configurations.
+//! Links are by line of sight, or by [`radio`]: a link budget through walls (on camp-radio's
+//! model), detected as exactly along moves.
 //!
 //! From a scenario file to a verified plan, its timed trajectories and a viewer page:
 //!

@@ -103,7 +103,7 @@ impl RadioView {
     pub fn of(radio: &RadioLinks) -> Self {
         let d0 = radio.budget.min_distance_m;
         RadioView {
-            margin_at_db: radio.budget.snr_db(d0) - radio.fade_margin_db - radio.threshold_db,
+            margin_at_db: radio.margin_db(d0, 0.0),
             path_loss_exponent: radio.budget.path_loss_exponent,
             min_distance_m: d0,
         }

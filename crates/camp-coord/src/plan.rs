@@ -217,8 +217,14 @@ impl std::fmt::Display for Outage {
             (false, [k]) => write!(f, ", blocked by obstacle {k}"),
             (false, ks) => write!(f, ", blocked by obstacles {ks:?}"),
             (true, []) => write!(f, ", out of radio range"),
-            (true, [k]) => write!(f, ", short of their radio budget through obstacle {k}"),
-            (true, ks) => write!(f, ", short of their radio budget through obstacles {ks:?}"),
+            (true, [k]) => write!(
+                f,
+                ", short of their radio budget, passing through obstacle {k}"
+            ),
+            (true, ks) => write!(
+                f,
+                ", short of their radio budget, passing through obstacles {ks:?}"
+            ),
         }
     }
 }

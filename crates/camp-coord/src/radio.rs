@@ -74,7 +74,7 @@ impl RadioLinks {
                     path_loss_db: self.budget.path_loss_db(distance_m),
                     walls_db,
                     snr_db,
-                    margin_db: snr_db - self.threshold_db,
+                    margin_db: self.margin_db(distance_m, walls_db),
                 });
             }
         }
@@ -101,11 +101,16 @@ impl RadioLinks {
             .fold(0.0, |sum, o| sum + self.attenuation_db[o])
     }
 
-    /// Whether a link of `distance_m` through walls absorbing `walls_db` is open: the one
-    /// test of a link's budget, which [`RadioLinks::margins`] and every method along moves
-    /// share, as they share the line-of-sight predicate.
+    /// What a link of `distance_m` through walls absorbing `walls_db` has to spare over the
+    /// threshold, dB: the one formula of a link's budget, which [`RadioLinks::margins`], the
+    /// viewer and every method along moves share, as they share the line-of-sight predicate.
+    pub fn margin_db(&self, distance_m: f64, walls_db: f64) -> f64 {
+        self.budget.snr_db(distance_m) - walls_db - self.fade_margin_db - self.threshold_db
+    }
+
+    /// Whether a link of `distance_m` through walls absorbing `walls_db` is open.
     pub fn open(&self, distance_m: f64, walls_db: f64) -> bool {
-        self.budget.snr_db(distance_m) - walls_db - self.fade_margin_db - self.threshold_db >= 0.0
+        self.margin_db(distance_m, walls_db) >= 0.0
     }
 
     /// Whether `obstacle` is opaque: no link through it is open.
@@ -118,7 +123,7 @@ impl RadioLinks {
     /// the budget's least distance, where the loss stops growing) is open.
     pub fn range_m(&self, walls_db: f64) -> f64 {
         let b = &self.budget;
-        let spare = b.snr_db(b.min_distance_m) - walls_db - self.fade_margin_db - self.threshold_db;
+        let spare = self.margin_db(b.min_distance_m, walls_db);
         if spare.is_nan() || spare < 0.0 {
             return 0.0;
         }

@@ -13,11 +13,16 @@
 //!
 //! By radio ([`crate::radio`]) a link's walls are fixed between two of the line-of-sight roots,
 //! and so is its range: the roots of `|b(g) - a(g)|^2 = range^2` there cut the intervals too,
-//! and each stretch's state is the link budget at its middle.
+//! and each stretch's state is the link budget at its middle. That quadratic is expanded in
+//! `g`, so where the range is nearly tangent to the move its roots are good only to about
+//! 1e-8 of the move (the detector writes it about the closest approach instead): the two may
+//! place the ends of so brief a closure differently, or the verifier miss one narrower than
+//! that; each stretch's state is still the exact budget at its middle.
 //!
 //! It assumes nothing the detector assumes (no convex-vertex reasoning, no culling, no
 //! special cases for robots touching obstacles) and shares with it only the robots' motion
-//! along their paths, the notion of connectivity and the link budget's test.
+//! along their paths, the notion of connectivity and, by radio, the link budget's formulas
+//! ([`RadioLinks::margin_db`] and the range and walls derived from it, and the distance).
 
 use std::time::Instant;
 
@@ -121,9 +126,11 @@ fn lost(cut_off: &[usize], down: &[DownLink]) -> String {
                 (false, [k]) => format!("{i}-{j} (blocked by obstacle {k})"),
                 (false, ks) => format!("{i}-{j} (blocked by obstacles {ks:?})"),
                 (true, []) => format!("{i}-{j} (out of radio range)"),
-                (true, [k]) => format!("{i}-{j} (short of its radio budget through obstacle {k})"),
+                (true, [k]) => {
+                    format!("{i}-{j} (short of its radio budget, passing through obstacle {k})")
+                }
                 (true, ks) => {
-                    format!("{i}-{j} (short of its radio budget through obstacles {ks:?})")
+                    format!("{i}-{j} (short of its radio budget, passing through obstacles {ks:?})")
                 }
             }
         })
@@ -493,6 +500,7 @@ impl Verifier<'_> {
     /// world of links by `radio` (whose `solids` are all the obstacles), their budget through
     /// the obstacles they see each other through is met.
     fn linked(&self, solids: &[Solid], radio: Option<&RadioLinks>, a: Point, b: Point) -> bool {
+        debug_assert!(radio.is_none() || solids.len() == self.solids.len());
         match radio {
             None => sees(solids, a, b),
             Some(radio) => radio.open(distance(a, b), self.walls_db(radio, a, b)),
@@ -521,8 +529,9 @@ impl Verifier<'_> {
             return Vec::new();
         };
         let (pieces, at) = straight(a, b);
+        let cuts = sight_cuts(&self.solids, &pieces);
         let mut out: Vec<(f64, f64)> = Vec::new();
-        for (g0, walls_db, _) in self.walls(&self.solids, radio, &pieces, at) {
+        for (g0, walls_db, _) in self.walls(radio, &cuts, at) {
             if out.last().is_none_or(|&(_, last)| last != walls_db) {
                 out.push((g0, walls_db));
             }
@@ -530,18 +539,15 @@ impl Verifier<'_> {
         out
     }
 
-    /// The stretches of `[0, 1]` between consecutive instants where the line of sight between
-    /// ends moving through `pieces` (ascending, covering `[0, 1]`) may start or stop missing
-    /// one of `solids` (the roots of the polynomials that decide it), each as its start, what
-    /// the obstacles across it absorb by `radio` (fixed over it), and its end.
+    /// The stretches between consecutive `cuts` (the [`sight_cuts`] of ends at `at(g)`, past
+    /// all the obstacles), each as its start, what the obstacles across it absorb by `radio`
+    /// (fixed over it), and its end.
     fn walls(
         &self,
-        solids: &[Solid],
         radio: &RadioLinks,
-        pieces: &[Piece],
+        cuts: &[f64],
         at: impl Fn(f64) -> [Point; 2],
     ) -> Vec<(f64, f64, f64)> {
-        let cuts = sight_cuts(solids, pieces);
         cuts.windows(2)
             .map(|w| {
                 let [a, b] = at(0.5 * (w[0] + w[1]));
@@ -566,7 +572,8 @@ impl Verifier<'_> {
     ) -> Vec<[f64; 2]> {
         let mut cuts = sight_cuts(solids, pieces);
         if let Some(radio) = radio {
-            for (lo, walls_db, hi) in self.walls(solids, radio, pieces, &at) {
+            let stretches = self.walls(radio, &cuts, &at);
+            for (lo, walls_db, hi) in stretches {
                 let range = radio.range_m(walls_db);
                 let mid = 0.5 * (lo + hi);
                 let piece = pieces.iter().find(|p| p.0 <= mid && mid <= p.1);

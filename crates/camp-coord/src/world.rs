@@ -52,6 +52,16 @@ pub enum WorldError {
         /// Obstacles in the world.
         obstacles: usize,
     },
+    /// A radio model with a value no link budget can use.
+    #[error("the radio model's {field} is {value}; it must be {expected}")]
+    Radio {
+        /// The field, as [`RadioLinks`] and its budget name it.
+        field: String,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        expected: &'static str,
+    },
 }
 
 /// How far every path must stay from every obstacle, m. A robot cannot drive touching a wall,
@@ -125,6 +135,63 @@ impl World {
             return Err(WorldError::Attenuations {
                 got: radio.attenuation_db.len(),
                 obstacles: self.obstacles.len(),
+            });
+        }
+        let b = &radio.budget;
+        let finite: fn(f64) -> bool = f64::is_finite;
+        let positive: fn(f64) -> bool = |v| v.is_finite() && v > 0.0;
+        let checks = [
+            ("budget.tx_power_dbm", b.tx_power_dbm, "finite", finite),
+            (
+                "budget.antenna_gains_db",
+                b.antenna_gains_db,
+                "finite",
+                finite,
+            ),
+            (
+                "budget.noise_floor_dbm",
+                b.noise_floor_dbm,
+                "finite",
+                finite,
+            ),
+            (
+                "budget.wavelength_m",
+                b.wavelength_m,
+                "finite and > 0",
+                positive,
+            ),
+            (
+                "budget.min_distance_m",
+                b.min_distance_m,
+                "finite and > 0",
+                positive,
+            ),
+            (
+                "budget.path_loss_exponent",
+                b.path_loss_exponent,
+                "finite and >= 0",
+                |v| v.is_finite() && v >= 0.0,
+            ),
+            ("threshold_db", radio.threshold_db, "finite", finite),
+            ("fade_margin_db", radio.fade_margin_db, "finite", finite),
+        ];
+        let walls = radio.attenuation_db.iter().enumerate().map(|(k, &a)| {
+            let field = format!("attenuation_db[{k}]");
+            (
+                field,
+                a,
+                ">= 0 (infinite: opaque)",
+                (|v| v >= 0.0) as fn(f64) -> bool,
+            )
+        });
+        let checks = checks
+            .into_iter()
+            .map(|(f, v, e, ok)| (f.to_string(), v, e, ok));
+        if let Some((field, value, expected, _)) = checks.chain(walls).find(|c| !(c.3)(c.1)) {
+            return Err(WorldError::Radio {
+                field,
+                value,
+                expected,
             });
         }
         Ok(World {
@@ -210,6 +277,32 @@ mod tests {
             "seen past its corner"
         );
         assert_eq!(world.positions(&[5.0, 99.0]), vec![[5.0, 0.0], [10.0, 2.0]]);
+    }
+
+    #[test]
+    fn radio_models_no_budget_can_use_are_refused_by_field() {
+        let world = || crate::fixtures::walled(9.0);
+        let radio = crate::fixtures::radio;
+        assert!(world().with_radio(radio(5.0, vec![f64::INFINITY])).is_ok());
+        let refused = |model: RadioLinks| match world().with_radio(model) {
+            Err(WorldError::Radio { field, .. }) => field,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(refused(radio(5.0, vec![-1.0])), "attenuation_db[0]");
+        assert_eq!(refused(radio(5.0, vec![f64::NAN])), "attenuation_db[0]");
+        let mut model = radio(5.0, vec![3.0]);
+        model.budget.min_distance_m = 0.0;
+        assert_eq!(refused(model), "budget.min_distance_m");
+        let mut model = radio(5.0, vec![3.0]);
+        model.fade_margin_db = f64::NAN;
+        assert_eq!(refused(model), "fade_margin_db");
+        assert_eq!(
+            world().with_radio(radio(5.0, vec![])),
+            Err(WorldError::Attenuations {
+                got: 0,
+                obstacles: 1
+            })
+        );
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! The three layers of Fig 1.4 as interfaces, with the implementations the office mission
 //! uses. Communication awareness lives inside a layer and leaves the interfaces alone: the
-//! coordinator keeps lines of sight, a motion controller may exploit fading within the slack
-//! the coordinator grants.
+//! coordinator keeps the robots' links (by sight or by radio), a motion controller may exploit
+//! fading within the slack the coordinator grants.
 //!
 //! - [`MissionPlanner`]: which places each robot visits, in order.
 //! - [`Coordinator`]: paths through those places and a timed plan for all robots together (a

@@ -171,8 +171,8 @@ impl Scenario {
         Ok(array2(py, &self.world.positions(&x)))
     }
 
-    /// The open lines of sight at configuration `x`: the pairs `(i, j)`, `i < j`, that no
-    /// obstacle's interior blocks.
+    /// The open links at configuration `x`: the pairs `(i, j)`, `i < j`, that no obstacle's
+    /// interior blocks, or by radio whose link budget is met.
     fn links(&self, x: Vec<f64>) -> PyResult<Vec<(usize, usize)>> {
         let links = self.world.links(&self.configuration(x)?);
         Ok(camp_coord::connectivity::pairs(self.robots())

@@ -530,7 +530,7 @@ fn draw_plan(world: &World, plan: &Plan, args: &PlanArgs, cspace: bool) -> Resul
             (
                 timed_snapshots(world, &plan.waypoints, args.snapshots),
                 format!(
-                    "{name}: the {} plan (red dashes: blocked lines of sight)",
+                    "{name}: the {} plan (red dashes: links down)",
                     match (exact, plan.objective) {
                         (true, _) => "exact least-outage",
                         (false, Objective::LeastOutage) => "RRT*'s least-outage",

@@ -23,7 +23,8 @@
 //! event; only an open link follows every obstacle it may meet. A move that stays connected
 //! so costs about a spanning tree of open links, and an outage the links across the cut,
 //! each usually settled by one blocking obstacle. The answers are those of following every
-//! link against every obstacle (tested against that, and the verifier).
+//! link against every obstacle (tested against that by sight, and against the verifier by
+//! sight and by radio).
 //!
 //! **By radio** ([`crate::radio`]) a link is open while its budget through the obstacles it
 //! passes is met. Its walls change only at its pairs' events, and between two of them it is

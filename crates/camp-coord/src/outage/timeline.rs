@@ -41,9 +41,9 @@ pub(super) struct Timeline {
 }
 
 impl Tracks {
-    /// Link `l`'s timeline from just after `from` to the end of the move, made on first use
-    /// (a link followed by it stays so for the rest of the move): its pair, and whether the
-    /// link is closed just after `from`.
+    /// Link `l`'s timeline from just after `from` to the end of the move, made once (a link
+    /// followed by it stays so for the rest of the move): its pair, and whether the link is
+    /// closed just after `from`.
     pub(super) fn timeline(
         &mut self,
         scene: &Scene,
@@ -51,10 +51,10 @@ impl Tracks {
         l: usize,
         from: f64,
     ) -> (u32, bool) {
-        if let Some(t) = self.timeline[l] {
-            let closed = self.timelines[self.pairs[t as usize].cursor as usize].closed;
-            return (t, closed);
-        }
+        debug_assert!(
+            self.timeline[l].is_none(),
+            "a link followed by radio stays so"
+        );
         let (first, end) = self.link_pairs[l];
         let (cuts_from, blocking) = (self.cuts.len() as u32, self.blocking.len() as u32);
         for p in first..end {

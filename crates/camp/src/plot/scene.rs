@@ -17,7 +17,7 @@ use super::{FONT, Kind, PALETTE, Ticks, axes, legend, register_font, titled};
 pub enum Look {
     /// Open: solid green.
     Open,
-    /// Blocked by an obstacle: dashed red.
+    /// Down (blocked by an obstacle, or by radio short of its budget): dashed red.
     Blocked,
     /// Open, but given up at this switch of topology: dashed green (Fig 6.14).
     GivenUp,
