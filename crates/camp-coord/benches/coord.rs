@@ -7,6 +7,7 @@ use std::hint::black_box;
 
 use camp_coord::cells;
 use camp_coord::connectivity::Connectivity;
+use camp_coord::experiment::chained_moves;
 use camp_coord::outage::{ExactDetector, OutageDetector, along};
 use camp_coord::rrt::tree::Tree;
 use camp_coord::rrt::{Settings, Variant, plan};
@@ -55,24 +56,6 @@ fn outage_queries(c: &mut Criterion) {
     group.finish();
 }
 
-/// `n` moves as an RRT's tips make them: from the start towards uniform random
-/// configurations, each from where the last stopped.
-fn chained_moves(world: &World, n: usize) -> Vec<(Vec<f64>, Vec<f64>)> {
-    let goal = world.goal();
-    let mut rng = ChaCha8Rng::seed_from_u64(2);
-    let mut detector = ExactDetector::new(world, Connectivity::General);
-    let mut x = vec![0.0; goal.len()];
-    (0..n)
-        .map(|_| {
-            let y: Vec<f64> = goal.iter().map(|&l| rng.random_range(0.0..=l)).collect();
-            let reach = detector.reach(&x, &y);
-            let mut next = vec![0.0; x.len()];
-            along(&x, &y, reach.fraction, &mut next);
-            (std::mem::replace(&mut x, next), y)
-        })
-        .collect()
-}
-
 /// The detector against the team's size: large-triangle corridors of 5, 15 and 50 robots.
 fn team_sizes(c: &mut Criterion) {
     let mut group = c.benchmark_group("outage detector, corridors with large triangles");
@@ -87,7 +70,7 @@ fn team_sizes(c: &mut Criterion) {
             .generate(&mut ChaCha8Rng::seed_from_u64(3))
             .expect("corridors draw");
         let world = scenario.world().expect("a valid scenario");
-        let moves = chained_moves(&world, 200);
+        let moves = chained_moves(&world, 200, 2);
         let mut detector = ExactDetector::new(&world, Connectivity::General);
         group.throughput(Throughput::Elements(moves.len() as u64));
         group.bench_function(format!("{n} robots, 200 chained moves"), |b| {

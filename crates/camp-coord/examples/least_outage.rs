@@ -1,6 +1,6 @@
 //! Least-outage plans on random corridors (parallel paths, triangles of 90 % of the spacing)
 //! that no connected plan crosses: the exact search's optimum and time, and how soon the
-//! anytime RRT* comes within 10 % of it, as a Markdown table (docs/benchmarks.md).
+//! anytime roadmap search comes within 10 % of it, as a Markdown table (docs/benchmarks.md).
 //!
 //! `cargo run --release -p camp-coord --example least_outage -- [SECONDS] [TRIALS]`
 //! (defaults: 10 s per anytime run, 8 instances per team size).
@@ -30,7 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let trials: u64 = args.next().map_or(Ok(8), |a| a.parse())?;
     println!(
         "| robots | instances (disconnected) | exact: median time | exact: median longest \
-         outage | RRT*: within 10 % in {seconds} s | RRT*: median time to 10 % | RRT*: median \
+         outage | anytime: within 10 % in {seconds} s | anytime: median time to 10 % | anytime: median \
          ratio at {seconds} s |"
     );
     println!("|---|---|---|---|---|---|---|");

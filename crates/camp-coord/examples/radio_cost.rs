@@ -15,12 +15,13 @@
 use std::time::Instant;
 
 use camp_coord::connectivity::Connectivity;
-use camp_coord::outage::{ExactDetector, OutageDetector, along};
+use camp_coord::experiment::chained_moves;
+use camp_coord::outage::{ExactDetector, OutageDetector};
 use camp_coord::radio::RadioLinks;
 use camp_coord::scenario::{Corridors, Format, Scenario};
 use camp_coord::world::World;
 use camp_radio::link::{LinkBudget, Transceiver};
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 const MOVES: usize = 200;
@@ -57,24 +58,6 @@ fn models(sight: World) -> Vec<(&'static str, World)> {
     ]
 }
 
-/// `n` moves from the start towards uniform random configurations, each from where the last
-/// stopped.
-fn chained_moves(world: &World, n: usize) -> Vec<(Vec<f64>, Vec<f64>)> {
-    let goal = world.goal();
-    let mut rng = ChaCha8Rng::seed_from_u64(2);
-    let mut detector = ExactDetector::new(world, Connectivity::General);
-    let mut x = vec![0.0; goal.len()];
-    (0..n)
-        .map(|_| {
-            let y: Vec<f64> = goal.iter().map(|&l| rng.random_range(0.0..=l)).collect();
-            let reach = detector.reach(&x, &y);
-            let mut next = vec![0.0; x.len()];
-            along(&x, &y, reach.fraction, &mut next);
-            (std::mem::replace(&mut x, next), y)
-        })
-        .collect()
-}
-
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
@@ -105,7 +88,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .into_iter()
             .filter(|(model, _)| only.is_none_or(|o| o[0] == name && o[1] == *model))
             .map(|(model, world)| {
-                let moves = chained_moves(&world, MOVES);
+                let moves = chained_moves(&world, MOVES, 2);
                 (model, world, moves)
             })
             .collect();

@@ -488,8 +488,8 @@ impl LeastAnswer {
 /// The plan with the least longest outage, then the least total time disconnected, at the
 /// robots' top `speeds` (m/s): for [`Request::Exact`] the exact search over the restricted
 /// problem's cells, optimal and its own lower bound for convex obstacles; for
-/// [`Request::Rrt`] the anytime RRT* under its notion of connectivity, with the request's
-/// seed, node budget and time limit, which returns the best plan it found. The start and goal
+/// [`Request::Rrt`] the anytime roadmap search under its notion of connectivity, with the
+/// request's seed, node budget and time limit, which returns the best plan it found. The start and goal
 /// must be connected. The outages are measured by the verifier on the plan found.
 ///
 /// # Panics
@@ -520,7 +520,6 @@ pub fn least_outage(
                 max_nodes: settings.max_nodes,
                 time_limit: settings.time_limit,
                 seed: settings.seed,
-                ..rrt::AnytimeSettings::default()
             };
             let outcome = rrt::least_outage(world, *connectivity, speeds, &anytime);
             answer.waypoints = outcome.waypoints;

@@ -539,9 +539,10 @@ fn plan(
 /// the least total time disconnected, at the robots' top `speeds` (m/s, one for all or one per
 /// robot), as `camp plan --objective least-outage` does.
 ///
-/// `method="rrt"` (the default) is an anytime RRT* for any paths under `connectivity`
-/// `"general"` (default) or `"local"`, which improves its plan for `time_limit` s (default
-/// 10; `None` for no limit) or until the tree holds `max_nodes` vertices, from `seed`.
+/// `method="rrt"` (the default) is an anytime sampling-based search (a roadmap of connected
+/// configurations) for any paths under `connectivity` `"general"` (default) or `"local"`, which
+/// improves its plan for `time_limit` s (default 10; `None` for no limit) or until the roadmap
+/// holds `max_nodes` vertices, from `seed`.
 /// `method="exact"` searches the restricted problem's cells (parallel straight paths, local
 /// connectivity) and is optimal for convex obstacles: `lower_bound_s` then equals its longest
 /// outage; `max_cells` and `time_limit` bound it. The status is `"least_outage"` for a plan with

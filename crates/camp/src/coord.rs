@@ -142,7 +142,7 @@ pub enum ObjectiveArg {
     /// Keep the group connected throughout (Definitions 6.1.1 and 6.4.1).
     Connected,
     /// The least longest outage, then the least total time disconnected (Section 7.1.1):
-    /// exact and optimal with --method exact, an anytime RRT* with --method rrt.
+    /// exact and optimal with --method exact, an anytime roadmap search with --method rrt.
     LeastOutage,
 }
 
@@ -249,8 +249,8 @@ pub struct PlanArgs {
     pub method: MethodArg,
     /// The problem: a plan connected throughout, or the plan with the least longest outage
     /// (then the least total time disconnected) at the robots' top speeds. The least-outage
-    /// RRT* takes --seed, --max-nodes, --time-limit and --connectivity, not the RRT's
-    /// --variant, --shortcut or --partial.
+    /// search of --method rrt (an anytime roadmap) takes --seed, --max-nodes, --time-limit and
+    /// --connectivity, not the RRT's --variant, --shortcut or --partial.
     #[arg(long, value_enum, default_value_t = ObjectiveArg::Connected)]
     pub objective: ObjectiveArg,
     /// When no connected plan is found (proven infeasible by the exact method, or the RRT's
@@ -533,7 +533,7 @@ fn draw_plan(world: &World, plan: &Plan, args: &PlanArgs, cspace: bool) -> Resul
                     "{name}: the {} plan (red dashes: links down)",
                     match (exact, plan.objective) {
                         (true, _) => "exact least-outage",
-                        (false, Objective::LeastOutage) => "RRT*'s least-outage",
+                        (false, Objective::LeastOutage) => "anytime least-outage",
                         (false, Objective::Connected) => "RRT's",
                     }
                 ),

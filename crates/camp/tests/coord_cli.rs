@@ -1852,7 +1852,7 @@ fn least_outage_plans_are_written_with_their_outages_and_keep_the_exit_codes() {
         "{}",
         stderr(&out)
     );
-    // The anytime RRT* under general connectivity: the best plan within its node budget, whose
+    // The anytime search under general connectivity: the best plan within its node budget, whose
     // outages camp verify measures alike; a connected scenario gets a connected plan.
     let out = camp(
         &[

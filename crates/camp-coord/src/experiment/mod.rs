@@ -5,7 +5,7 @@
 
 use std::time::Instant;
 
-use rand::SeedableRng;
+use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -26,6 +26,25 @@ mod shard;
 pub use exact::{ExactStatus, ExactSuite, ExactSummary, ExactTrial, RrtAnswer};
 pub use histogram::{BINS_PER_OCTAVE, HistogramError, LogHistogram};
 pub use shard::{Job, MergeError, Shard, ShardError, ShardFile, merge};
+
+/// `n` moves as an RRT's tips make them, for measuring a detector: from the start towards
+/// configurations drawn uniformly from `seed`, each from where the exact detector says the
+/// last one stopped.
+pub fn chained_moves(world: &World, n: usize, seed: u64) -> Vec<(Vec<f64>, Vec<f64>)> {
+    let goal = world.goal();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut detector = ExactDetector::new(world, Connectivity::General);
+    let mut x = vec![0.0; goal.len()];
+    (0..n)
+        .map(|_| {
+            let y: Vec<f64> = goal.iter().map(|&l| rng.random_range(0.0..=l)).collect();
+            let reach = detector.reach(&x, &y);
+            let mut next = vec![0.0; x.len()];
+            crate::outage::along(&x, &y, reach.fraction, &mut next);
+            (std::mem::replace(&mut x, next), y)
+        })
+        .collect()
+}
 
 /// Random scenarios of one kind and size, checked when made, so that every draw ends (each
 /// generator tries a bounded number of times).

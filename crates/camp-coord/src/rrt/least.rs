@@ -1,21 +1,29 @@
-//! Least-outage plans for any scenario: an anytime RRT* (Karaman and Frazzoli's rewiring
-//! tree) whose cost is the exact outage measure of the verifier along its edges. It keeps the
-//! best plan to the goal found so far, which only ever improves, and stops at its budget.
+//! Least-outage plans for any scenario: an anytime search over a roadmap of connected
+//! configurations, whose cost is the exact outage measure of the verifier. It keeps the best
+//! plan found so far, which only ever improves, and stops at its budget.
 //!
-//! A plan's cost is not a sum over its edges: an outage may run on across a vertex. So each
-//! vertex carries the cost of its path so far together with the length of the outage still
-//! running at it (if any), and the edge from it extends both. Vertices are compared by what
-//! the path would cost if it ended there. Time is the metric: a straight move takes the
-//! largest of its robots' times at their top speeds, as a timed plan does. Each new best plan
-//! is also shortened by straight moves that do not raise its cost.
+//! A least-outage plan is a walk through the components of connected configurations with an
+//! outage between each two (as the exact method of `cells` finds them for parallel paths). The
+//! roadmap learns those components: its vertices are connected configurations, joined when the
+//! straight move between them stays connected (the exact detector's answer) and otherwise
+//! kept as a crossing, with the longest and total outage the verifier measures along it. The
+//! walk that minimises the longest crossing, and then the total, is a bottleneck search over
+//! the components. Samples come uniformly and around the ends of the best plan's disconnected
+//! moves, where its cost is; and a local search moves the best plan's waypoints. Time is the
+//! metric: a straight move takes the largest of its robots' times at their top speeds, as a
+//! timed plan does.
 
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, VecDeque};
 use std::time::{Duration, Instant};
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::{Budget, Stats};
+use super::index::{PointIndex, for_dimension};
+use super::{Budget, Stats, distance2};
 use crate::connectivity::Connectivity;
+use crate::outage::{ExactDetector, OutageDetector};
 use crate::outages::Cost;
 use crate::verify::Verifier;
 use crate::world::World;
@@ -23,28 +31,21 @@ use crate::world::World;
 /// How the anytime search runs, and for how long.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AnytimeSettings {
-    /// Stop once the tree holds this many vertices.
+    /// Stop once the roadmap holds this many vertices.
     pub max_nodes: usize,
     /// Stop after this long.
     pub time_limit: Option<Duration>,
     /// The seed of the random samples.
     pub seed: u64,
-    /// The share of samples that are the goal.
-    pub goal_bias: f64,
-    /// The longest edge, as a fraction of the time the slowest robot needs for its whole path.
-    pub step: f64,
 }
 
 impl Default for AnytimeSettings {
-    /// 10 s or 50 000 vertices (`camp plan`'s budgets for it), a twentieth of the samples at
-    /// the goal, edges up to a fifth of the longest path's time.
+    /// 10 s or 50 000 vertices (`camp plan`'s budgets for it).
     fn default() -> Self {
         AnytimeSettings {
             max_nodes: 50_000,
             time_limit: Some(Duration::from_secs(10)),
             seed: 0,
-            goal_bias: 0.05,
-            step: 0.2,
         }
     }
 }
@@ -63,7 +64,7 @@ pub struct Improvement {
 /// The best plan an anytime search found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AnytimeOutcome {
-    /// The plan from the start to the goal; empty if the tree never reached the goal.
+    /// The plan from the start to the goal; empty if the roadmap never joined them.
     pub waypoints: Vec<Vec<f64>>,
     /// Its cost (`None` with no plan).
     pub cost: Option<Cost>,
@@ -72,7 +73,8 @@ pub struct AnytimeOutcome {
     /// The budget that ended the search; `None` when it stopped at a connected plan, which
     /// nothing betters.
     pub exhausted: Option<Budget>,
-    /// What it took (`outage_queries` counts the edges measured).
+    /// What it took (`nodes` counts the roadmap's vertices, `outage_queries` the moves the
+    /// verifier measured and the detector tested).
     pub stats: Stats,
 }
 
@@ -93,33 +95,28 @@ pub fn least_outage(
         speeds.len() == n && speeds.iter().all(|&v| v > 0.0),
         "one positive speed per robot"
     );
-    let verifier = Verifier::new(world, notion);
-    let mut search = Tree {
-        verifier,
+    let mut moves = Moves {
+        verifier: Verifier::new(world, notion),
         speeds,
-        nodes: vec![Node {
-            x: vec![0.0; n],
-            parent: 0,
-            children: Vec::new(),
-            edge: Edge::default(),
-            label: Label::default(),
-        }],
         measured: 0,
     };
-    let diameter = search.time(&vec![0.0; n], &goal);
-    let step = settings.step * diameter;
+    let diameter = moves.time(&vec![0.0; n], &goal);
+    let mut roadmap = Roadmap::new(world, notion, speeds);
+    roadmap.insert(vec![0.0; n], &mut moves);
+    roadmap.insert(goal.clone(), &mut moves);
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
-    let mut goal_links: Vec<(usize, Edge)> = Vec::new();
     let mut best: Option<Best> = None;
     let mut improvements = Vec::new();
     let mut iterations = 0;
-    let mut spread = step / 4.0;
+    let mut spread = diameter / 20.0;
+    // The roadmap's size when its best walk was last looked for.
+    let mut walked = 0;
     let exhausted = loop {
         // A connected plan cannot be bettered.
         if best.as_ref().is_some_and(|b| b.cost == Cost::CONNECTED) {
             break None;
         }
-        if search.nodes.len() >= settings.max_nodes {
+        if roadmap.len() >= settings.max_nodes {
             break Some(Budget::Nodes);
         }
         if settings.time_limit.is_some_and(|t| began.elapsed() >= t) {
@@ -133,60 +130,37 @@ pub fn least_outage(
                 cost,
             })
         };
-        // Half the iterations refine the best plan, once there is one.
+        let draw = rng.random::<f64>();
         if let Some(b) = best.as_mut()
-            && rng.random::<f64>() < REFINE
+            && draw < REFINE
         {
-            match search.refine(b, spread, &mut rng) {
+            match moves.refine(b, spread, &mut rng) {
                 Some(true) => {
                     record(b.cost);
-                    spread = (spread * 1.5).min(step);
+                    spread = (spread * 1.5).min(diameter / 5.0);
                 }
                 Some(false) => spread = (spread * 0.98).max(1e-9 * diameter),
                 None => {}
             }
             continue;
         }
-        let sample: Vec<f64> = if rng.random::<f64>() < settings.goal_bias {
-            goal.clone()
-        } else {
-            goal.iter().map(|&l| rng.random::<f64>() * l).collect()
+        let sample = match &best {
+            Some(b) if draw < REFINE + FOCUS => b.around_outage(speeds, &goal, diameter, &mut rng),
+            _ => goal.iter().map(|&l| rng.random::<f64>() * l).collect(),
         };
-        let nearest = search.nearest(&sample);
-        let from = &search.nodes[nearest].x;
-        let gap = search.time(from, &sample);
-        if gap < 1e-9 * diameter {
+        if !world.free(&sample, notion) {
             continue;
         }
-        let scale = (step / gap).min(1.0);
-        let x: Vec<f64> = from
-            .iter()
-            .zip(&sample)
-            .map(|(a, b)| a + scale * (b - a))
-            .collect();
-        let count = search.nodes.len() as f64;
-        let radius = step.min(2.0 * diameter * (count.ln() / count).powf(1.0 / n as f64));
-        let near = search.within(&x, radius.max(gap.min(step)), nearest);
-        let (new, into) = search.add(x, &near);
-        let mut changed = search.rewire(new, &near, &into);
-        if search.time(&search.nodes[new].x, &goal) <= step {
-            let edge = search.measure(&search.nodes[new].x.clone(), &goal);
-            goal_links.push((new, edge));
-            changed = true;
-        }
-        if !changed {
+        roadmap.insert(sample, &mut moves);
+        // The best walk changes only with the components and the crossings: look for it
+        // again once the roadmap has grown by a fiftieth.
+        let bound = best.as_ref().map_or(f64::INFINITY, |b| b.cost.longest_s);
+        if roadmap.len() < walked + walked / 50 || !roadmap.changed(bound) {
             continue;
         }
-        let candidate = goal_links
-            .iter()
-            .map(|(node, edge)| (search.nodes[*node].label.then(edge).cost(), *node))
-            .min_by(|a, b| a.0.compare(&b.0));
-        if let Some((cost, node)) = candidate
-            && best.as_ref().is_none_or(|b| cost.below(&b.cost))
-        {
-            let mut path = search.path(node);
-            path.push(goal.clone());
-            let found = search.shorten(path);
+        walked = roadmap.len();
+        if let Some((_, path)) = roadmap.walk(bound) {
+            let found = moves.shorten(path);
             if best.as_ref().is_none_or(|b| found.cost.below(&b.cost)) {
                 record(found.cost);
                 best = Some(found);
@@ -194,7 +168,7 @@ pub fn least_outage(
         }
     };
     // The splits of the local search leave waypoints a straight move can replace.
-    let (cost, waypoints) = match best.map(|b| search.shorten(b.path)) {
+    let (cost, waypoints) = match best.map(|b| moves.shorten(b.path)) {
         Some(b) => (Some(b.cost), b.path),
         None => (None, Vec::new()),
     };
@@ -214,12 +188,274 @@ pub fn least_outage(
         exhausted,
         stats: Stats {
             seconds: began.elapsed().as_secs_f64(),
-            nodes: search.nodes.len(),
+            nodes: roadmap.len(),
             iterations,
-            outage_queries: search.measured,
+            outage_queries: moves.measured + roadmap.detector.counts().queries,
             outage_links: 0,
             tree_waypoints: 0,
         },
+    }
+}
+
+/// Connected configurations, the components their connected moves form, and the crossings
+/// between them.
+struct Roadmap<'w> {
+    world: &'w World,
+    detector: ExactDetector<'w>,
+    /// The robots' top speeds: neighbours are near in time.
+    speeds: Vec<f64>,
+    points: Vec<Vec<f64>>,
+    /// The points in seconds of travel, where an index pays.
+    index: Option<Box<dyn PointIndex>>,
+    /// Union-find over the points: each one's parent towards its component's root.
+    parent: Vec<usize>,
+    /// The connected moves from each point.
+    joined: Vec<Vec<usize>>,
+    crossings: Vec<Crossing>,
+    /// Whether components merged, or a crossing shorter than the bound of `changed` came,
+    /// since it was last asked.
+    merged: bool,
+    shortest: f64,
+}
+
+/// A straight move between two points of different components, and its outages.
+#[derive(Debug, Clone, Copy)]
+struct Crossing {
+    from: usize,
+    to: usize,
+    longest: f64,
+    total: f64,
+}
+
+impl<'w> Roadmap<'w> {
+    fn new(world: &'w World, notion: Connectivity, speeds: &[f64]) -> Self {
+        Roadmap {
+            world,
+            detector: ExactDetector::new(world, notion),
+            speeds: speeds.to_vec(),
+            points: Vec::new(),
+            index: for_dimension(speeds.len()),
+            parent: Vec::new(),
+            joined: Vec::new(),
+            crossings: Vec::new(),
+            merged: false,
+            shortest: f64::INFINITY,
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// `x` in seconds of travel, for the index.
+    fn scaled(&self, x: &[f64]) -> Vec<f64> {
+        x.iter().zip(&self.speeds).map(|(s, v)| s / v).collect()
+    }
+
+    fn root(&mut self, mut a: usize) -> usize {
+        while self.parent[a] != a {
+            self.parent[a] = self.parent[self.parent[a]];
+            a = self.parent[a];
+        }
+        a
+    }
+
+    /// The `k` points nearest `x` in time, among those the index finds within a Euclidean
+    /// ball over the robots' travel times.
+    fn nearest(&self, x: &[f64], k: usize) -> Vec<usize> {
+        let at = self.scaled(x);
+        let mut found = Vec::new();
+        match &self.index {
+            Some(index) => {
+                // The ball that would hold `k` points spread evenly over the box of paths,
+                // doubled until it holds `k` or all.
+                let d = x.len() as i32;
+                let side = self.scaled(&self.world.goal());
+                let volume: f64 = side.iter().product();
+                let radius = (k as f64 * volume / (self.len() as f64 * unit_ball(d)))
+                    .powf(1.0 / f64::from(d));
+                let all = distance2(&side, &vec![0.0; x.len()]);
+                let mut radius2 = radius * radius;
+                loop {
+                    found.clear();
+                    index.within(&at, radius2, &mut found);
+                    if found.len() >= k || radius2 > all {
+                        break;
+                    }
+                    radius2 *= 4.0;
+                }
+            }
+            None => found.extend(0..self.len()),
+        }
+        let mut near: Vec<(f64, usize)> = found
+            .into_iter()
+            .map(|a| (time(&self.points[a], x, &self.speeds), a))
+            .collect();
+        if near.len() > k {
+            near.select_nth_unstable_by(k, |a, b| a.0.total_cmp(&b.0));
+            near.truncate(k);
+        }
+        near.sort_by(|a, b| a.0.total_cmp(&b.0));
+        near.into_iter().map(|(_, a)| a).collect()
+    }
+
+    /// Adds the connected configuration `x`, joined to its nearest points by the connected
+    /// moves and crossing to those of other components.
+    fn insert(&mut self, x: Vec<f64>, moves: &mut Moves) {
+        let count = self.len();
+        let k = ((2.0 * std::f64::consts::E * (count.max(1) as f64).ln()).ceil() as usize)
+            .clamp(MIN_NEIGHBOURS, MAX_NEIGHBOURS);
+        let near = self.nearest(&x, k);
+        let id = count;
+        let scaled = self.scaled(&x);
+        if let Some(index) = self.index.as_mut() {
+            index.add(&scaled, id);
+        }
+        self.points.push(x);
+        self.parent.push(id);
+        self.joined.push(Vec::new());
+        let mut apart = Vec::new();
+        for m in near {
+            if self
+                .detector
+                .reach(&self.points[m], &self.points[id])
+                .outage
+                .is_none()
+            {
+                self.joined[m].push(id);
+                self.joined[id].push(m);
+                let (a, b) = (self.root(m), self.root(id));
+                if a != b {
+                    self.parent[a] = b;
+                    self.merged = true;
+                }
+            } else {
+                apart.push(m);
+            }
+        }
+        // A crossing within a component is never part of a best walk.
+        for m in apart {
+            if self.root(m) == self.root(id) {
+                continue;
+            }
+            let edge = moves.measure(&self.points[m], &self.points[id]);
+            let lengths = edge.spans.iter().map(|[a, b]| b - a);
+            let longest = lengths.clone().fold(0.0, f64::max);
+            self.shortest = self.shortest.min(longest);
+            self.crossings.push(Crossing {
+                from: m,
+                to: id,
+                longest,
+                total: lengths.sum(),
+            });
+        }
+    }
+
+    /// Whether the best walk may have changed since last asked: components merged, or a
+    /// crossing shorter than `bound` came.
+    fn changed(&mut self, bound: f64) -> bool {
+        let changed = self.merged || self.shortest < bound;
+        self.merged = false;
+        self.shortest = f64::INFINITY;
+        changed
+    }
+
+    /// The walk from the start (point 0) to the goal (point 1) that crosses between
+    /// components by the least longest crossing, then the least total, if that is shorter
+    /// than `bound`: its cost by the crossings, and its points.
+    fn walk(&mut self, bound: f64) -> Option<(Cost, Vec<Vec<f64>>)> {
+        let roots: Vec<usize> = (0..self.len()).map(|a| self.root(a)).collect();
+        let mut across: Vec<Vec<(usize, bool)>> = vec![Vec::new(); self.len()];
+        for (c, x) in self.crossings.iter().enumerate() {
+            let (a, b) = (roots[x.from], roots[x.to]);
+            if a != b {
+                across[a].push((c, true));
+                across[b].push((c, false));
+            }
+        }
+        // Dijkstra over the components, (longest, total) compared in that order.
+        let (start, goal) = (roots[0], roots[1]);
+        let mut cost = vec![(f64::INFINITY, f64::INFINITY); self.len()];
+        let mut via: Vec<Option<(usize, bool)>> = vec![None; self.len()];
+        let mut queue = BinaryHeap::from([Reverse((0u64, 0u64, start))]);
+        cost[start] = (0.0, 0.0);
+        while let Some(Reverse((longest, total, a))) = queue.pop() {
+            let here = (f64::from_bits(longest), f64::from_bits(total));
+            if here > cost[a] {
+                continue;
+            }
+            if a == goal {
+                break;
+            }
+            for &(c, forward) in &across[a] {
+                let x = self.crossings[c];
+                let b = roots[if forward { x.to } else { x.from }];
+                let there = (here.0.max(x.longest), here.1 + x.total);
+                if there < cost[b] {
+                    cost[b] = there;
+                    via[b] = Some((c, forward));
+                    // Costs are not negative, so their bits order as they do.
+                    queue.push(Reverse((there.0.to_bits(), there.1.to_bits(), b)));
+                }
+            }
+        }
+        if cost[goal].0 >= bound {
+            return None;
+        }
+        let mut hops = Vec::new();
+        let mut at = goal;
+        while at != start {
+            let (c, forward) = via[at].expect("reached");
+            let x = self.crossings[c];
+            let (from, to) = if forward {
+                (x.from, x.to)
+            } else {
+                (x.to, x.from)
+            };
+            hops.push((from, to));
+            at = roots[from];
+        }
+        hops.reverse();
+        let mut path = Vec::new();
+        let mut at = 0;
+        for (from, to) in hops {
+            path.extend(self.within(at, from));
+            at = to;
+        }
+        path.extend(self.within(at, 1));
+        let cost = Cost {
+            longest_s: cost[goal].0,
+            total_s: cost[goal].1,
+        };
+        Some((
+            cost,
+            path.into_iter().map(|a| self.points[a].clone()).collect(),
+        ))
+    }
+
+    /// The fewest connected moves from point `a` to point `b` of its component, as the
+    /// points from `a` to `b`.
+    fn within(&self, a: usize, b: usize) -> Vec<usize> {
+        let mut back = vec![usize::MAX; self.len()];
+        back[a] = a;
+        let mut queue = VecDeque::from([a]);
+        while let Some(p) = queue.pop_front() {
+            if p == b {
+                break;
+            }
+            for &q in &self.joined[p] {
+                if back[q] == usize::MAX {
+                    back[q] = p;
+                    queue.push_back(q);
+                }
+            }
+        }
+        let mut path = vec![b];
+        while *path.last().expect("b") != a {
+            path.push(back[*path.last().expect("b")]);
+        }
+        path.reverse();
+        path
     }
 }
 
@@ -229,22 +465,6 @@ pub fn least_outage(
 struct Edge {
     spans: Vec<[f64; 2]>,
     duration: f64,
-}
-
-impl Edge {
-    /// The same move the other way.
-    fn reversed(&self) -> Edge {
-        let d = self.duration;
-        Edge {
-            spans: self
-                .spans
-                .iter()
-                .rev()
-                .map(|&[a, b]| [d - b, d - a])
-                .collect(),
-            duration: d,
-        }
-    }
 }
 
 /// The cost of a path so far, and the outage still running at its end.
@@ -257,18 +477,6 @@ struct Label {
 }
 
 impl Label {
-    /// Whether a path with this label is better than one with `other` for every way on from
-    /// here: no worse in the longest outage, the total and the outage still running, and
-    /// better if it ended here. (A lower cost with a longer running outage could make a
-    /// descendant worse.)
-    fn improves(&self, other: &Label) -> bool {
-        let running = |l: &Label| l.running.unwrap_or(0.0);
-        self.longest <= other.longest
-            && self.total <= other.total
-            && running(self) <= running(other)
-            && self.cost().below(&other.cost())
-    }
-
     /// The path's cost if it ended here.
     fn cost(&self) -> Cost {
         Cost {
@@ -310,31 +518,18 @@ impl Label {
     }
 }
 
-struct Node {
-    x: Vec<f64>,
-    parent: usize,
-    children: Vec<usize>,
-    /// The move from the parent.
-    edge: Edge,
-    label: Label,
-}
-
-struct Tree<'a> {
+/// Straight moves measured by the verifier at the robots' top speeds.
+struct Moves<'a> {
     verifier: Verifier<'a>,
     speeds: &'a [f64],
-    nodes: Vec<Node>,
-    /// Edges measured.
+    /// Moves measured.
     measured: u64,
 }
 
-impl Tree<'_> {
+impl Moves<'_> {
     /// How long the straight move from `x` to `y` takes.
     fn time(&self, x: &[f64], y: &[f64]) -> f64 {
-        x.iter()
-            .zip(y)
-            .zip(self.speeds)
-            .map(|((a, b), v)| (b - a).abs() / v)
-            .fold(0.0, f64::max)
+        time(x, y, self.speeds)
     }
 
     fn measure(&mut self, x: &[f64], y: &[f64]) -> Edge {
@@ -347,98 +542,6 @@ impl Tree<'_> {
             .map(|[a, b]| [a * duration, if b >= 1.0 { duration } else { b * duration }])
             .collect();
         Edge { spans, duration }
-    }
-
-    fn nearest(&self, y: &[f64]) -> usize {
-        (0..self.nodes.len())
-            .min_by(|&a, &b| {
-                self.time(&self.nodes[a].x, y)
-                    .total_cmp(&self.time(&self.nodes[b].x, y))
-            })
-            .expect("the root")
-    }
-
-    /// The vertices within `radius` of `x`, at most the 32 nearest, `nearest` always among
-    /// them.
-    fn within(&self, x: &[f64], radius: f64, nearest: usize) -> Vec<usize> {
-        let mut near: Vec<(f64, usize)> = (0..self.nodes.len())
-            .map(|a| (self.time(&self.nodes[a].x, x), a))
-            .filter(|&(d, a)| d <= radius || a == nearest)
-            .collect();
-        near.sort_by(|a, b| a.0.total_cmp(&b.0));
-        near.truncate(32);
-        near.into_iter().map(|(_, a)| a).collect()
-    }
-
-    /// Adds `x` under the vertex of `near` that gives it the least cost; the moves to it from
-    /// each of them.
-    fn add(&mut self, x: Vec<f64>, near: &[usize]) -> (usize, Vec<Edge>) {
-        let mut choice: Option<(usize, Edge, Label)> = None;
-        let mut edges = Vec::with_capacity(near.len());
-        for &m in near {
-            let edge = self.measure(&self.nodes[m].x.clone(), &x);
-            let label = self.nodes[m].label.then(&edge);
-            edges.push(edge.clone());
-            if choice
-                .as_ref()
-                .is_none_or(|(_, _, l)| label.cost().below(&l.cost()))
-            {
-                choice = Some((m, edge, label));
-            }
-        }
-        let (parent, edge, label) = choice.expect("the nearest vertex");
-        let id = self.nodes.len();
-        self.nodes[parent].children.push(id);
-        self.nodes.push(Node {
-            x,
-            parent,
-            children: Vec::new(),
-            edge,
-            label,
-        });
-        (id, edges)
-    }
-
-    /// Hangs every vertex of `near` that the new vertex `new` reaches better under it
-    /// ([`Label::improves`]; the moves `into` it from them, reversed), and updates their
-    /// subtrees; whether any moved.
-    fn rewire(&mut self, new: usize, near: &[usize], into: &[Edge]) -> bool {
-        let mut moved = false;
-        for (&m, edge) in near.iter().zip(into) {
-            if m == self.nodes[new].parent || m == 0 {
-                continue;
-            }
-            let edge = edge.reversed();
-            let label = self.nodes[new].label.then(&edge);
-            if !label.improves(&self.nodes[m].label) {
-                continue;
-            }
-            let old = self.nodes[m].parent;
-            self.nodes[old].children.retain(|&c| c != m);
-            self.nodes[new].children.push(m);
-            self.nodes[m].parent = new;
-            self.nodes[m].edge = edge;
-            self.nodes[m].label = label;
-            let mut stack = self.nodes[m].children.clone();
-            while let Some(c) = stack.pop() {
-                let parent = self.nodes[c].parent;
-                self.nodes[c].label = self.nodes[parent].label.then(&self.nodes[c].edge);
-                stack.extend(self.nodes[c].children.iter().copied());
-            }
-            moved = true;
-        }
-        moved
-    }
-
-    /// The configurations from the root to `node`.
-    fn path(&self, mut node: usize) -> Vec<Vec<f64>> {
-        let mut path = vec![self.nodes[node].x.clone()];
-        while node != 0 {
-            node = self.nodes[node].parent;
-            path.push(self.nodes[node].x.clone());
-        }
-        path.reverse();
-        path
     }
 
     /// `path` with runs of waypoints replaced by straight moves wherever that does not raise
@@ -554,18 +657,76 @@ struct Best {
     edges: Vec<Edge>,
 }
 
+impl Best {
+    /// A configuration near an end of one of the plan's disconnected moves (drawn by the time
+    /// it spends disconnected), within a distance drawn log-uniformly between a thousandth
+    /// and a fifth of `diameter` seconds of each robot's travel, inside the `limits`.
+    fn around_outage(
+        &self,
+        speeds: &[f64],
+        limits: &[f64],
+        diameter: f64,
+        rng: &mut ChaCha8Rng,
+    ) -> Vec<f64> {
+        let weights: Vec<f64> = self
+            .edges
+            .iter()
+            .map(|e| e.spans.iter().map(|[a, b]| b - a).sum::<f64>())
+            .collect();
+        let mut pick = rng.random::<f64>() * weights.iter().sum::<f64>();
+        let e = weights
+            .iter()
+            .position(|&w| {
+                pick -= w;
+                pick < 0.0
+            })
+            .unwrap_or(weights.len() - 1);
+        let end = &self.path[e + usize::from(rng.random::<bool>())];
+        let reach = diameter * 10f64.powf(-3.0 + 2.3 * rng.random::<f64>());
+        end.iter()
+            .zip(speeds)
+            .zip(limits)
+            .map(|((&s, &v), &l)| (s + reach * v * (2.0 * rng.random::<f64>() - 1.0)).clamp(0.0, l))
+            .collect()
+    }
+}
+
+/// How long the straight move from `x` to `y` takes at top `speeds`.
+fn time(x: &[f64], y: &[f64], speeds: &[f64]) -> f64 {
+    x.iter()
+        .zip(y)
+        .zip(speeds)
+        .map(|((a, b), v)| (b - a).abs() / v)
+        .fold(0.0, f64::max)
+}
+
+/// The volume of the unit ball in `d` dimensions.
+fn unit_ball(d: i32) -> f64 {
+    match d {
+        0 => 1.0,
+        1 => 2.0,
+        _ => unit_ball(d - 2) * 2.0 * std::f64::consts::PI / f64::from(d),
+    }
+}
+
 /// The cost of a plan of these moves.
 fn cost_of(edges: &[Edge]) -> Cost {
     edges.iter().fold(Label::default(), |l, e| l.then(e)).cost()
 }
 
 /// The share of iterations that refine the best plan once there is one.
-const REFINE: f64 = 0.5;
+const REFINE: f64 = 0.15;
+/// The share of iterations that sample around the best plan's disconnected moves.
+const FOCUS: f64 = 0.5;
 /// The share of refining steps that split a move, while the plan has fewer than
 /// [`MAX_REFINED`] waypoints.
 const SPLIT: f64 = 0.1;
 /// Splits stop at this many waypoints.
 const MAX_REFINED: usize = 64;
+/// Each new point is joined to at least this many, and at most [`MAX_NEIGHBOURS`], of the
+/// nearest (`2 e ln n` of `n`, as PRM* asks).
+const MIN_NEIGHBOURS: usize = 4;
+const MAX_NEIGHBOURS: usize = 40;
 
 #[cfg(test)]
 mod tests {
@@ -595,8 +756,50 @@ mod tests {
             .then(&edge(vec![[1.0, 2.0]], 2.0))
             .then(&edge(vec![], 1.0));
         assert_eq!((l.longest, l.running), (1.0, None));
-        // Reversed, a move's stretches mirror.
-        assert_eq!(edge(vec![[0.0, 1.0]], 3.0).reversed().spans, [[2.0, 3.0]]);
+    }
+
+    #[test]
+    fn a_walk_costs_what_the_verifier_measures_along_it() {
+        // The detector joins components and the verifier measures crossings: along a walk,
+        // the verifier must find the moves within components connected and the crossings'
+        // outages, each between connected points, adding up to the walk's cost.
+        let world = walled(9.0);
+        let speeds = [1.0, 2.0];
+        let mut moves = Moves {
+            verifier: Verifier::new(&world, Connectivity::General),
+            speeds: &speeds,
+            measured: 0,
+        };
+        let mut roadmap = Roadmap::new(&world, Connectivity::General, &speeds);
+        let goal = world.goal();
+        roadmap.insert(vec![0.0; 2], &mut moves);
+        roadmap.insert(goal.clone(), &mut moves);
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut walks = 0;
+        for round in 0..400 {
+            let x: Vec<f64> = goal.iter().map(|&l| rng.random::<f64>() * l).collect();
+            if world.free(&x, Connectivity::General) {
+                roadmap.insert(x, &mut moves);
+            }
+            if round % 20 != 19 {
+                continue;
+            }
+            let (cost, path) = roadmap.walk(f64::INFINITY).expect("start and goal joined");
+            let edges: Vec<Edge> = path
+                .windows(2)
+                .map(|w| moves.measure(&w[0], &w[1]))
+                .collect();
+            let measured = cost_of(&edges);
+            assert!(
+                (measured.longest_s - cost.longest_s).abs() < 1e-9
+                    && (measured.total_s - cost.total_s).abs() < 1e-9,
+                "{measured:?} {cost:?}"
+            );
+            // No plan beats the exact least outage, 0.8 s (cells::least_outage's closed form).
+            assert!(cost.longest_s >= 0.8 - 1e-9, "{cost:?}");
+            walks += 1;
+        }
+        assert_eq!(walks, 20);
     }
 
     #[test]
@@ -640,8 +843,8 @@ mod tests {
     fn on_restricted_instances_it_nears_the_exact_optimum() {
         use crate::cells;
         use crate::fixtures::cut_corridors;
-        // Within 10 % of the exact least outage after at most 4000 vertices (about 2 s in a
-        // release build), on two- and three-robot corridors.
+        // Within 10 % of the exact least outage after at most 4000 vertices (well under a
+        // second), on two- and three-robot corridors.
         for (paths, triangles, seeds) in [(2, 2, [0, 1]), (3, 6, [0, 3])] {
             let generator = cut_corridors(paths, triangles);
             for seed in seeds {
