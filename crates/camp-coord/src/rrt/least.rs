@@ -159,7 +159,9 @@ pub fn least_outage(
             continue;
         }
         walked = roadmap.len();
-        if let Some((_, path)) = roadmap.walk(bound) {
+        if let Some((cost, path)) = roadmap.walk()
+            && best.as_ref().is_none_or(|b| cost.below(&b.cost))
+        {
             let found = moves.shorten(path);
             if best.as_ref().is_none_or(|b| found.cost.below(&b.cost)) {
                 record(found.cost);
@@ -361,9 +363,9 @@ impl<'w> Roadmap<'w> {
     }
 
     /// The walk from the start (point 0) to the goal (point 1) that crosses between
-    /// components by the least longest crossing, then the least total, if that is shorter
-    /// than `bound`: its cost by the crossings, and its points.
-    fn walk(&mut self, bound: f64) -> Option<(Cost, Vec<Vec<f64>>)> {
+    /// components by the least longest crossing, then the least total, if the roadmap joins
+    /// them: its cost by the crossings, and its points.
+    fn walk(&mut self) -> Option<(Cost, Vec<Vec<f64>>)> {
         let roots: Vec<usize> = (0..self.len()).map(|a| self.root(a)).collect();
         let mut across: Vec<Vec<(usize, bool)>> = vec![Vec::new(); self.len()];
         for (c, x) in self.crossings.iter().enumerate() {
@@ -399,7 +401,7 @@ impl<'w> Roadmap<'w> {
                 }
             }
         }
-        if cost[goal].0 >= bound {
+        if cost[goal].0 == f64::INFINITY {
             return None;
         }
         let mut hops = Vec::new();
@@ -784,7 +786,7 @@ mod tests {
             if round % 20 != 19 {
                 continue;
             }
-            let (cost, path) = roadmap.walk(f64::INFINITY).expect("start and goal joined");
+            let (cost, path) = roadmap.walk().expect("start and goal joined");
             let edges: Vec<Edge> = path
                 .windows(2)
                 .map(|w| moves.measure(&w[0], &w[1]))
