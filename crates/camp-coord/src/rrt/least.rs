@@ -202,10 +202,12 @@ pub fn least_outage(
 /// Connected configurations, the components their connected moves form, and the crossings
 /// between them.
 struct Roadmap<'w> {
-    world: &'w World,
     detector: ExactDetector<'w>,
     /// The robots' top speeds: neighbours are near in time.
     speeds: Vec<f64>,
+    /// The box of paths in seconds of travel: its volume, and its diagonal squared.
+    volume: f64,
+    diagonal2: f64,
     points: Vec<Vec<f64>>,
     /// The points in seconds of travel, where an index pays.
     index: Option<Box<dyn PointIndex>>,
@@ -231,10 +233,17 @@ struct Crossing {
 
 impl<'w> Roadmap<'w> {
     fn new(world: &'w World, notion: Connectivity, speeds: &[f64]) -> Self {
+        let side: Vec<f64> = world
+            .goal()
+            .iter()
+            .zip(speeds)
+            .map(|(l, v)| l / v)
+            .collect();
         Roadmap {
-            world,
             detector: ExactDetector::new(world, notion),
             speeds: speeds.to_vec(),
+            volume: side.iter().product(),
+            diagonal2: distance2(&side, &vec![0.0; side.len()]),
             points: Vec::new(),
             index: for_dimension(speeds.len()),
             parent: Vec::new(),
@@ -272,16 +281,13 @@ impl<'w> Roadmap<'w> {
                 // The ball that would hold `k` points spread evenly over the box of paths,
                 // doubled until it holds `k` or all.
                 let d = x.len() as i32;
-                let side = self.scaled(&self.world.goal());
-                let volume: f64 = side.iter().product();
-                let radius = (k as f64 * volume / (self.len() as f64 * unit_ball(d)))
+                let radius = (k as f64 * self.volume / (self.len() as f64 * unit_ball(d)))
                     .powf(1.0 / f64::from(d));
-                let all = distance2(&side, &vec![0.0; x.len()]);
                 let mut radius2 = radius * radius;
                 loop {
                     found.clear();
                     index.within(&at, radius2, &mut found);
-                    if found.len() >= k || radius2 > all {
+                    if found.len() >= k || radius2 > self.diagonal2 {
                         break;
                     }
                     radius2 *= 4.0;
@@ -341,14 +347,12 @@ impl<'w> Roadmap<'w> {
                 continue;
             }
             let edge = moves.measure(&self.points[m], &self.points[id]);
-            let lengths = edge.spans.iter().map(|[a, b]| b - a);
-            let longest = lengths.clone().fold(0.0, f64::max);
-            self.shortest = self.shortest.min(longest);
+            self.shortest = self.shortest.min(edge.longest_s());
             self.crossings.push(Crossing {
                 from: m,
                 to: id,
-                longest,
-                total: lengths.sum(),
+                longest: edge.longest_s(),
+                total: edge.disconnected_s(),
             });
         }
     }
@@ -467,6 +471,18 @@ impl<'w> Roadmap<'w> {
 struct Edge {
     spans: Vec<[f64; 2]>,
     duration: f64,
+}
+
+impl Edge {
+    /// How long the move spends disconnected, s.
+    fn disconnected_s(&self) -> f64 {
+        self.spans.iter().map(|[a, b]| b - a).sum()
+    }
+
+    /// Its longest outage, s.
+    fn longest_s(&self) -> f64 {
+        self.spans.iter().map(|[a, b]| b - a).fold(0.0, f64::max)
+    }
 }
 
 /// The cost of a path so far, and the outage still running at its end.
@@ -595,21 +611,9 @@ impl Moves<'_> {
         }
         // The waypoints to shift: one or both ends of a move, drawn half the time by the time
         // the move spends disconnected (where the plan's cost is), else uniformly.
-        let weights: Vec<f64> = best
-            .edges
-            .iter()
-            .map(|e| e.spans.iter().map(|[a, b]| b - a).sum::<f64>())
-            .collect();
-        let outage: f64 = weights.iter().sum();
-        let e = if outage > 0.0 && rng.random::<f64>() < 0.5 {
-            let mut pick = rng.random::<f64>() * outage;
-            weights
-                .iter()
-                .position(|&w| {
-                    pick -= w;
-                    pick < 0.0
-                })
-                .unwrap_or(len - 2)
+        let weights = best.disconnected_s();
+        let e = if weights.iter().sum::<f64>() > 0.0 && rng.random::<f64>() < 0.5 {
+            drawn_by(&weights, rng)
         } else {
             rng.random_range(0..len - 1)
         };
@@ -660,6 +664,11 @@ struct Best {
 }
 
 impl Best {
+    /// How long each of its moves spends disconnected, s.
+    fn disconnected_s(&self) -> Vec<f64> {
+        self.edges.iter().map(Edge::disconnected_s).collect()
+    }
+
     /// A configuration near an end of one of the plan's disconnected moves (drawn by the time
     /// it spends disconnected), within a distance drawn log-uniformly between a thousandth
     /// and a fifth of `diameter` seconds of each robot's travel, inside the `limits`.
@@ -670,19 +679,7 @@ impl Best {
         diameter: f64,
         rng: &mut ChaCha8Rng,
     ) -> Vec<f64> {
-        let weights: Vec<f64> = self
-            .edges
-            .iter()
-            .map(|e| e.spans.iter().map(|[a, b]| b - a).sum::<f64>())
-            .collect();
-        let mut pick = rng.random::<f64>() * weights.iter().sum::<f64>();
-        let e = weights
-            .iter()
-            .position(|&w| {
-                pick -= w;
-                pick < 0.0
-            })
-            .unwrap_or(weights.len() - 1);
+        let e = drawn_by(&self.disconnected_s(), rng);
         let end = &self.path[e + usize::from(rng.random::<bool>())];
         let reach = diameter * 10f64.powf(-3.0 + 2.3 * rng.random::<f64>());
         end.iter()
@@ -691,6 +688,18 @@ impl Best {
             .map(|((&s, &v), &l)| (s + reach * v * (2.0 * rng.random::<f64>() - 1.0)).clamp(0.0, l))
             .collect()
     }
+}
+
+/// An index drawn with probability proportional to `weights` (not all 0), by one sample.
+fn drawn_by(weights: &[f64], rng: &mut ChaCha8Rng) -> usize {
+    let mut pick = rng.random::<f64>() * weights.iter().sum::<f64>();
+    weights
+        .iter()
+        .position(|&w| {
+            pick -= w;
+            pick < 0.0
+        })
+        .unwrap_or(weights.len() - 1)
 }
 
 /// How long the straight move from `x` to `y` takes at top `speeds`.
