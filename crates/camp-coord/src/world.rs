@@ -64,6 +64,36 @@ pub enum WorldError {
     },
 }
 
+/// What a value of a radio model must be.
+#[derive(Debug, Clone, Copy)]
+enum Must {
+    Finite,
+    Positive,
+    NotNegative,
+    /// At least 0 dB, infinite for an opaque obstacle.
+    Attenuation,
+}
+
+impl Must {
+    fn holds(self, v: f64) -> bool {
+        match self {
+            Must::Finite => v.is_finite(),
+            Must::Positive => v.is_finite() && v > 0.0,
+            Must::NotNegative => v.is_finite() && v >= 0.0,
+            Must::Attenuation => v >= 0.0,
+        }
+    }
+
+    fn says(self) -> &'static str {
+        match self {
+            Must::Finite => "finite",
+            Must::Positive => "finite and > 0",
+            Must::NotNegative => "finite and >= 0",
+            Must::Attenuation => ">= 0 (infinite: opaque)",
+        }
+    }
+}
+
 /// How far every path must stay from every obstacle, m. A robot cannot drive touching a wall,
 /// and a path on an obstacle's boundary would leave the robot's computed position a rounding
 /// error inside or outside it, so that its lines of sight flicker.
@@ -138,60 +168,29 @@ impl World {
             });
         }
         let b = &radio.budget;
-        let finite: fn(f64) -> bool = f64::is_finite;
-        let positive: fn(f64) -> bool = |v| v.is_finite() && v > 0.0;
-        let checks = [
-            ("budget.tx_power_dbm", b.tx_power_dbm, "finite", finite),
-            (
-                "budget.antenna_gains_db",
-                b.antenna_gains_db,
-                "finite",
-                finite,
-            ),
-            (
-                "budget.noise_floor_dbm",
-                b.noise_floor_dbm,
-                "finite",
-                finite,
-            ),
-            (
-                "budget.wavelength_m",
-                b.wavelength_m,
-                "finite and > 0",
-                positive,
-            ),
-            (
-                "budget.min_distance_m",
-                b.min_distance_m,
-                "finite and > 0",
-                positive,
-            ),
+        let fields = [
+            ("budget.tx_power_dbm", b.tx_power_dbm, Must::Finite),
+            ("budget.antenna_gains_db", b.antenna_gains_db, Must::Finite),
+            ("budget.noise_floor_dbm", b.noise_floor_dbm, Must::Finite),
+            ("budget.wavelength_m", b.wavelength_m, Must::Positive),
+            ("budget.min_distance_m", b.min_distance_m, Must::Positive),
             (
                 "budget.path_loss_exponent",
                 b.path_loss_exponent,
-                "finite and >= 0",
-                |v| v.is_finite() && v >= 0.0,
+                Must::NotNegative,
             ),
-            ("threshold_db", radio.threshold_db, "finite", finite),
-            ("fade_margin_db", radio.fade_margin_db, "finite", finite),
-        ];
-        let walls = radio.attenuation_db.iter().enumerate().map(|(k, &a)| {
-            let field = format!("attenuation_db[{k}]");
-            (
-                field,
-                a,
-                ">= 0 (infinite: opaque)",
-                (|v| v >= 0.0) as fn(f64) -> bool,
-            )
-        });
-        let checks = checks
-            .into_iter()
-            .map(|(f, v, e, ok)| (f.to_string(), v, e, ok));
-        if let Some((field, value, expected, _)) = checks.chain(walls).find(|c| !(c.3)(c.1)) {
+            ("threshold_db", radio.threshold_db, Must::Finite),
+            ("fade_margin_db", radio.fade_margin_db, Must::Finite),
+        ]
+        .map(|(field, value, must)| (field.to_string(), value, must));
+        let walls = (radio.attenuation_db.iter().enumerate())
+            .map(|(k, &a)| (format!("attenuation_db[{k}]"), a, Must::Attenuation));
+        let mut all = fields.into_iter().chain(walls);
+        if let Some((field, value, must)) = all.find(|(_, v, must)| !must.holds(*v)) {
             return Err(WorldError::Radio {
                 field,
                 value,
-                expected,
+                expected: must.says(),
             });
         }
         Ok(World {
