@@ -1,6 +1,7 @@
 //! Least-outage plans on random corridors (parallel paths, triangles of 90 % of the spacing)
 //! that no connected plan crosses: the exact search's optimum and time, and how soon the
-//! anytime roadmap search comes within 10 % of it, as a Markdown table (docs/benchmarks.md).
+//! anytime roadmap search comes within 10 % of it, as a Markdown table (docs/coord.md); the
+//! instances it misses go to stderr.
 //!
 //! `cargo run --release -p camp-coord --example least_outage -- [SECONDS] [TRIALS]`
 //! (defaults: 10 s per anytime run, 8 instances per team size).
@@ -60,12 +61,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 ..AnytimeSettings::default()
             };
             let outcome = least_outage(&world, Connectivity::Local, &speeds, &settings);
-            if let Some(i) = outcome
+            match outcome
                 .improvements
                 .iter()
                 .find(|i| i.cost.longest_s <= 1.1 * exact.longest_s)
             {
-                reached.push(i.seconds);
+                Some(i) => reached.push(i.seconds),
+                None => eprintln!(
+                    "missed: {paths} robots, seed {seed}: {:.3} s against the optimum's {:.3} s",
+                    outcome.cost.map_or(f64::INFINITY, |c| c.longest_s),
+                    exact.longest_s
+                ),
             }
             if let Some(cost) = outcome.cost {
                 ratio.push(cost.longest_s / exact.longest_s);

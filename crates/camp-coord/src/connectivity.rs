@@ -122,6 +122,15 @@ pub enum Connectivity {
 }
 
 impl Connectivity {
+    /// Whether the link between robots `i` and `j` can count towards this notion: any under
+    /// general connectivity, the neighbour and two-hop links under local connectivity.
+    pub fn counts(self, i: usize, j: usize) -> bool {
+        match self {
+            Connectivity::General => i != j,
+            Connectivity::Local => i != j && i.abs_diff(j) <= 2,
+        }
+    }
+
     /// Whether `links` satisfy this notion.
     pub fn holds(self, links: &Links) -> bool {
         match self {

@@ -247,6 +247,15 @@ impl World {
         }
     }
 
+    /// Whether robots at `a` and `b` are linked: by sight, or by the radio model.
+    pub fn linked(&self, a: Point, b: Point) -> bool {
+        let mut walls = (0..self.obstacles.len()).filter(|&o| self.obstacles[o].blocks(a, b));
+        match &self.radio {
+            None => walls.next().is_none(),
+            Some(radio) => radio.open(crate::radio::distance(a, b), radio.walls_db(walls)),
+        }
+    }
+
     /// Whether `x` is free (not in outage) under `notion`.
     pub fn free(&self, x: &[f64], notion: Connectivity) -> bool {
         notion.holds(&self.links(x))

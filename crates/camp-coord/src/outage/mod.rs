@@ -149,18 +149,11 @@ impl<'w> Scene<'w> {
             .iter()
             .map(|p| convex_hull(p.vertices()))
             .collect();
-        let pairs: Vec<(usize, usize)> = match notion {
-            Connectivity::General => pairs(n).map(|[i, j]| (i, j)).collect(),
-            Connectivity::Local => (0..n)
-                .flat_map(|i| [(i, i + 1), (i, i + 2)])
-                .filter(|&(_, j)| j < n)
-                .collect(),
-        };
         let mut link_of = vec![None; n * n];
-        let links = pairs
-            .into_iter()
+        let links = pairs(n)
+            .filter(|&[i, j]| notion.counts(i, j))
             .enumerate()
-            .map(|(l, (i, j))| {
+            .map(|(l, [i, j])| {
                 let both: Vec<Point> = [i, j]
                     .iter()
                     .flat_map(|&r| path_hulls[r].iter().copied())

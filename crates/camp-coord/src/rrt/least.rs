@@ -8,8 +8,9 @@
 //! straight move between them stays connected (the exact detector's answer) and otherwise
 //! kept as a crossing, with the longest and total outage the verifier measures along it. The
 //! walk that minimises the longest crossing, and then the total, is a bottleneck search over
-//! the components. Samples come uniformly and around the ends of the best plan's disconnected
-//! moves, where its cost is; and a local search moves the best plan's waypoints. Time is the
+//! the components. Samples are grown robot by robot through links ([`super::grow`]), or drawn
+//! around the ends of the best plan's disconnected moves, where its cost is; and a local
+//! search moves the best plan's waypoints. Time is the
 //! metric: a straight move takes the largest of its robots' times at their top speeds, as a
 //! timed plan does.
 
@@ -20,6 +21,7 @@ use std::time::{Duration, Instant};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::grow::grown;
 use super::index::{PointIndex, for_dimension};
 use super::{Budget, Stats, distance2};
 use crate::connectivity::Connectivity;
@@ -146,7 +148,7 @@ pub fn least_outage(
         }
         let sample = match &best {
             Some(b) if draw < REFINE + FOCUS => b.around_outage(speeds, &goal, diameter, &mut rng),
-            _ => goal.iter().map(|&l| rng.random::<f64>() * l).collect(),
+            _ => grown(world, notion, &mut rng),
         };
         if !world.free(&sample, notion) {
             continue;

@@ -7,6 +7,7 @@
 //! new vertex of one tree is tried from the other), and a shortcut pass over the finished plan
 //! that replaces runs of waypoints by straight moves the detector finds connected.
 
+mod grow;
 mod index;
 mod least;
 mod lines;
