@@ -147,8 +147,19 @@ pub fn least_outage(
             continue;
         }
         let sample = match &best {
-            Some(b) if draw < REFINE + FOCUS => b.around_outage(speeds, &goal, diameter, &mut rng),
-            _ => grown(world, notion, &mut rng),
+            Some(b) if draw < REFINE + FOCUS => around(
+                &b.path[b.disconnected_end(&mut rng)],
+                speeds,
+                &goal,
+                diameter,
+                &mut rng,
+            ),
+            _ => match roadmap.lonely(&mut rng) {
+                Some(v) if rng.random::<f64>() < EXPAND => {
+                    around(&roadmap.points[v], speeds, &goal, diameter, &mut rng)
+                }
+                _ => grown(world, notion, &mut rng),
+            },
         };
         if !world.free(&sample, notion) {
             continue;
@@ -211,8 +222,12 @@ struct Roadmap<'w> {
     volume: f64,
     diagonal2: f64,
     points: Vec<Vec<f64>>,
-    /// The points in seconds of travel, where an index pays.
-    index: Option<Box<dyn PointIndex>>,
+    /// Every point, and every [`COARSE`]-th, in seconds of travel.
+    all: Layer,
+    coarse: Layer,
+    /// Points that joined none of their nearest when added, until they have joined
+    /// [`JOINED`].
+    lonely: Vec<usize>,
     /// Union-find over the points: each one's parent towards its component's root.
     parent: Vec<usize>,
     /// The connected moves from each point.
@@ -222,6 +237,28 @@ struct Roadmap<'w> {
     /// since it was last asked.
     merged: bool,
     shortest: f64,
+}
+
+/// Points of the roadmap, and an index over them in seconds of travel where one pays.
+struct Layer {
+    points: Vec<usize>,
+    index: Option<Box<dyn PointIndex>>,
+}
+
+impl Layer {
+    fn new(dimension: usize) -> Self {
+        Layer {
+            points: Vec::new(),
+            index: for_dimension(dimension),
+        }
+    }
+
+    fn add(&mut self, scaled: &[f64], id: usize) {
+        self.points.push(id);
+        if let Some(index) = self.index.as_mut() {
+            index.add(scaled, id);
+        }
+    }
 }
 
 /// A straight move between two points of different components, and its outages.
@@ -247,7 +284,9 @@ impl<'w> Roadmap<'w> {
             volume: side.iter().product(),
             diagonal2: distance2(&side, &vec![0.0; side.len()]),
             points: Vec::new(),
-            index: for_dimension(speeds.len()),
+            all: Layer::new(speeds.len()),
+            coarse: Layer::new(speeds.len()),
+            lonely: Vec::new(),
             parent: Vec::new(),
             joined: Vec::new(),
             crossings: Vec::new(),
@@ -273,18 +312,19 @@ impl<'w> Roadmap<'w> {
         a
     }
 
-    /// The `k` points nearest `x` in time, among those the index finds within a Euclidean
-    /// ball over the robots' travel times.
-    fn nearest(&self, x: &[f64], k: usize) -> Vec<usize> {
+    /// The `k` points of `layer` nearest `x` in time, among those its index finds within a
+    /// Euclidean ball over the robots' travel times.
+    fn nearest(&self, layer: &Layer, x: &[f64], k: usize) -> Vec<usize> {
         let at = self.scaled(x);
         let mut found = Vec::new();
-        match &self.index {
+        match &layer.index {
             Some(index) => {
                 // The ball that would hold `k` points spread evenly over the box of paths,
                 // doubled until it holds `k` or all.
                 let d = x.len() as i32;
-                let radius = (k as f64 * self.volume / (self.len() as f64 * unit_ball(d)))
-                    .powf(1.0 / f64::from(d));
+                let radius = (k as f64 * self.volume
+                    / (layer.points.len().max(1) as f64 * unit_ball(d)))
+                .powf(1.0 / f64::from(d));
                 let mut radius2 = radius * radius;
                 loop {
                     found.clear();
@@ -295,7 +335,7 @@ impl<'w> Roadmap<'w> {
                     radius2 *= 4.0;
                 }
             }
-            None => found.extend(0..self.len()),
+            None => found.extend_from_slice(&layer.points),
         }
         let mut near: Vec<(f64, usize)> = found
             .into_iter()
@@ -310,16 +350,21 @@ impl<'w> Roadmap<'w> {
     }
 
     /// Adds the connected configuration `x`, joined to its nearest points by the connected
-    /// moves and crossing to those of other components.
+    /// moves and crossing to those of other components. Among its nearest points of the
+    /// coarse layer it also crosses to the nearest of each of up to [`FAR_COMPONENTS`] other
+    /// components: the nearest points of a dense roadmap are all close, and a crossing of a
+    /// long outage needs a long move.
     fn insert(&mut self, x: Vec<f64>, moves: &mut Moves) {
         let count = self.len();
         let k = ((2.0 * std::f64::consts::E * (count.max(1) as f64).ln()).ceil() as usize)
             .clamp(MIN_NEIGHBOURS, MAX_NEIGHBOURS);
-        let near = self.nearest(&x, k);
+        let near = self.nearest(&self.all, &x, k);
+        let far = self.nearest(&self.coarse, &x, FAR_NEIGHBOURS);
         let id = count;
         let scaled = self.scaled(&x);
-        if let Some(index) = self.index.as_mut() {
-            index.add(&scaled, id);
+        self.all.add(&scaled, id);
+        if id.is_multiple_of(COARSE) {
+            self.coarse.add(&scaled, id);
         }
         self.points.push(x);
         self.parent.push(id);
@@ -343,6 +388,21 @@ impl<'w> Roadmap<'w> {
                 apart.push(m);
             }
         }
+        if self.joined[id].is_empty() {
+            self.lonely.push(id);
+        }
+        let mut others = Vec::new();
+        for m in far {
+            let component = self.root(m);
+            if others.len() < FAR_COMPONENTS
+                && component != self.root(id)
+                && !others.contains(&component)
+                && !apart.contains(&m)
+            {
+                others.push(component);
+                apart.push(m);
+            }
+        }
         // A crossing within a component is never part of a best walk.
         for m in apart {
             if self.root(m) == self.root(id) {
@@ -357,6 +417,21 @@ impl<'w> Roadmap<'w> {
                 total: edge.disconnected_s(),
             });
         }
+    }
+
+    /// A point drawn uniformly among those that joined none of their nearest when added
+    /// (PRM's expansion step, which samples where the roadmap connects worst); one that has
+    /// joined [`JOINED`] since leaves the list after this draw.
+    fn lonely(&mut self, rng: &mut ChaCha8Rng) -> Option<usize> {
+        if self.lonely.is_empty() {
+            return None;
+        }
+        let i = rng.random_range(0..self.lonely.len());
+        let v = self.lonely[i];
+        if self.joined[v].len() >= JOINED {
+            self.lonely.swap_remove(i);
+        }
+        Some(v)
     }
 
     /// Whether the best walk may have changed since last asked: components merged, or a
@@ -671,25 +746,28 @@ impl Best {
         self.edges.iter().map(Edge::disconnected_s).collect()
     }
 
-    /// A configuration near an end of one of the plan's disconnected moves (drawn by the time
-    /// it spends disconnected), within a distance drawn log-uniformly between a thousandth
-    /// and a fifth of `diameter` seconds of each robot's travel, inside the `limits`.
-    fn around_outage(
-        &self,
-        speeds: &[f64],
-        limits: &[f64],
-        diameter: f64,
-        rng: &mut ChaCha8Rng,
-    ) -> Vec<f64> {
-        let e = drawn_by(&self.disconnected_s(), rng);
-        let end = &self.path[e + usize::from(rng.random::<bool>())];
-        let reach = diameter * 10f64.powf(-3.0 + 2.3 * rng.random::<f64>());
-        end.iter()
-            .zip(speeds)
-            .zip(limits)
-            .map(|((&s, &v), &l)| (s + reach * v * (2.0 * rng.random::<f64>() - 1.0)).clamp(0.0, l))
-            .collect()
+    /// The waypoint at an end of one of the plan's disconnected moves, drawn by the time the
+    /// move spends disconnected.
+    fn disconnected_end(&self, rng: &mut ChaCha8Rng) -> usize {
+        drawn_by(&self.disconnected_s(), rng) + usize::from(rng.random::<bool>())
     }
+}
+
+/// A configuration near `x`, within a distance drawn log-uniformly between a thousandth and a
+/// fifth of `diameter` seconds of each robot's travel at its `speeds`, inside the `limits`.
+fn around(
+    x: &[f64],
+    speeds: &[f64],
+    limits: &[f64],
+    diameter: f64,
+    rng: &mut ChaCha8Rng,
+) -> Vec<f64> {
+    let reach = diameter * 10f64.powf(-3.0 + 2.3 * rng.random::<f64>());
+    x.iter()
+        .zip(speeds)
+        .zip(limits)
+        .map(|((&s, &v), &l)| (s + reach * v * (2.0 * rng.random::<f64>() - 1.0)).clamp(0.0, l))
+        .collect()
 }
 
 /// An index drawn with probability proportional to `weights` (not all 0), by one sample.
@@ -740,6 +818,16 @@ const MAX_REFINED: usize = 64;
 /// nearest (`2 e ln n` of `n`, as PRM* asks).
 const MIN_NEIGHBOURS: usize = 4;
 const MAX_NEIGHBOURS: usize = 40;
+/// One point in this many is in the coarse layer.
+const COARSE: usize = 32;
+/// A new point looks this far into the coarse layer for other components...
+const FAR_NEIGHBOURS: usize = 20;
+/// ...and crosses to the nearest point of at most this many.
+const FAR_COMPONENTS: usize = 4;
+/// The share of the iterations that would grow a sample which instead sample around a point
+/// that joined none of its nearest, while one has joined fewer than [`JOINED`].
+const EXPAND: f64 = 0.2;
+const JOINED: usize = 2;
 
 #[cfg(test)]
 mod tests {
