@@ -8,11 +8,12 @@
 //! straight move between them stays connected (the exact detector's answer) and otherwise
 //! kept as a crossing, with the longest and total outage the verifier measures along it. The
 //! walk that minimises the longest crossing, and then the total, is a bottleneck search over
-//! the components. Samples are grown robot by robot through links ([`super::grow`]), or drawn
-//! around the ends of the best plan's disconnected moves, where its cost is; and a local
-//! search moves the best plan's waypoints. Time is the
-//! metric: a straight move takes the largest of its robots' times at their top speeds, as a
-//! timed plan does.
+//! the components. Samples are grown robot by robot through links ([`super::grow`]), drawn
+//! around vertices that joined none of their nearest (PRM's expansion step), or around the
+//! ends of the best plan's disconnected moves, where its cost is; a coarse layer of the
+//! vertices lets each new one cross to components farther than its nearest; and a local
+//! search moves the best plan's waypoints. Time is the metric: a straight move takes the
+//! largest of its robots' times at their top speeds, as a timed plan does.
 
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, VecDeque};
