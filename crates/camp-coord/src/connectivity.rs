@@ -3,8 +3,6 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use crate::geometry::{Point, Polygon};
-
 /// The most robots a graph holds: one 64-bit row per robot.
 pub const MAX_ROBOTS: usize = 64;
 
@@ -25,22 +23,6 @@ impl Links {
     pub fn empty(n: usize) -> Self {
         assert!(n <= MAX_ROBOTS, "at most {MAX_ROBOTS} robots, got {n}");
         Links { rows: vec![0; n] }
-    }
-
-    /// The links among robots at `positions` past `obstacles`.
-    pub fn of(positions: &[Point], obstacles: &[Polygon]) -> Self {
-        let mut links = Links::empty(positions.len());
-        for i in 0..positions.len() {
-            for j in i + 1..positions.len() {
-                if !obstacles
-                    .iter()
-                    .any(|o| o.blocks(positions[i], positions[j]))
-                {
-                    links.insert(i, j);
-                }
-            }
-        }
-        links
     }
 
     /// Removes every link.
@@ -273,14 +255,6 @@ mod tests {
         l.remove(1, 3);
         l.insert(0, 4); // connected, but not locally
         assert!(l.connected() && !l.locally_connected());
-    }
-
-    #[test]
-    fn obstacles_cut_lines_of_sight() {
-        let wall = Polygon::new(vec![[1.0, -1.0], [2.0, -1.0], [2.0, 1.0], [1.0, 1.0]]).unwrap();
-        let links = Links::of(&[[0.0, 0.0], [3.0, 0.0], [1.5, 2.0]], &[wall]);
-        assert!(!links.has(0, 1) && links.has(0, 2) && links.has(1, 2));
-        assert!(links.connected());
     }
 
     /// Union-find over the same links: an independent connectedness.

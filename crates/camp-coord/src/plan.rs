@@ -259,6 +259,16 @@ pub struct Sample {
     pub speed_m_per_s: f64,
 }
 
+/// How long the straight move from `x` to `y` takes at the robots' top `speeds`: as long as
+/// its slowest robot needs, the others slowed to arrive with it.
+pub(crate) fn move_duration(x: &[f64], y: &[f64], speeds: &[f64]) -> f64 {
+    x.iter()
+        .zip(y)
+        .zip(speeds)
+        .map(|((a, b), v)| (b - a).abs() / v)
+        .fold(0.0, f64::max)
+}
+
 /// A plan timed as fast as the speed bounds allow while keeping its curve in configuration
 /// space: each straight move takes the longest any robot needs at its bound, and every robot
 /// moves at constant speed during it. It owns its world, so that it can say where the robots
@@ -284,13 +294,7 @@ impl TimedPlan {
         );
         let mut times = vec![0.0];
         for w in waypoints.windows(2) {
-            let duration = w[0]
-                .iter()
-                .zip(&w[1])
-                .zip(speeds)
-                .map(|((a, b), v)| (b - a).abs() / v)
-                .fold(0.0, f64::max);
-            times.push(times[times.len() - 1] + duration);
+            times.push(times[times.len() - 1] + move_duration(&w[0], &w[1], speeds));
         }
         Ok(TimedPlan {
             world,

@@ -489,8 +489,9 @@ impl LeastAnswer {
 /// robots' top `speeds` (m/s): for [`Request::Exact`] the exact search over the restricted
 /// problem's cells, optimal and its own lower bound for convex obstacles; for
 /// [`Request::Rrt`] the anytime roadmap search under its notion of connectivity, with the
-/// request's seed, node budget and time limit, which returns the best plan it found. The start and goal
-/// must be connected. The outages are measured by the verifier on the plan found.
+/// request's seed, node budget and time limit, which returns the best plan it found. The
+/// start and goal must be connected. The outages are measured by the verifier on the plan
+/// found.
 ///
 /// # Panics
 /// Unless there is one positive speed per robot.

@@ -11,7 +11,6 @@
 use camp_radio::link::LinkBudget;
 use serde::Serialize;
 
-use crate::connectivity::Links;
 use crate::geometry::{Point, Polygon};
 
 /// A radio link model over a world's obstacles.
@@ -79,19 +78,6 @@ impl RadioLinks {
             }
         }
         out
-    }
-
-    /// The open links among robots at `positions` past `obstacles`.
-    pub fn links(&self, obstacles: &[Polygon], positions: &[Point]) -> Links {
-        let mut links = Links::empty(positions.len());
-        for m in self
-            .margins(obstacles, positions)
-            .iter()
-            .filter(|m| m.open())
-        {
-            links.insert(m.robots[0], m.robots[1]);
-        }
-        links
     }
 
     /// What the obstacles `walls` absorb together, dB.
@@ -197,6 +183,7 @@ mod tests {
             .world(3, 0)
             .expect("a corridor world");
         let radio = model(0.0, vec![f64::INFINITY; world.obstacles().len()]);
+        let by_radio = world.clone().with_radio(radio).expect("a usable model");
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
         let (mut cut, n) = (0, world.paths().len());
         for _ in 0..2000 {
@@ -205,9 +192,7 @@ mod tests {
                 .iter()
                 .map(|&l| rng.random_range(0.0..=l))
                 .collect();
-            let positions = world.positions(&x);
-            let (radio_links, sight) =
-                (radio.links(world.obstacles(), &positions), world.links(&x));
+            let (radio_links, sight) = (by_radio.links(&x), world.links(&x));
             assert_eq!(radio_links, sight, "{x:?}");
             cut += pairs(n).filter(|&[i, j]| !sight.has(i, j)).count();
         }

@@ -1,7 +1,7 @@
 //! The world of Section 6.1: N robots on given paths among polygonal obstacles. A configuration
 //! `x` holds each robot's arc length along its own path, `x in [0, L_1] x ... x [0, L_N]`.
 
-use crate::connectivity::{Connectivity, Links, MAX_ROBOTS};
+use crate::connectivity::{Connectivity, Links, MAX_ROBOTS, pairs};
 use crate::geometry::{Aabb, Point, Polygon, Polyline};
 use crate::radio::RadioLinks;
 
@@ -241,10 +241,13 @@ impl World {
     /// The links of `G_C(x)`: by sight, or by the radio model.
     pub fn links(&self, x: &[f64]) -> Links {
         let positions = self.positions(x);
-        match &self.radio {
-            None => Links::of(&positions, &self.obstacles),
-            Some(radio) => radio.links(&self.obstacles, &positions),
+        let mut links = Links::empty(positions.len());
+        for [i, j] in pairs(positions.len()) {
+            if self.linked(positions[i], positions[j]) {
+                links.insert(i, j);
+            }
         }
+        links
     }
 
     /// Whether robots at `a` and `b` are linked: by sight, or by the radio model.
@@ -266,6 +269,25 @@ impl World {
 mod tests {
     use super::*;
     use crate::fixtures::{block, line};
+
+    #[test]
+    fn obstacles_cut_lines_of_sight() {
+        let wall = Polygon::new(vec![[1.0, -1.0], [2.0, -1.0], [2.0, 1.0], [1.0, 1.0]]).unwrap();
+        // Three robots at the starts of short paths, at (0, 0), (3, 0) and (1.5, 2).
+        let path = |a: Point, b: Point| Polyline::new(vec![a, b]).unwrap();
+        let world = World::new(
+            vec![
+                path([0.0, 0.0], [-1.0, 0.0]),
+                path([3.0, 0.0], [4.0, 0.0]),
+                path([1.5, 2.0], [1.5, 3.0]),
+            ],
+            vec![wall],
+        )
+        .unwrap();
+        let links = world.links(&[0.0; 3]);
+        assert!(!links.has(0, 1) && links.has(0, 2) && links.has(1, 2));
+        assert!(links.connected());
+    }
 
     #[test]
     fn two_robots_lose_sight_behind_a_block_between_their_paths() {

@@ -346,12 +346,7 @@ pub fn crossing(
             })
             .collect::<Vec<f64>>()
     });
-    let seconds = from
-        .iter()
-        .zip(&to)
-        .zip(speeds)
-        .map(|((x, y), v)| (y - x).abs() / v)
-        .fold(0.0, f64::max);
+    let seconds = crate::plan::move_duration(&from, &to, speeds);
     Ok(Crossing { from, to, seconds })
 }
 

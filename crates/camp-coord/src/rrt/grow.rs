@@ -28,23 +28,21 @@ pub(super) fn grown(world: &World, notion: Connectivity, rng: &mut ChaCha8Rng) -
     let n = goal.len();
     let mut x = vec![0.0; n];
     let mut at = vec![[0.0; 2]; n];
-    let mut placed = Vec::with_capacity(n);
+    let first = rng.random_range(0..n);
+    x[first] = rng.random::<f64>() * goal[first];
+    at[first] = world.paths()[first].at(x[first]);
+    let mut placed = vec![first];
     let mut next = Vec::with_capacity(n);
     while placed.len() < n {
         next.clear();
-        next.extend((0..n).filter(|&j| {
-            !placed.contains(&j)
-                && (placed.is_empty() || placed.iter().any(|&i| notion.counts(i, j)))
-        }));
+        next.extend(
+            (0..n).filter(|&j| !placed.contains(&j) && placed.iter().any(|&i| notion.counts(i, j))),
+        );
         let j = next[rng.random_range(0..next.len())];
         for _ in 0..PLACINGS {
             x[j] = rng.random::<f64>() * goal[j];
             at[j] = world.paths()[j].at(x[j]);
-            if placed.is_empty()
-                || placed
-                    .iter()
-                    .any(|&i| notion.counts(i, j) && world.linked(at[i], at[j]))
-            {
+            if (placed.iter()).any(|&i| notion.counts(i, j) && world.linked(at[i], at[j])) {
                 break;
             }
         }

@@ -28,6 +28,7 @@ use super::{Budget, Stats, distance2};
 use crate::connectivity::Connectivity;
 use crate::outage::{ExactDetector, OutageDetector};
 use crate::outages::Cost;
+use crate::plan::move_duration;
 use crate::verify::Verifier;
 use crate::world::World;
 
@@ -62,6 +63,17 @@ pub struct Improvement {
     pub iterations: u64,
     /// The plan's cost.
     pub cost: Cost,
+}
+
+impl Improvement {
+    /// A new best of this `cost`, found now into a search that `began` then.
+    fn now(began: Instant, iterations: u64, cost: Cost) -> Self {
+        Improvement {
+            seconds: began.elapsed().as_secs_f64(),
+            iterations,
+            cost,
+        }
+    }
 }
 
 /// The best plan an anytime search found.
@@ -126,13 +138,7 @@ pub fn least_outage(
             break Some(Budget::Time);
         }
         iterations += 1;
-        let mut record = |cost: Cost| {
-            improvements.push(Improvement {
-                seconds: began.elapsed().as_secs_f64(),
-                iterations,
-                cost,
-            })
-        };
+        let mut record = |cost: Cost| improvements.push(Improvement::now(began, iterations, cost));
         let draw = rng.random::<f64>();
         if let Some(b) = best.as_mut()
             && draw < REFINE
@@ -191,11 +197,7 @@ pub fn least_outage(
     if let (Some(cost), Some(last)) = (cost, improvements.last())
         && cost.below(&last.cost)
     {
-        improvements.push(Improvement {
-            seconds: began.elapsed().as_secs_f64(),
-            iterations,
-            cost,
-        });
+        improvements.push(Improvement::now(began, iterations, cost));
     }
     AnytimeOutcome {
         waypoints,
@@ -340,7 +342,7 @@ impl<'w> Roadmap<'w> {
         }
         let mut near: Vec<(f64, usize)> = found
             .into_iter()
-            .map(|a| (time(&self.points[a], x, &self.speeds), a))
+            .map(|a| (move_duration(&self.points[a], x, &self.speeds), a))
             .collect();
         if near.len() > k {
             near.select_nth_unstable_by(k, |a, b| a.0.total_cmp(&b.0));
@@ -625,7 +627,7 @@ struct Moves<'a> {
 impl Moves<'_> {
     /// How long the straight move from `x` to `y` takes.
     fn time(&self, x: &[f64], y: &[f64]) -> f64 {
-        time(x, y, self.speeds)
+        move_duration(x, y, self.speeds)
     }
 
     fn measure(&mut self, x: &[f64], y: &[f64]) -> Edge {
@@ -781,15 +783,6 @@ fn drawn_by(weights: &[f64], rng: &mut ChaCha8Rng) -> usize {
             pick < 0.0
         })
         .unwrap_or(weights.len() - 1)
-}
-
-/// How long the straight move from `x` to `y` takes at top `speeds`.
-fn time(x: &[f64], y: &[f64], speeds: &[f64]) -> f64 {
-    x.iter()
-        .zip(y)
-        .zip(speeds)
-        .map(|((a, b), v)| (b - a).abs() / v)
-        .fold(0.0, f64::max)
 }
 
 /// The volume of the unit ball in `d` dimensions.
